@@ -1,0 +1,172 @@
+/*
+ * blend/blend.h — the intensity-blending algorithm of the thesis (CSc-88-1,
+ * "Standardized Space" to "Raster Line Filling"), as a pure library:
+ * a channel's boundary points -> standard-space quadrants -> a plan of runs
+ * per raster line. No I/O, no global state. docs/algorithm.md explains it.
+ */
+#ifndef DOMEBLEND_BLEND_BLEND_H
+#define DOMEBLEND_BLEND_BLEND_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define BLEND_MAX_DIM    16384
+#define BLEND_MAX_REGIONS 8
+
+typedef struct { double x, y; } blend_pt;
+
+/* An error: line (0 when not about a file line), field, message. */
+typedef struct {
+    int line;
+    char field[32];
+    char msg[224];
+} blend_error;
+
+/* ---- ramps (design 3.7): t in [0, 1] is the position across the band,
+ * 0 at the outer boundary, 1 at the inner (display) boundary. */
+typedef enum {
+    BLEND_RAMP_LINEAR = 0,  /* K = Kmax t (thesis eq. (3)) */
+    BLEND_RAMP_OFFSET,      /* thesis Figure 20, K0 at mid-band */
+    BLEND_RAMP_POWER,       /* Bourke-style f(t), then ^(1/gamma) */
+    BLEND_RAMP_SMOOTH       /* smoothstep in light, then ^(1/gamma) */
+} blend_ramp_kind;
+
+typedef struct {
+    blend_ramp_kind kind;
+    double k0;      /* OFFSET: gain level at t = 0.5 (2E6: 160) */
+    double p;       /* POWER: exponent P */
+    double gamma;   /* POWER, SMOOTH: gamma G (> 0) */
+    double a;       /* POWER: A, default 0.5 */
+} blend_ramp;
+
+/* The linear ramp. */
+#define BLEND_RAMP_DEFAULT ((blend_ramp){BLEND_RAMP_LINEAR, 160.0, 1.0, 1.0, 0.5})
+
+/* Gain for position t (clamped to [0,1]) in [0, kmax], real-valued. */
+double blend_ramp_eval(const blend_ramp *r, int kmax, double t);
+/* The same, rounded to the nearest level (half up). */
+uint8_t blend_ramp_level(const blend_ramp *r, int kmax, double t);
+
+typedef enum {
+    BLEND_QUADRANT = 0,     /* the thesis as written */
+    BLEND_OCTANT,           /* flat octants transposed (lines = columns) */
+    BLEND_NORMAL            /* D from distances to the local circles */
+} blend_method;
+
+/* One channel, ready to plan. */
+typedef struct {
+    int w, h;               /* raster, 2..BLEND_MAX_DIM */
+    double cx, cy;          /* quadrant origin (raster coordinates) */
+    int n;                  /* boundary points per loop, >= 4 */
+    const blend_pt *inner;  /* n points, closed loop, azimuth order */
+    const blend_pt *outer;  /* n points, same order */
+    int kmax;               /* 1..255 */
+    blend_ramp ramp;
+    blend_method method;
+} blend_channel;
+
+/* ---- geometry helpers, exposed for tests (thesis Figures 8, 14, 17) */
+
+/* Imaginary boundary point: 2C - A (thesis, "Perceived Blending Region"). */
+blend_pt blend_imaginary_point(blend_pt c, blend_pt a);
+
+/* A circle, or a line when the points are (nearly) collinear. */
+typedef struct {
+    int is_line;            /* 1: the points are collinear; use p0 + s*dir */
+    double xc, yc, r;       /* circle (eq. (1)) */
+    blend_pt p0, dir;       /* line through the points */
+} blend_circle;
+
+/* Circle through three points (perpendicular bisectors, Figure 14).
+ * Returns 0; 1 when collinear (c->is_line set, a line through p1..p3);
+ * -1 when two points coincide. */
+int blend_circle3(blend_pt p1, blend_pt p2, blend_pt p3, blend_circle *c);
+
+/* The average circle of two circles (Figure 17): centre and radius
+ * averaged. When either is a line, the result is that line. */
+blend_circle blend_circle_average(const blend_circle *a, const blend_circle *b);
+
+/* Left intersection of the horizontal line y with c: X_C - sqrt(r^2 -
+ * (y - Y_C)^2) (thesis, "The Average Circle"). Returns 0 and *x; 1 when the
+ * line misses (negative discriminant), *x then the X_C of the nearest
+ * approach. A line circle gives its crossing; 1 if horizontal. */
+int blend_circle_left_x(const blend_circle *c, double y, double *x);
+
+/* ---- standard space (thesis Figures 11, 12) */
+
+/* A region of raster space mapped to standard space: a quadrant, or with
+ * BLEND_OCTANT half of one. Standard pixel (xs, ys) is raster pixel
+ *   !transposed: (ox + sx * xs, oy + sy * ys)
+ *    transposed: (ox + sx * ys, oy + sy * xs)
+ * with sx, sy in {-1, +1}. Lines ys = 0 .. nlines-1 (bottom to top: from
+ * the raster's edge toward the channel centre), each with runs whose xs
+ * grows left to right (from the masked side toward the display side). */
+typedef struct {
+    int8_t sx, sy;
+    uint8_t transposed;
+    uint8_t quadrant;       /* 1..4, thesis C1..C4 */
+    int32_t ox, oy;
+    int32_t nlines;
+    int32_t width;          /* standard xs extent: 0 .. width-1 */
+    size_t line0;           /* index of this region's line 0 in line_start */
+} blend_region;
+
+static inline void blend_region_to_raster(const blend_region *g, int32_t xs,
+                                          int32_t ys, int32_t *i, int32_t *j)
+{
+    if (g->transposed) { int32_t t = xs; xs = ys; ys = t; }
+    *i = g->ox + g->sx * xs;
+    *j = g->oy + g->sy * ys;
+}
+
+typedef enum { BLEND_RUN_CONST = 0, BLEND_RUN_RAMP = 1 } blend_run_kind;
+
+/* A run on one standard-space line: xs = x0 .. x1 inclusive. */
+typedef struct {
+    int32_t x0, x1;
+    uint8_t kind;           /* blend_run_kind */
+    uint8_t value;          /* CONST: the level */
+    size_t vals;            /* RAMP: first of (x1-x0+1) levels in plan->vals */
+} blend_run;
+
+/* Figures of one plan (design 5: eval_px, runs). */
+typedef struct {
+    uint64_t eval_px;       /* pixels evaluated one by one (the band) */
+    uint64_t runs;          /* runs emitted */
+    uint64_t lines;         /* standard lines planned */
+    uint64_t lines_masked;  /* lines wholly masked (one run, no evaluation) */
+    uint64_t lines_display; /* lines wholly displayed */
+    uint64_t xmid_lines;    /* lines of case 2 or 3 (X_mid computed) */
+    uint64_t missed_regions;/* regions the band misses */
+} blend_stats;
+
+/* A plan: per line of each region, its runs. The runs of global line L are
+ * runs[line_start[L] .. line_start[L+1]). Every raster pixel is covered
+ * exactly once. */
+typedef struct {
+    int w, h, kmax;
+    int nregions;
+    blend_region region[BLEND_MAX_REGIONS];
+    size_t nlines;              /* total lines over all regions */
+    size_t *line_start;         /* nlines + 1 */
+    blend_run *runs;
+    size_t nruns;
+    uint8_t *vals;
+    size_t nvals;
+    blend_stats stats;
+    size_t cap_lines, cap_runs, cap_vals;   /* buffers kept between builds */
+} blend_plan;
+
+/* An empty plan (no buffers). */
+void blend_plan_init(blend_plan *p);
+
+/* Plans a channel into p, reusing p's buffers. Returns 0; or -1 with err
+ * (bad input that cannot give a bounded plan, out of memory). */
+int blend_plan_build(const blend_channel *ch, blend_plan *p, blend_error *err);
+void blend_plan_free(blend_plan *p);
+
+/* Writes the plan into vmem (w*h bytes, row-major): the direct fill path,
+ * and the oracle the driver's paths are compared with. */
+void blend_plan_rasterize(const blend_plan *p, uint8_t *vmem);
+
+#endif

@@ -1,0 +1,86 @@
+/*
+ * driver/driver.h — the blend board driver. Opens a graphics controller at
+ * a base port on an ISA bus, loads its palette, writes blend plans as span
+ * fills or pixel pokes through the inverse quadrant transforms, counts bus
+ * cost, and re-blends incrementally. It reaches the board only through
+ * isa_inb/isa_outb: what it does to the model it would do to a real board.
+ * Verbs follow Linux fbdev (setcolreg, setcmap, fillrect-like spans).
+ */
+#ifndef DOMEBLEND_DRIVER_DRIVER_H
+#define DOMEBLEND_DRIVER_DRIVER_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "blend/blend.h"
+#include "hw/gc.h"
+#include "hw/isa.h"
+
+typedef enum {
+    DRV_POKE_SPAN = 0,  /* constant runs on one raster line: one FILL */
+    DRV_POKE_PIXEL,     /* every pixel addressed and poked on its own */
+    DRV_POKE_AUTO       /* the cheaper correct choice per run */
+} drv_poke_mode;
+
+/* Bus cost of an apply (or of everything since drv_cost_clear). */
+typedef struct {
+    uint64_t bus_writes, bus_reads;
+    uint64_t span_fills, span_pixels;   /* FILL commands and their pixels */
+    uint64_t pixels_poked;              /* DATA writes */
+    uint64_t runs_written, runs_skipped;/* skipped: unchanged on a re-blend */
+    double isa_us;                      /* modeled ISA time */
+} drv_cost;
+
+typedef struct {
+    isa_bus *bus;
+    uint16_t base;
+    int w, h;
+    gc_timing timing;
+    uint8_t *shadow;        /* what the driver believes video memory holds */
+    int32_t reg_x, reg_y, reg_xend;  /* known register values; -1 unknown */
+    drv_cost cost;          /* accumulated */
+} drv_board;
+
+/* Per-colour trims of the palette (the thesis requires projectors matched
+ * in colour; the palette is where they are trimmed): each in [0, 1]. */
+typedef struct { double r, g, b; } drv_trim;
+#define DRV_TRIM_NONE ((drv_trim){1.0, 1.0, 1.0})
+
+/* Opens the board at base: checks the ID register, resets it, clears its
+ * status. Returns 0, or -1 with err (no board there, bad raster, memory). */
+int drv_open(drv_board *d, isa_bus *bus, uint16_t base, int w, int h,
+             char *err, size_t errlen);
+void drv_close(drv_board *d);
+
+/* Power-on reset through CTRL; the shadow becomes all zero. */
+void drv_reset(drv_board *d);
+
+/* fbdev-style palette verbs. */
+void drv_setcolreg(drv_board *d, unsigned regno, uint8_t r, uint8_t g, uint8_t b);
+void drv_setcmap(drv_board *d, unsigned start, unsigned len,
+                 const uint8_t *r, const uint8_t *g, const uint8_t *b);
+
+/* The gain palette: entry i = trim * i (grey ramp, rounded). */
+void drv_load_gain_palette(drv_board *d, drv_trim trim);
+
+/* Palette-shaped ramp: video memory holds the band position
+ * (index = round(255 t)); entry i = trim * ramp(i / 255) at kmax.
+ * A ramp change is then this reload of 768 bytes, not a re-blend. */
+void drv_load_ramp_palette(drv_board *d, const blend_ramp *r, int kmax, drv_trim trim);
+
+/* Writes plan p (planned for this raster) in the given mode. Only runs that
+ * differ from the shadow are written. The cost of this apply goes to *out
+ * (may be NULL) and is added to d->cost. Returns 0, or -1 if the plan's
+ * raster differs from the board's. */
+int drv_apply_plan(drv_board *d, const blend_plan *p, drv_poke_mode mode, drv_cost *out);
+
+/* Reads all video memory back through DATA and compares it with the
+ * shadow. Returns the number of differing pixels; the reads are counted. */
+uint64_t drv_verify(drv_board *d);
+
+/* Reads the STATUS register. */
+uint8_t drv_status(drv_board *d);
+
+void drv_cost_clear(drv_cost *c);
+
+#endif

@@ -1,0 +1,101 @@
+/*
+ * hw/gc.h — the blend graphics controller board (the PC/AT board of the
+ * thesis, "Hemispherical Display Continuity", Figure 5).
+ *
+ * Video memory of W x H palette indices, a 256-entry RGB palette loaded
+ * VGA-DAC style, a pixel data port with X auto-increment, a span-fill
+ * command, sticky error status. 16 I/O ports from the board's base.
+ * docs/registers.md is the datasheet; this header is its register map.
+ */
+#ifndef DOMEBLEND_HW_GC_H
+#define DOMEBLEND_HW_GC_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "hw/isa.h"
+
+/* Register offsets from the board's base port. */
+#define GC_REG_XLO      0x0  /* RW  X address, low byte */
+#define GC_REG_XHI      0x1  /* RW  X address, high byte */
+#define GC_REG_YLO      0x2  /* RW  Y address (raster line), low byte */
+#define GC_REG_YHI      0x3  /* RW  Y address, high byte */
+#define GC_REG_DATA     0x4  /* RW  pixel at (X, Y); X += 1 after each access */
+#define GC_REG_XENDLO   0x5  /* RW  span end X (inclusive), low byte */
+#define GC_REG_XENDHI   0x6  /* RW  span end X, high byte */
+#define GC_REG_FILL     0x7  /* W: fill X..XEND on line Y with the value, then
+                                X = XEND + 1; R: last value written */
+#define GC_REG_PALWIDX  0x8  /* RW  palette write index (VGA 0x3C8) */
+#define GC_REG_PALDATA  0x9  /* RW  palette data: R, G, B then index += 1 */
+#define GC_REG_PALRIDX  0xA  /* RW  palette read index (VGA 0x3C7) */
+#define GC_REG_STATUS   0xB  /* R   sticky error bits (GC_ST_*); write: error */
+#define GC_REG_ERRCNT   0xC  /* R   error count, saturating at 255; write: error */
+#define GC_REG_CTRL     0xD  /* W   GC_CTRL_* commands; reads 0x00 */
+#define GC_REG_ID       0xE  /* R   GC_ID_VALUE; write: error */
+#define GC_REG_RSVD     0xF  /* reserved: reads 0xFF; write: error */
+#define GC_PORT_COUNT   16
+
+/* STATUS bits: sticky until GC_CTRL_CLEAR or reset. */
+#define GC_ST_ADDR      0x01 /* DATA access with X >= W or Y >= H */
+#define GC_ST_SPAN      0x02 /* FILL with Y >= H, X >= W, XEND >= W or XEND < X */
+#define GC_ST_RO        0x04 /* write to a read-only or reserved register */
+#define GC_ST_CTRL      0x08 /* CTRL write with undefined bits set */
+
+/* CTRL command bits. */
+#define GC_CTRL_RESET   0x01 /* power-on reset of the whole board */
+#define GC_CTRL_CLEAR   0x02 /* clear STATUS and ERRCNT */
+#define GC_CTRL_MASK    0x03
+
+#define GC_ID_VALUE     0xDB /* board identification byte */
+#define GC_MAX_DIM      16384
+
+typedef struct { uint8_t r, g, b; } gc_rgb;
+
+/* Model-side counters (not registers: reset does not clear them). */
+typedef struct {
+    uint64_t writes, reads;     /* bus accesses to this board's ports */
+    uint64_t data_pixels;       /* pixels written or read through DATA */
+    uint64_t span_fills;        /* successful FILL commands */
+    uint64_t span_pixels;       /* pixels written by FILL */
+    uint64_t errors;            /* invalid accesses (not saturating) */
+} gc_stats;
+
+typedef struct {
+    int w, h;
+    uint8_t *vmem;              /* w*h bytes, row-major, row 0 = first line */
+    gc_rgb pal[256];
+    uint16_t x, y, xend;
+    uint8_t fill_latch;
+    uint8_t pal_widx, pal_wcomp, pal_ridx, pal_rcomp;
+    uint8_t pal_latch[3];       /* R, G, B collected until the third write */
+    uint8_t status, errcnt;
+    gc_stats stats;
+} gc_board;
+
+/* Allocates video memory for a w x h raster (1..GC_MAX_DIM each) and
+ * applies the power-on reset. Returns 0, or -1 with a message in err
+ * (bad size, out of memory); on failure *gc owns nothing. */
+int gc_init(gc_board *gc, int w, int h, char *err, size_t errlen);
+void gc_free(gc_board *gc);
+
+/* Power-on values: all registers 0, video memory 0, palette the grey ramp
+ * pal[i] = (i, i, i), status and error count 0. Stats are kept. */
+void gc_reset(gc_board *gc);
+
+/* The board's port handlers (dev is a gc_board *). */
+uint8_t gc_io_read(void *dev, uint16_t offset);
+void gc_io_write(void *dev, uint16_t offset, uint8_t value);
+
+/* Maps the board's GC_PORT_COUNT ports at base on bus. 0 or -1 (overlap). */
+int gc_attach(gc_board *gc, isa_bus *bus, uint16_t base, const char *name);
+
+/* Modeled ISA time (docs/registers.md, "Timing model"). */
+typedef struct {
+    double io_us;       /* per 8-bit I/O access; default 1.0 */
+    double fill_px_us;  /* per pixel written by FILL; default 0.1 */
+} gc_timing;
+#define GC_TIMING_DEFAULT ((gc_timing){1.0, 0.1})
+
+double gc_modeled_us(const gc_stats *st, const gc_timing *t);
+
+#endif

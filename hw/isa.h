@@ -1,0 +1,61 @@
+/*
+ * hw/isa.h — the 8-bit ISA I/O bus of the PC/AT.
+ *
+ * A port map in which boards register a port range. Byte reads and writes
+ * are dispatched to the board owning the port; unmapped ports read 0xFF and
+ * writes to them are dropped (both counted). Every access, mapped or not,
+ * goes to the trace sink when one is set. See docs/registers.md.
+ */
+#ifndef DOMEBLEND_HW_ISA_H
+#define DOMEBLEND_HW_ISA_H
+
+#include <stdint.h>
+
+#define ISA_PORT_SPACE   0x10000u /* 16-bit port numbers (the AT decodes 10) */
+#define ISA_MAX_DEVICES  16
+#define ISA_UNMAPPED     0xFFu    /* what a read of an unmapped port returns */
+#define ISA_NAME_MAX     16       /* device name incl. NUL */
+
+/* A device's port handlers; offset is port - base. */
+typedef uint8_t (*isa_read_fn)(void *dev, uint16_t offset);
+typedef void (*isa_write_fn)(void *dev, uint16_t offset, uint8_t value);
+
+/* Trace sink: dir is 'r' or 'w'; for reads, value is what the bus returned. */
+typedef void (*isa_trace_fn)(void *ctx, char dir, uint16_t port, uint8_t value);
+
+typedef struct {
+    uint16_t base, len;
+    isa_read_fn read;
+    isa_write_fn write;
+    void *dev;
+    char name[ISA_NAME_MAX];
+} isa_mapping;
+
+typedef struct {
+    isa_mapping map[ISA_MAX_DEVICES];
+    int nmap;
+    uint8_t owner[ISA_PORT_SPACE];  /* index into map[], or 0xFF: unmapped */
+    isa_trace_fn trace;
+    void *trace_ctx;
+    uint64_t unmapped_reads, unmapped_writes;
+} isa_bus;
+
+/* Empties the port map, clears counters and the trace sink. */
+void isa_bus_init(isa_bus *bus);
+
+/* Registers [base, base+len) for dev. Returns 0, or -1 when the range
+ * overlaps another device, wraps past 0xFFFF, len is 0 or the map is full. */
+int isa_bus_map(isa_bus *bus, uint16_t base, uint16_t len, isa_read_fn rd,
+                isa_write_fn wr, void *dev, const char *name);
+
+/* Byte access through the bus: dispatch, count, trace. */
+uint8_t isa_inb(isa_bus *bus, uint16_t port);
+void isa_outb(isa_bus *bus, uint16_t port, uint8_t value);
+
+/* Sets (or, with fn NULL, removes) the trace sink. */
+void isa_bus_set_trace(isa_bus *bus, isa_trace_fn fn, void *ctx);
+
+/* The mapping that owns port, or NULL. */
+const isa_mapping *isa_bus_owner(const isa_bus *bus, uint16_t port);
+
+#endif

@@ -1,0 +1,32 @@
+#!/bin/sh
+# mk/deps.sh — make sure the build's Debian dependencies are present.
+# As root, installs what is missing with apt-get; otherwise prints the exact
+# command and fails. Usage: mk/deps.sh [extra-package ...]
+set -u
+need=""
+have_pc() { pkg-config --exists "$1" 2>/dev/null; }
+command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
+command -v pkg-config >/dev/null 2>&1 && ! have_pc libpng && need="$need libpng-dev"
+command -v pkg-config >/dev/null 2>&1 && ! have_pc cmocka && need="$need libcmocka-dev"
+if ! command -v pkg-config >/dev/null 2>&1; then need="$need libpng-dev libcmocka-dev"; fi
+for extra in "$@"; do
+    case "$extra" in
+        gnuplot) command -v gnuplot >/dev/null 2>&1 || need="$need gnuplot-nox" ;;
+        clang) command -v clang >/dev/null 2>&1 || need="$need clang" ;;
+        valgrind) command -v valgrind >/dev/null 2>&1 || need="$need valgrind" ;;
+        *) need="$need $extra" ;;
+    esac
+done
+[ -z "$need" ] && exit 0
+if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+    echo "domeblend: installing$need" >&2
+    export DEBIAN_FRONTEND=noninteractive
+    if ! apt-get install -y -qq $need >/dev/null 2>&1; then
+        apt-get update -qq >/dev/null 2>&1 || true
+        apt-get install -y -qq $need >/dev/null || { echo "domeblend: apt-get install$need failed" >&2; exit 1; }
+    fi
+    exit 0
+fi
+echo "domeblend: missing build dependencies; install them with:" >&2
+echo "    sudo apt-get install$need" >&2
+exit 1

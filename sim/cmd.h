@@ -1,0 +1,48 @@
+/*
+ * sim/cmd.h — the domeblend subcommands and what they share: exit codes,
+ * messages, loading a scene file.
+ */
+#ifndef DOMEBLEND_SIM_CMD_H
+#define DOMEBLEND_SIM_CMD_H
+
+#include <stddef.h>
+
+#include "blend/scene.h"
+
+enum {
+    EXIT_OK = 0,
+    EXIT_DIFFERENT = 1,     /* diff found differences */
+    EXIT_BAD_INPUT = 2,     /* bad input or usage */
+    EXIT_IO = 3             /* I/O or internal failure */
+};
+
+/* Each takes argv after the command name (argv[0] is the command) and
+ * returns an exit status. */
+int cmd_render(int argc, char **argv);
+int cmd_gen(int argc, char **argv);
+int cmd_replay(int argc, char **argv);
+int cmd_diff(int argc, char **argv);
+int cmd_report(int argc, char **argv);
+int cmd_bench(int argc, char **argv);
+
+/* Prints "domeblend: " + message + newline to stderr. */
+void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* Reads and parses a scene file. Returns EXIT_OK; or prints
+ * "domeblend: FILE:LINE: field: message" and returns EXIT_BAD_INPUT
+ * (EXIT_IO when the file cannot be read). */
+int cli_load_scene(const char *path, scene *s);
+
+/* Reads a whole file into a NUL-terminated buffer (free()). 0, or -1 with
+ * errno set. Refuses files over max bytes (errno EFBIG). */
+int cli_read_file(const char *path, size_t max, char **buf, size_t *len);
+
+/* Parses the text of a number option: 0 on success, else prints
+ * "domeblend: OPTION: ..." and returns -1. */
+int cli_parse_int(const char *opt, const char *text, long lo, long hi, long *out);
+int cli_parse_double(const char *opt, const char *text, double lo, double hi, double *out);
+
+/* Creates dir if missing (one level). 0, or -1 with a message printed. */
+int cli_make_dir(const char *dir);
+
+#endif
