@@ -38,6 +38,7 @@ typedef struct {
     gc_timing timing;
     uint8_t *shadow;        /* what the driver believes video memory holds */
     int32_t reg_x, reg_y, reg_xend;  /* known register values; -1 unknown */
+    int incremental;        /* 1: write only pixels that differ from the shadow */
     drv_cost cost;          /* accumulated */
 } drv_board;
 
@@ -64,12 +65,15 @@ void drv_setcmap(drv_board *d, unsigned start, unsigned len,
 void drv_load_gain_palette(drv_board *d, drv_trim trim);
 
 /* Palette-shaped ramp: video memory holds the band position
- * (index = round(255 t)); entry i = trim * ramp(i / 255) at kmax.
- * A ramp change is then this reload of 768 bytes, not a re-blend. */
+ * (index = round(255 t): a plan built with the linear ramp and kmax 255);
+ * entry i = trim * ramp(i / 255) at kmax. A ramp change is then this reload
+ * of 768 bytes, not a re-blend. */
 void drv_load_ramp_palette(drv_board *d, const blend_ramp *r, int kmax, drv_trim trim);
 
-/* Writes plan p (planned for this raster) in the given mode. Only runs that
- * differ from the shadow are written. The cost of this apply goes to *out
+/* Writes plan p (planned for this raster) in the given mode. With
+ * d->incremental set, each run is trimmed to the pixels that differ from the
+ * shadow, and a run with none is skipped; otherwise every run is written
+ * (the full, board-state-independent bus traffic of a blend). The cost of this apply goes to *out
  * (may be NULL) and is added to d->cost. Returns 0, or -1 if the plan's
  * raster differs from the board's. */
 int drv_apply_plan(drv_board *d, const blend_plan *p, drv_poke_mode mode, drv_cost *out);

@@ -1,0 +1,77 @@
+/* driver/board.c — opening, resetting and checking a blend board. */
+#include "driver/driver.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "driver/port.h"
+
+void drv_cost_clear(drv_cost *c)
+{
+    memset(c, 0, sizeof *c);
+}
+
+int drv_open(drv_board *d, isa_bus *bus, uint16_t base, int w, int h,
+             char *err, size_t errlen)
+{
+    memset(d, 0, sizeof *d);
+    if (w < 1 || h < 1 || w > GC_MAX_DIM || h > GC_MAX_DIM) {
+        snprintf(err, errlen, "raster %dx%d out of range 1..%d", w, h, GC_MAX_DIM);
+        return -1;
+    }
+    d->bus = bus;
+    d->base = base;
+    d->w = w;
+    d->h = h;
+    d->timing = GC_TIMING_DEFAULT;
+    drv_forget_regs(d);
+    uint8_t id = drv_in(d, GC_REG_ID);
+    if (id != GC_ID_VALUE) {
+        snprintf(err, errlen, "no blend board at port 0x%03X (ID reads 0x%02X, want 0x%02X)",
+                 base, id, GC_ID_VALUE);
+        return -1;
+    }
+    d->shadow = calloc((size_t)w, (size_t)h);
+    if (!d->shadow) {
+        snprintf(err, errlen, "out of memory for the %dx%d shadow", w, h);
+        return -1;
+    }
+    drv_reset(d);
+    return 0;
+}
+
+void drv_close(drv_board *d)
+{
+    free(d->shadow);
+    d->shadow = NULL;
+}
+
+void drv_reset(drv_board *d)
+{
+    drv_out(d, GC_REG_CTRL, GC_CTRL_RESET);
+    drv_forget_regs(d);
+    /* Power-on values are documented: registers 0, memory 0. */
+    d->reg_x = d->reg_y = d->reg_xend = 0;
+    memset(d->shadow, 0, (size_t)d->w * (size_t)d->h);
+}
+
+uint8_t drv_status(drv_board *d)
+{
+    return drv_in(d, GC_REG_STATUS);
+}
+
+uint64_t drv_verify(drv_board *d)
+{
+    uint64_t bad = 0;
+    for (int32_t y = 0; y < d->h; y++) {
+        drv_set_y(d, y);
+        drv_set_x(d, 0);
+        const uint8_t *row = d->shadow + (size_t)y * (size_t)d->w;
+        for (int32_t x = 0; x < d->w; x++)
+            bad += drv_in(d, GC_REG_DATA) != row[x];
+        d->reg_x = d->w;
+    }
+    drv_update_time(d);
+    return bad;
+}

@@ -1,0 +1,373 @@
+/*
+ * sim/cmd_render.c — `domeblend render`: blend a scene into emulated boards
+ * through the driver, dump video memory as PNG, show the multiplier output,
+ * the dome and the seam, and print the figures (design section 5).
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hw/trace.h"
+#include "hw/vmb.h"
+#include "sim/atomic.h"
+#include "sim/cmd.h"
+#include "sim/dome.h"
+#include "sim/png.h"
+#include "sim/render.h"
+
+static const char usage[] =
+    "usage: domeblend render SCENE [-o DIR] [--poke span|pixel|auto] [--method M]\n"
+    "                        [--gain memory|palette] [--trace FILE] [--input PNG|pattern]\n"
+    "                        [--from OLD_SCENE] [--json]\n"
+    "Blends every channel of SCENE into emulated blend boards and writes DIR/NAME.png\n"
+    "(video memory, palette PNG), DIR/NAME.out.png with --input, DIR/dome.png and\n"
+    "DIR/seam.png when two or more channels carry projector models. DIR (default out)\n"
+    "is created if its parent exists. Prints one line of figures per channel (docs/cli.md).\n";
+
+typedef struct {
+    const char *scene, *dir, *trace, *input, *from;
+    int json;
+    render_opts o;
+} render_args;
+
+static int parse_args(int argc, char **argv, render_args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->dir = "out";
+    a->o.poke = DRV_POKE_SPAN;
+    for (int i = 1; i < argc; i++) {
+        const char *k = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int takes = strcmp(k, "-o") == 0 || strcmp(k, "--poke") == 0 || strcmp(k, "--method") == 0
+                    || strcmp(k, "--trace") == 0 || strcmp(k, "--input") == 0
+                    || strcmp(k, "--from") == 0 || strcmp(k, "--gain") == 0;
+        if (takes && !v) {
+            cli_error("render: %s needs a value", k);
+            return -1;
+        }
+        if (strcmp(k, "-o") == 0) a->dir = v;
+        else if (strcmp(k, "--trace") == 0) a->trace = v;
+        else if (strcmp(k, "--input") == 0) a->input = v;
+        else if (strcmp(k, "--from") == 0) a->from = v;
+        else if (strcmp(k, "--json") == 0) a->json = 1;
+        else if (strcmp(k, "--poke") == 0) {
+            if (strcmp(v, "span") == 0) a->o.poke = DRV_POKE_SPAN;
+            else if (strcmp(v, "pixel") == 0) a->o.poke = DRV_POKE_PIXEL;
+            else if (strcmp(v, "auto") == 0) a->o.poke = DRV_POKE_AUTO;
+            else { cli_error("render: --poke: '%s' is not span, pixel or auto", v); return -1; }
+        } else if (strcmp(k, "--gain") == 0) {
+            if (strcmp(v, "memory") == 0) a->o.gain = GAIN_IN_MEMORY;
+            else if (strcmp(v, "palette") == 0) a->o.gain = GAIN_IN_PALETTE;
+            else { cli_error("render: --gain: '%s' is not memory or palette", v); return -1; }
+        } else if (strcmp(k, "--method") == 0) {
+            int found = 0;
+            for (int m = BLEND_QUADRANT; m <= BLEND_NORMAL; m++)
+                if (strcmp(v, scene_method_name((blend_method)m)) == 0) {
+                    a->o.method = (blend_method)m;
+                    found = 1;
+                }
+            if (!found) { cli_error("render: --method: '%s' is not quadrant, octant or normal", v); return -1; }
+            a->o.override_method = 1;
+        } else if (k[0] == '-' && k[1]) {
+            cli_error("render: unknown option '%s'", k);
+            return -1;
+        } else if (!a->scene) {
+            a->scene = k;
+        } else {
+            cli_error("render: unexpected argument '%s'", k);
+            return -1;
+        }
+        if (takes)
+            i++;
+    }
+    if (!a->scene) {
+        cli_error("render: no SCENE given (domeblend render --help)");
+        return -1;
+    }
+    return 0;
+}
+
+/* The multiplier's input for channel c: a user image or the test pattern. */
+static int load_input(const render_args *a, const scene *s, int c, uint8_t *rgb)
+{
+    if (strcmp(a->input, "pattern") == 0)
+        return dome_pattern(s, c, rgb) == 0 ? EXIT_OK : EXIT_IO;
+    png_image img;
+    char err[256];
+    if (png_read(a->input, &img, err, sizeof err) != 0) {
+        cli_error("%s: %s", a->input, err);
+        return EXIT_BAD_INPUT;
+    }
+    int rc = EXIT_OK;
+    if (img.w != s->w || img.h != s->h) {
+        cli_error("%s: %dx%d, but the scene's raster is %dx%d", a->input, img.w, img.h, s->w, s->h);
+        rc = EXIT_BAD_INPUT;
+    } else if (img.rgb) {
+        memcpy(rgb, img.rgb, (size_t)s->w * (size_t)s->h * 3);
+    } else {
+        for (size_t p = 0; p < (size_t)s->w * (size_t)s->h; p++) {
+            gc_rgb q = img.pal[img.idx[p]];
+            rgb[3 * p] = q.r;
+            rgb[3 * p + 1] = q.g;
+            rgb[3 * p + 2] = q.b;
+        }
+    }
+    png_image_free(&img);
+    return rc;
+}
+
+typedef struct {
+    int has_ref;
+    dome_error e;
+} channel_ref;
+
+static int write_outputs(const render_args *a, const scene *s, render_rig *r,
+                         channel_ref *ref, int *has_dome, double *seam_dev)
+{
+    char path[4096], err[256];
+    size_t npx = (size_t)s->w * (size_t)s->h;
+    for (int c = 0; c < s->nch; c++) {
+        snprintf(path, sizeof path, "%s/%s.png", a->dir, s->ch[c].name);
+        if (png_write_indexed(path, s->w, s->h, r->gc[c].vmem, r->gc[c].pal, err, sizeof err) != 0) {
+            cli_error("%s: %s", path, err);
+            return EXIT_IO;
+        }
+    }
+    if (a->input) {
+        uint8_t *rgb = malloc(npx * 3);
+        if (!rgb) {
+            cli_error("out of memory for the input image");
+            return EXIT_IO;
+        }
+        for (int c = 0; c < s->nch; c++) {
+            int rc = load_input(a, s, c, rgb);
+            if (rc != EXIT_OK) {
+                free(rgb);
+                return rc;
+            }
+            vmb_multiply(&r->gc[c], rgb, rgb);
+            snprintf(path, sizeof path, "%s/%s.out.png", a->dir, s->ch[c].name);
+            if (png_write_rgb(path, s->w, s->h, rgb, err, sizeof err) != 0) {
+                cli_error("%s: %s", path, err);
+                free(rgb);
+                return EXIT_IO;
+            }
+        }
+        free(rgb);
+    }
+    /* The reference, where the scene has the model for it. */
+    uint8_t lut[256];
+    render_gain_lut(s, &a->o, lut);
+    float *kref = NULL;
+    uint8_t *levels = NULL;
+    int nproj = 0;
+    for (int c = 0; c < s->nch; c++) {
+        ref[c].has_ref = 0;
+        if (!s->ch[c].proj.present)
+            continue;
+        nproj++;
+        if (!kref)
+            kref = malloc(npx * sizeof *kref);
+        if (!levels)
+            levels = malloc(npx);
+        if (!kref || !levels) {
+            free(kref);
+            free(levels);
+            cli_error("out of memory for the reference");
+            return EXIT_IO;
+        }
+        if (dome_reference(s, c, kref) != 0)
+            continue;
+        for (size_t p = 0; p < npx; p++)
+            levels[p] = lut[r->gc[c].vmem[p]];
+        dome_measure_error(levels, kref, s->w, s->h, s->kmax, &ref[c].e);
+        ref[c].has_ref = 1;
+    }
+    free(kref);
+    free(levels);
+    *has_dome = 0;
+    if (nproj >= 2) {
+        dome_view_input in[SCENE_MAX_CHANNELS];
+        for (int c = 0; c < s->nch; c++)
+            in[c] = (dome_view_input){s->w, s->h, r->gc[c].vmem, r->gc[c].pal};
+        char dome_png[4096], seam_png[4096];
+        snprintf(dome_png, sizeof dome_png, "%s/dome.png", a->dir);
+        snprintf(seam_png, sizeof seam_png, "%s/seam.png", a->dir);
+        if (dome_seam(s, in, seam_dev, dome_png, seam_png, err, sizeof err) != 0) {
+            cli_error("dome view: %s", err);
+            return EXIT_IO;
+        }
+        *has_dome = 1;
+    }
+    return EXIT_OK;
+}
+
+static const char *poke_name(drv_poke_mode m)
+{
+    return m == DRV_POKE_PIXEL ? "pixel" : m == DRV_POKE_AUTO ? "auto" : "span";
+}
+
+static void print_figures(const render_args *a, const scene *s, const render_rig *r,
+                          const channel_ref *ref, int has_dome, double seam_dev)
+{
+    if (a->json)
+        printf("{\"channels\":[");
+    for (int c = 0; c < s->nch; c++) {
+        const render_figures *f = &r->fig[c];
+        blend_method m = a->o.override_method ? a->o.method : s->method;
+        const char *fmt_s = a->json ? "%s\"%s\":\"%s\"" : "%s%s=%s";
+        const char *fmt_u = a->json ? "%s\"%s\":%llu" : "%s%s=%llu";
+        const char *fmt_f = a->json ? "%s\"%s\":%.3f" : "%s%s=%.3f";
+        const char *sep = a->json ? "," : " ";
+        if (a->json)
+            printf("%s{", c ? "," : "");
+        printf(fmt_s, "", "channel", s->ch[c].name);
+        char port[16];
+        snprintf(port, sizeof port, "0x%03X", scene_channel_port(s, c));
+        printf(fmt_s, sep, "port", port);
+        printf(fmt_s, sep, "method", scene_method_name(m));
+        printf(fmt_s, sep, "ramp", scene_ramp_name(s->ramp.kind));
+        printf(fmt_s, sep, "poke", poke_name(a->o.poke));
+        printf(fmt_u, sep, "band_px", (unsigned long long)f->band_px);
+        printf(fmt_u, sep, "eval_px", (unsigned long long)f->plan.eval_px);
+        printf(fmt_u, sep, "runs", (unsigned long long)f->plan.runs);
+        printf(fmt_u, sep, "runs_written", (unsigned long long)f->cost.runs_written);
+        printf(fmt_u, sep, "runs_skipped", (unsigned long long)f->cost.runs_skipped);
+        printf(fmt_u, sep, "bus_writes", (unsigned long long)f->cost.bus_writes);
+        printf(fmt_u, sep, "span_fills", (unsigned long long)f->cost.span_fills);
+        printf(fmt_u, sep, "pixels_poked", (unsigned long long)f->cost.pixels_poked);
+        printf(fmt_f, sep, "isa_ms", f->cost.isa_us / 1000.0);
+        printf(fmt_f, sep, "plan_us", f->plan_us);
+        printf(fmt_f, sep, "fill_us", f->fill_us);
+        printf(fmt_f, sep, "bus_us", f->bus_us);
+        if (ref[c].has_ref) {
+            printf(fmt_f, sep, "max_err", ref[c].e.max_err);
+            printf(fmt_f, sep, "rms_err", ref[c].e.rms_err);
+            printf(fmt_f, sep, "over1_pct", ref[c].e.over1_pct);
+        }
+        printf(a->json ? "}" : "\n");
+    }
+    if (a->json) {
+        printf("]");
+        if (has_dome)
+            printf(",\"dome\":{\"seam_dev_pct\":%.3f}", seam_dev);
+        printf("}\n");
+    } else if (has_dome) {
+        printf("dome seam_dev_pct=%.3f\n", seam_dev);
+    }
+}
+
+/* Opens the trace (atomically) and writes its head. */
+static int open_trace(const render_args *a, const scene *s, atomic_file *af)
+{
+    char err[256];
+    if (atomic_open(af, a->trace, err, sizeof err) != 0) {
+        cli_error("%s: %s", a->trace, err);
+        return EXIT_IO;
+    }
+    trace_board_decl decl[SCENE_MAX_CHANNELS];
+    for (int c = 0; c < s->nch; c++) {
+        memset(&decl[c], 0, sizeof decl[c]);
+        snprintf(decl[c].name, sizeof decl[c].name, "%s", s->ch[c].name);
+        decl[c].base = (uint16_t)scene_channel_port(s, c);
+        decl[c].w = s->w;
+        decl[c].h = s->h;
+    }
+    if (trace_write_head(af->f, decl, s->nch) != 0) {
+        atomic_abort(af);
+        cli_error("%s: %s", a->trace, strerror(errno));
+        return EXIT_IO;
+    }
+    return EXIT_OK;
+}
+
+/* The old scene must seat on the same boards as the new one. */
+static int same_boards(const scene *a, const scene *b)
+{
+    if (a->w != b->w || a->h != b->h || a->nch != b->nch)
+        return 0;
+    for (int c = 0; c < a->nch; c++)
+        if (strcmp(a->ch[c].name, b->ch[c].name) != 0
+            || scene_channel_port(a, c) != scene_channel_port(b, c))
+            return 0;
+    return 1;
+}
+
+static int run(const render_args *a, const scene *s, const scene *old)
+{
+    char err[320];
+    if (cli_make_dir(a->dir) != 0)
+        return EXIT_IO;
+    atomic_file trace;
+    render_opts o = a->o;
+    if (a->trace) {
+        int rc = open_trace(a, s, &trace);
+        if (rc != EXIT_OK)
+            return rc;
+        o.trace = trace.f;
+    }
+    render_rig r;
+    int rc = EXIT_OK;
+    if (render_rig_open(&r, s, &o, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        rc = EXIT_IO;
+    } else if (old && render_blend(&r, old, &o, 0, err, sizeof err) != 0) {
+        cli_error("%s: %s", a->from, err);
+        rc = EXIT_BAD_INPUT;
+    } else if (render_blend(&r, s, &o, old != NULL, err, sizeof err) != 0) {
+        cli_error("%s: %s", a->scene, err);
+        rc = EXIT_BAD_INPUT;
+    }
+    channel_ref ref[SCENE_MAX_CHANNELS];
+    int has_dome = 0;
+    double seam_dev = 0;
+    if (rc == EXIT_OK)
+        rc = write_outputs(a, s, &r, ref, &has_dome, &seam_dev);
+    if (a->trace) {
+        if (rc == EXIT_OK && atomic_commit(&trace, err, sizeof err) != 0) {
+            cli_error("%s: %s", a->trace, err);
+            rc = EXIT_IO;
+        } else if (rc != EXIT_OK) {
+            atomic_abort(&trace);
+        }
+    }
+    if (rc == EXIT_OK)
+        print_figures(a, s, &r, ref, has_dome, seam_dev);
+    render_rig_close(&r);
+    return rc;
+}
+
+int cmd_render(int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++)
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            fputs(usage, stdout);
+            return EXIT_OK;
+        }
+    render_args a;
+    if (parse_args(argc, argv, &a) != 0)
+        return EXIT_BAD_INPUT;
+    scene s, old;
+    int rc = cli_load_scene(a.scene, &s);
+    if (rc != EXIT_OK)
+        return rc;
+    if (a.from) {
+        rc = cli_load_scene(a.from, &old);
+        if (rc != EXIT_OK) {
+            scene_free(&s);
+            return rc;
+        }
+        if (!same_boards(&old, &s)) {
+            cli_error("%s: --from %s: the scenes must have the same raster and channels", a.scene, a.from);
+            scene_free(&old);
+            scene_free(&s);
+            return EXIT_BAD_INPUT;
+        }
+    }
+    rc = run(&a, &s, a.from ? &old : NULL);
+    if (a.from)
+        scene_free(&old);
+    scene_free(&s);
+    return rc;
+}

@@ -1,0 +1,175 @@
+/* sim/render.c — one blend of a scene into emulated boards (sim/render.h). */
+#include "sim/render.h"
+
+#include "hw/trace.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+double render_now_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e6 + (double)ts.tv_nsec / 1e3;
+}
+
+void render_gain_lut(const scene *s, const render_opts *o, uint8_t lut[256])
+{
+    for (int i = 0; i < 256; i++)
+        lut[i] = o->gain == GAIN_IN_PALETTE ? blend_ramp_level(&s->ramp, s->kmax, i / 255.0)
+                                            : (uint8_t)i;
+}
+
+int render_rig_open(render_rig *r, const scene *s, const render_opts *o,
+                    char *err, size_t errlen)
+{
+    memset(r, 0, sizeof *r);
+    isa_bus_init(&r->bus);
+    blend_plan_init(&r->plan);
+    r->direct = malloc((size_t)s->w * (size_t)s->h);
+    if (!r->direct) {
+        snprintf(err, errlen, "out of memory for a %dx%d raster", s->w, s->h);
+        return -1;
+    }
+    for (int c = 0; c < s->nch; c++) {
+        char e[160];
+        if (gc_init(&r->gc[c], s->w, s->h, e, sizeof e) != 0) {
+            snprintf(err, errlen, "channel %s: %s", s->ch[c].name, e);
+            render_rig_close(r);
+            return -1;
+        }
+        r->nboards = c + 1;
+        uint16_t port = (uint16_t)scene_channel_port(s, c);
+        if (gc_attach(&r->gc[c], &r->bus, port, s->ch[c].name) != 0) {
+            snprintf(err, errlen, "channel %s: port 0x%03X is taken", s->ch[c].name, port);
+            render_rig_close(r);
+            return -1;
+        }
+    }
+    if (o->trace)
+        isa_bus_set_trace(&r->bus, trace_sink_file, o->trace);
+    for (int c = 0; c < s->nch; c++) {
+        char e[160];
+        drv_board *d = &r->drv[c];
+        if (drv_open(d, &r->bus, (uint16_t)scene_channel_port(s, c), s->w, s->h, e, sizeof e) != 0) {
+            snprintf(err, errlen, "channel %s: %s", s->ch[c].name, e);
+            render_rig_close(r);
+            return -1;
+        }
+        if (o->gain == GAIN_IN_PALETTE)
+            drv_load_ramp_palette(d, &s->ramp, s->kmax, DRV_TRIM_NONE);
+        else
+            drv_load_gain_palette(d, DRV_TRIM_NONE);
+    }
+    return 0;
+}
+
+void render_rig_close(render_rig *r)
+{
+    for (int c = 0; c < r->nboards; c++) {
+        drv_close(&r->drv[c]);
+        gc_free(&r->gc[c]);
+    }
+    r->nboards = 0;
+    blend_plan_free(&r->plan);
+    free(r->direct);
+    r->direct = NULL;
+}
+
+/* The channel as the planner sees it under these options. */
+static int channel_input(const scene *s, int c, const render_opts *o, blend_pt **pts,
+                         blend_channel *ch)
+{
+    *pts = malloc(2 * (size_t)s->ch[c].nrows * sizeof **pts);
+    if (!*pts)
+        return -1;
+    scene_channel_input(s, c, *pts, ch);
+    if (o->override_method)
+        ch->method = o->method;
+    if (o->gain == GAIN_IN_PALETTE) {
+        /* Memory holds the position across the band: round(255 t). */
+        ch->ramp = BLEND_RAMP_DEFAULT;
+        ch->kmax = 255;
+    }
+    return 0;
+}
+
+int render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
+                 char *err, size_t errlen)
+{
+    size_t npx = (size_t)s->w * (size_t)s->h;
+    for (int c = 0; c < s->nch; c++) {
+        render_figures *f = &r->fig[c];
+        blend_channel ch;
+        blend_pt *pts;
+        if (channel_input(s, c, o, &pts, &ch) != 0) {
+            snprintf(err, errlen, "out of memory");
+            return -1;
+        }
+        blend_error be;
+        double t0 = render_now_us();
+        int rc = blend_plan_build(&ch, &r->plan, &be);
+        double t1 = render_now_us();
+        free(pts);
+        if (rc != 0) {
+            snprintf(err, errlen, "channel %s: %s%s%s", s->ch[c].name, be.field,
+                     be.field[0] ? ": " : "", be.msg);
+            return -1;
+        }
+        blend_plan_rasterize(&r->plan, r->direct);
+        double t2 = render_now_us();
+        drv_board *d = &r->drv[c];
+        d->incremental = incremental;
+        if (drv_apply_plan(d, &r->plan, o->poke, &f->cost) != 0) {
+            snprintf(err, errlen, "channel %s: plan raster differs from the board", s->ch[c].name);
+            return -1;
+        }
+        double t3 = render_now_us();
+        f->plan = r->plan.stats;
+        f->plan_us = t1 - t0;
+        f->fill_us = t2 - t1;
+        f->bus_us = t3 - t2;
+        if (memcmp(r->gc[c].vmem, r->direct, npx) != 0 || r->gc[c].status != 0) {
+            snprintf(err, errlen, "channel %s: internal error: the board differs from the direct fill "
+                     "(status 0x%02X)", s->ch[c].name, r->gc[c].status);
+            return -1;
+        }
+        uint8_t lut[256];
+        render_gain_lut(s, o, lut);
+        int kmax = s->kmax;
+        uint64_t band = 0;
+        for (size_t p = 0; p < npx; p++) {
+            uint8_t k = lut[r->direct[p]];
+            band += k > 0 && k < kmax;
+        }
+        f->band_px = band;
+    }
+    return 0;
+}
+
+int render_gen_scene(const dome_gen_opts *g, scene *s, char *err, size_t errlen)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    int rc = dome_gen_write(g, f, err, errlen);
+    if (fclose(f) != 0 && rc == 0) {
+        snprintf(err, errlen, "out of memory");
+        rc = -1;
+    }
+    if (rc == 0) {
+        blend_error be;
+        if (scene_parse(buf, len, s, &be) != 0) {
+            snprintf(err, errlen, "generated scene:%d: %s: %s", be.line, be.field, be.msg);
+            rc = -1;
+        }
+    }
+    free(buf);
+    return rc;
+}

@@ -1,0 +1,75 @@
+/*
+ * sim/render.h — one blend of a scene into emulated boards, shared by
+ * `render`, `bench` and `report`: the boards on one bus, the driver, the
+ * plans, the figures.
+ */
+#ifndef DOMEBLEND_SIM_RENDER_H
+#define DOMEBLEND_SIM_RENDER_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "blend/scene.h"
+#include "driver/driver.h"
+#include "hw/gc.h"
+#include "hw/isa.h"
+#include "sim/dome.h"
+
+/* Where the gain lives (docs/driver.md, "Palette-shaped ramps"). */
+typedef enum {
+    GAIN_IN_MEMORY = 0,     /* video memory holds gain levels; grey palette */
+    GAIN_IN_PALETTE         /* video memory holds band position; ramp palette */
+} render_gain;
+
+typedef struct {
+    uint64_t band_px;       /* pixels strictly between 0 and kmax */
+    blend_stats plan;       /* eval_px, runs, ... */
+    drv_cost cost;          /* of the (last) apply */
+    double plan_us;         /* building the plan */
+    double fill_us;         /* rasterizing it straight into memory */
+    double bus_us;          /* wall time of the apply through the bus */
+} render_figures;
+
+typedef struct {
+    isa_bus bus;
+    int nboards;
+    gc_board gc[SCENE_MAX_CHANNELS];
+    drv_board drv[SCENE_MAX_CHANNELS];
+    render_figures fig[SCENE_MAX_CHANNELS];
+    blend_plan plan;        /* scratch, reused between channels */
+    uint8_t *direct;        /* scratch w*h: the direct-fill oracle */
+} render_rig;
+
+typedef struct {
+    drv_poke_mode poke;
+    render_gain gain;
+    int override_method;    /* 1: use method below instead of the scene's */
+    blend_method method;
+    FILE *trace;            /* bus trace sink, or NULL */
+} render_opts;
+
+/* Seats one board per channel of s on a fresh bus (ports from the scene),
+ * opens the drivers, loads the palettes. 0, or -1 with err. */
+int render_rig_open(render_rig *r, const scene *s, const render_opts *o,
+                    char *err, size_t errlen);
+void render_rig_close(render_rig *r);
+
+/* Blends every channel of s into the rig; with incremental set, the driver
+ * writes only what differs from what the boards hold. Checks that each
+ * board ends byte-identical to the direct fill of its plan. 0, or -1 with
+ * err (a plan that cannot be built, an internal mismatch). */
+int render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
+                 char *err, size_t errlen);
+
+/* Gain level of each stored byte of channel c (identity, or the ramp of
+ * the palette): the K the multiplier applies, before trims. */
+void render_gain_lut(const scene *s, const render_opts *o, uint8_t lut[256]);
+
+/* Parses the scene `gen` would write for o (bench and report use it).
+ * 0, or -1 with err. */
+int render_gen_scene(const dome_gen_opts *g, scene *s, char *err, size_t errlen);
+
+/* Microseconds of a monotonic clock. */
+double render_now_us(void);
+
+#endif

@@ -1,0 +1,392 @@
+/*
+ * tests/test_driver.c — the driver against the board model: span, pixel
+ * and auto paths leave byte-identical video memory, at the bus costs the
+ * driver promises; only port I/O is used; incremental re-blends; palettes.
+ * Plans here are synthetic (random runs in every region layout), so the
+ * driver is tested apart from the algorithm; tests/test_pipeline.c runs it
+ * on real plans of the fixture scenes.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "driver/driver.h"
+#include "hw/gc.h"
+#include "hw/isa.h"
+#include "hw/trace.h"
+#include "hw/vmb.h"
+
+static uint64_t rng_state = 0x9E3779B97F4A7C15ull;
+static uint32_t rnd(uint32_t n)
+{
+    rng_state ^= rng_state << 13;
+    rng_state ^= rng_state >> 7;
+    rng_state ^= rng_state << 17;
+    return (uint32_t)(rng_state % n);
+}
+
+/* A synthetic plan: regions laid out like blend's quadrants (or one
+ * transposed region), each line cut into random constant and ramp runs. */
+typedef struct {
+    blend_plan p;
+    size_t caplines, capruns, capvals;
+} synth;
+
+static void push_run(blend_plan *p, int32_t x0, int32_t x1, int ramp)
+{
+    blend_run *u = &p->runs[p->nruns++];
+    u->x0 = x0;
+    u->x1 = x1;
+    u->kind = ramp ? BLEND_RUN_RAMP : BLEND_RUN_CONST;
+    u->value = (uint8_t)rnd(256);
+    u->vals = p->nvals;
+    if (ramp)
+        for (int32_t x = x0; x <= x1; x++)
+            p->vals[p->nvals++] = (uint8_t)rnd(256);
+}
+
+static void add_region(blend_plan *p, blend_region g)
+{
+    g.line0 = p->nlines;
+    p->region[p->nregions++] = g;
+    for (int32_t y = 0; y < g.nlines; y++) {
+        p->line_start[p->nlines++] = p->nruns;
+        int32_t x = 0;
+        while (x < g.width) {
+            int32_t len = 1 + (int32_t)rnd((uint32_t)(g.width - x < 40 ? g.width - x : 40));
+            push_run(p, x, x + len - 1, rnd(3) == 0);
+            x += len;
+        }
+    }
+    p->line_start[p->nlines] = p->nruns;
+}
+
+static void synth_plan(blend_plan *p, int w, int h, int transposed)
+{
+    memset(p, 0, sizeof *p);
+    p->w = w;
+    p->h = h;
+    p->kmax = 255;
+    size_t px = (size_t)w * (size_t)h;
+    p->line_start = calloc((size_t)(2 * (w + h) + 8), sizeof *p->line_start);
+    p->runs = calloc(px + 8, sizeof *p->runs);
+    p->vals = calloc(px + 8, 1);
+    assert_non_null(p->line_start);
+    assert_non_null(p->runs);
+    assert_non_null(p->vals);
+    if (transposed) {
+        /* One region whose lines are raster columns, walked right to left. */
+        add_region(p, (blend_region){.sx = -1, .sy = 1, .transposed = 1, .quadrant = 2,
+                                     .ox = w - 1, .oy = 0, .nlines = w, .width = h});
+        return;
+    }
+    int32_t sx = (int32_t)rnd((uint32_t)w + 1), sy = (int32_t)rnd((uint32_t)h + 1);
+    blend_region q[4] = {
+        {.sx = 1, .sy = 1, .quadrant = 1, .ox = 0, .oy = 0, .nlines = sy, .width = sx},
+        {.sx = -1, .sy = 1, .quadrant = 2, .ox = w - 1, .oy = 0, .nlines = sy, .width = w - sx},
+        {.sx = 1, .sy = -1, .quadrant = 3, .ox = 0, .oy = h - 1, .nlines = h - sy, .width = sx},
+        {.sx = -1, .sy = -1, .quadrant = 4, .ox = w - 1, .oy = h - 1, .nlines = h - sy, .width = w - sx},
+    };
+    for (int i = 0; i < 4; i++)
+        if (q[i].nlines > 0 && q[i].width > 0)
+            add_region(p, q[i]);
+}
+
+static void synth_free(blend_plan *p)
+{
+    free(p->line_start);
+    free(p->runs);
+    free(p->vals);
+}
+
+/* The oracle: every run's pixels through the inverse transform. */
+static void oracle(const blend_plan *p, uint8_t *mem)
+{
+    for (int g = 0; g < p->nregions; g++) {
+        const blend_region *r = &p->region[g];
+        for (int32_t y = 0; y < r->nlines; y++)
+            for (size_t k = p->line_start[r->line0 + (size_t)y];
+                 k < p->line_start[r->line0 + (size_t)y + 1]; k++) {
+                const blend_run *u = &p->runs[k];
+                for (int32_t x = u->x0; x <= u->x1; x++) {
+                    int32_t i, j;
+                    blend_region_to_raster(r, x, y, &i, &j);
+                    mem[(size_t)j * (size_t)p->w + (size_t)i] =
+                        u->kind == BLEND_RUN_CONST ? u->value : p->vals[u->vals + (size_t)(x - u->x0)];
+                }
+            }
+    }
+}
+
+typedef struct {
+    isa_bus bus;
+    gc_board gc;
+    drv_board d;
+} rig;
+
+static void rig_open(rig *r, int w, int h)
+{
+    char err[128];
+    isa_bus_init(&r->bus);
+    assert_int_equal(gc_init(&r->gc, w, h, err, sizeof err), 0);
+    assert_int_equal(gc_attach(&r->gc, &r->bus, 0x300, "A"), 0);
+    assert_int_equal(drv_open(&r->d, &r->bus, 0x300, w, h, err, sizeof err), 0);
+}
+
+static void rig_close(rig *r)
+{
+    drv_close(&r->d);
+    gc_free(&r->gc);
+}
+
+static drv_cost apply_mode(const blend_plan *p, drv_poke_mode mode, uint8_t *mem_out)
+{
+    rig r;
+    rig_open(&r, p->w, p->h);
+    drv_cost c;
+    assert_int_equal(drv_apply_plan(&r.d, p, mode, &c), 0);
+    assert_int_equal(drv_status(&r.d), 0);
+    assert_int_equal(r.gc.stats.errors, 0);
+    memcpy(mem_out, r.gc.vmem, (size_t)p->w * (size_t)p->h);
+    /* The shadow is what the board holds. */
+    assert_memory_equal(r.d.shadow, r.gc.vmem, (size_t)p->w * (size_t)p->h);
+    rig_close(&r);
+    return c;
+}
+
+static void span_pixel_auto_match_oracle(int w, int h, int transposed)
+{
+    blend_plan p;
+    synth_plan(&p, w, h, transposed);
+    size_t n = (size_t)w * (size_t)h;
+    uint8_t *want = calloc(n, 1), *got = malloc(n);
+    oracle(&p, want);
+    drv_cost span = apply_mode(&p, DRV_POKE_SPAN, got);
+    assert_memory_equal(got, want, n);
+    drv_cost pixel = apply_mode(&p, DRV_POKE_PIXEL, got);
+    assert_memory_equal(got, want, n);
+    drv_cost autom = apply_mode(&p, DRV_POKE_AUTO, got);
+    assert_memory_equal(got, want, n);
+    /* Pixel mode pokes every pixel; auto never costs more time than span. */
+    assert_int_equal(pixel.pixels_poked, n);
+    assert_true(autom.isa_us <= span.isa_us + 1e-9);
+    if (!transposed)
+        assert_true(span.bus_writes < pixel.bus_writes);
+    free(want);
+    free(got);
+    synth_free(&p);
+}
+
+static void test_paths_identical_on_random_plans(void **state)
+{
+    (void)state;
+    static const int sizes[][2] = {{2, 2}, {3, 5}, {17, 9}, {64, 64}, {101, 37}, {300, 257}};
+    for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++)
+        for (int rep = 0; rep < 4; rep++)
+            span_pixel_auto_match_oracle(sizes[s][0], sizes[s][1], 0);
+}
+
+static void test_paths_identical_on_transposed_regions(void **state)
+{
+    (void)state;
+    span_pixel_auto_match_oracle(33, 20, 1);
+    span_pixel_auto_match_oracle(2, 2, 1);
+}
+
+/* A plan of long constant runs (the common case): a span costs a handful
+ * of writes, a poked pixel about three. */
+static void test_span_costs_a_fraction_of_pixel(void **state)
+{
+    (void)state;
+    int w = 256, h = 256;
+    blend_plan p;
+    synth_plan(&p, w, h, 0);
+    /* Re-cut every line into three runs: 0, ramp of 8, 255. */
+    p.nruns = p.nvals = 0;
+    p.nlines = 0;
+    int nreg = p.nregions;
+    blend_region regs[BLEND_MAX_REGIONS];
+    memcpy(regs, p.region, sizeof regs);
+    p.nregions = 0;
+    for (int g = 0; g < nreg; g++) {
+        blend_region r = regs[g];
+        r.line0 = p.nlines;
+        p.region[p.nregions++] = r;
+        for (int32_t y = 0; y < r.nlines; y++) {
+            p.line_start[p.nlines++] = p.nruns;
+            int32_t a = r.width / 3, b = a + 8 < r.width ? a + 8 : r.width;
+            if (a > 0)
+                push_run(&p, 0, a - 1, 0);
+            if (b > a)
+                push_run(&p, a, b - 1, 1);
+            if (r.width > b)
+                push_run(&p, b, r.width - 1, 0);
+        }
+        p.line_start[p.nlines] = p.nruns;
+    }
+    uint8_t *m1 = malloc((size_t)w * h), *m2 = malloc((size_t)w * h);
+    drv_cost span = apply_mode(&p, DRV_POKE_SPAN, m1);
+    drv_cost pixel = apply_mode(&p, DRV_POKE_PIXEL, m2);
+    assert_memory_equal(m1, m2, (size_t)w * h);
+    print_message("bus writes: span %llu, pixel %llu (%.1f%%)\n",
+                  (unsigned long long)span.bus_writes, (unsigned long long)pixel.bus_writes,
+                  100.0 * (double)span.bus_writes / (double)pixel.bus_writes);
+    /* Per line at most: 8 ramp pixels + 2 spans of <= 5 writes + addressing. */
+    assert_true(span.bus_writes <= (uint64_t)h * 2 * (8 + 16));
+    assert_true(span.bus_writes * 10 < pixel.bus_writes);
+    assert_true(pixel.bus_writes >= 3ull * w * h - 2ull * h);
+    free(m1);
+    free(m2);
+    synth_free(&p);
+}
+
+/* Everything the driver did went through the bus: its trace, replayed into
+ * a fresh board, gives the same memory and palette. */
+static void test_driver_uses_only_port_io(void **state)
+{
+    (void)state;
+    blend_plan p;
+    synth_plan(&p, 90, 70, 0);
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    trace_board_decl decl = {"A", 0x300, 90, 70};
+    assert_int_equal(trace_write_head(f, &decl, 1), 0);
+    rig r;
+    isa_bus_init(&r.bus);
+    char err[128];
+    assert_int_equal(gc_init(&r.gc, 90, 70, err, sizeof err), 0);
+    assert_int_equal(gc_attach(&r.gc, &r.bus, 0x300, "A"), 0);
+    isa_bus_set_trace(&r.bus, trace_sink_file, f);
+    assert_int_equal(drv_open(&r.d, &r.bus, 0x300, 90, 70, err, sizeof err), 0);
+    drv_load_gain_palette(&r.d, (drv_trim){0.9, 1.0, 0.8});
+    assert_int_equal(drv_apply_plan(&r.d, &p, DRV_POKE_AUTO, NULL), 0);
+    assert_int_equal(drv_verify(&r.d), 0);
+    rewind(f);
+    trace_replay rp;
+    trace_error te;
+    assert_int_equal(trace_replay_file(f, &rp, &te), 0);
+    assert_int_equal(rp.nboards, 1);
+    assert_memory_equal(rp.gc[0].vmem, r.gc.vmem, 90 * 70);
+    assert_memory_equal(rp.gc[0].pal, r.gc.pal, sizeof r.gc.pal);
+    assert_int_equal(rp.read_mismatches, 0);
+    trace_replay_free(&rp);
+    fclose(f);
+    rig_close(&r);
+    synth_free(&p);
+}
+
+/* Re-blending after a small change writes only what changed, and ends
+ * where a full apply on a fresh board ends. */
+static void test_incremental_reblend_writes_only_changes(void **state)
+{
+    (void)state;
+    int w = 120, h = 80;
+    blend_plan a, b;
+    synth_plan(&a, w, h, 0);
+    /* b: a with a handful of ramp values changed. */
+    b = a;
+    b.vals = malloc(a.nvals + 1);
+    memcpy(b.vals, a.vals, a.nvals);
+    for (int k = 0; k < 20; k++)
+        b.vals[rnd((uint32_t)a.nvals)] ^= 0x5A;
+    rig r;
+    rig_open(&r, w, h);
+    drv_cost full, inc;
+    assert_int_equal(drv_apply_plan(&r.d, &a, DRV_POKE_SPAN, &full), 0);
+    r.d.incremental = 1;
+    assert_int_equal(drv_apply_plan(&r.d, &b, DRV_POKE_SPAN, &inc), 0);
+    uint8_t *want = calloc((size_t)w * h, 1);
+    oracle(&b, want);
+    assert_memory_equal(r.gc.vmem, want, (size_t)w * h);
+    assert_int_equal(drv_verify(&r.d), 0);
+    /* At most 20 changed pixels: each costs at most an address and a write. */
+    assert_true(inc.bus_writes <= 20 * 5);
+    assert_true(inc.runs_skipped > 0);
+    print_message("full %llu writes, incremental %llu\n", (unsigned long long)full.bus_writes,
+                  (unsigned long long)inc.bus_writes);
+    /* The same plan again writes nothing. */
+    assert_int_equal(drv_apply_plan(&r.d, &b, DRV_POKE_SPAN, &inc), 0);
+    assert_int_equal(inc.bus_writes, 0);
+    free(want);
+    free(b.vals);
+    rig_close(&r);
+    synth_free(&a);
+}
+
+static void test_open_refuses_missing_board(void **state)
+{
+    (void)state;
+    isa_bus bus;
+    isa_bus_init(&bus);
+    drv_board d;
+    char err[128];
+    assert_int_equal(drv_open(&d, &bus, 0x320, 64, 64, err, sizeof err), -1);
+    assert_non_null(strstr(err, "no blend board at port 0x320"));
+}
+
+static void test_apply_refuses_other_raster(void **state)
+{
+    (void)state;
+    blend_plan p;
+    synth_plan(&p, 10, 10, 0);
+    rig r;
+    rig_open(&r, 12, 10);
+    assert_int_equal(drv_apply_plan(&r.d, &p, DRV_POKE_SPAN, NULL), -1);
+    rig_close(&r);
+    synth_free(&p);
+}
+
+/* Trims reach the multiplier as the datasheet says: entry i = round(trim*i),
+ * output = (in * entry + 127) / 255. */
+static void test_palette_trims_reach_multiplier(void **state)
+{
+    (void)state;
+    rig r;
+    rig_open(&r, 16, 16);
+    drv_trim t = {0.5, 1.0, 0.25};
+    drv_load_gain_palette(&r.d, t);
+    for (int i = 0; i < 256; i++) {
+        assert_int_equal(r.gc.pal[i].r, (int)(0.5 * i + 0.5));
+        assert_int_equal(r.gc.pal[i].g, i);
+        assert_int_equal(r.gc.pal[i].b, (int)(0.25 * i + 0.5));
+    }
+    for (int i = 0; i < 256; i++)
+        r.gc.vmem[i] = (uint8_t)i;
+    uint8_t in[256 * 3], out[256 * 3];
+    for (int i = 0; i < 256 * 3; i++)
+        in[i] = (uint8_t)(255 - i / 3);
+    vmb_multiply(&r.gc, in, out);
+    for (int i = 0; i < 256; i++) {
+        int e = (int)(0.5 * i + 0.5);
+        assert_int_equal(out[3 * i], (in[3 * i] * e + 127) / 255);
+        assert_int_equal(out[3 * i + 1], (in[3 * i + 1] * i + 127) / 255);
+    }
+    /* setcolreg touches one entry only. */
+    gc_rgb before[256];
+    memcpy(before, r.gc.pal, sizeof before);
+    drv_setcolreg(&r.d, 7, 1, 2, 3);
+    before[7] = (gc_rgb){1, 2, 3};
+    assert_memory_equal(r.gc.pal, before, sizeof before);
+    rig_close(&r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_paths_identical_on_random_plans),
+        cmocka_unit_test(test_paths_identical_on_transposed_regions),
+        cmocka_unit_test(test_span_costs_a_fraction_of_pixel),
+        cmocka_unit_test(test_driver_uses_only_port_io),
+        cmocka_unit_test(test_incremental_reblend_writes_only_changes),
+        cmocka_unit_test(test_open_refuses_missing_board),
+        cmocka_unit_test(test_apply_refuses_other_raster),
+        cmocka_unit_test(test_palette_trims_reach_multiplier),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
