@@ -141,3 +141,14 @@ int cli_make_dir(const char *dir)
     }
     return 0;
 }
+
+int cli_parse_method(const char *opt, const char *text, blend_method *m)
+{
+    for (int k = BLEND_QUADRANT; k <= BLEND_NORMAL; k++)
+        if (strcmp(text, scene_method_name((blend_method)k)) == 0) {
+            *m = (blend_method)k;
+            return 0;
+        }
+    cli_error("%s: '%s' is not quadrant, octant or normal", opt, text);
+    return -1;
+}

@@ -42,6 +42,10 @@ int cli_read_file(const char *path, size_t max, char **buf, size_t *len);
 int cli_parse_int(const char *opt, const char *text, long lo, long hi, long *out);
 int cli_parse_double(const char *opt, const char *text, double lo, double hi, double *out);
 
+/* Parses a method name (quadrant, octant, normal): 0, else prints
+ * "domeblend: OPTION: ..." and returns -1. */
+int cli_parse_method(const char *opt, const char *text, blend_method *m);
+
 /* Creates dir if missing (one level). 0, or -1 with a message printed. */
 int cli_make_dir(const char *dir);
 

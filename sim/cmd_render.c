@@ -61,13 +61,8 @@ static int parse_args(int argc, char **argv, render_args *a)
             else if (strcmp(v, "palette") == 0) a->o.gain = GAIN_IN_PALETTE;
             else { cli_error("render: --gain: '%s' is not memory or palette", v); return -1; }
         } else if (strcmp(k, "--method") == 0) {
-            int found = 0;
-            for (int m = BLEND_QUADRANT; m <= BLEND_NORMAL; m++)
-                if (strcmp(v, scene_method_name((blend_method)m)) == 0) {
-                    a->o.method = (blend_method)m;
-                    found = 1;
-                }
-            if (!found) { cli_error("render: --method: '%s' is not quadrant, octant or normal", v); return -1; }
+            if (cli_parse_method("render: --method", v, &a->o.method) != 0)
+                return -1;
             a->o.override_method = 1;
         } else if (k[0] == '-' && k[1]) {
             cli_error("render: unknown option '%s'", k);

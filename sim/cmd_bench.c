@@ -1,0 +1,194 @@
+/*
+ * sim/cmd_bench.c — `domeblend bench`: one channel of a generated dome at
+ * raster N, each figure the median of repeated runs in one process, with
+ * memset of the same video memory as the floor (design section 5).
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim/cmd.h"
+#include "sim/dome.h"
+#include "sim/render.h"
+
+static const char usage[] =
+    "usage: domeblend bench [--raster N] [--method M] [--ramp linear|offset|power|smooth] [--repeat R]\n"
+    "Blends channel A of a generated 2E6 dome at N x N (default 4096) and prints key=value\n"
+    "lines: memset_us plan_us fill_direct_us fill_bus_us bus_writes_span bus_writes_pixel\n"
+    "isa_ms_span isa_ms_pixel reference_us, each the median of R runs (default 7).\n";
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* Sets the ramp of s from a name, with the parameters docs/cli.md gives. */
+static int set_ramp(scene *s, const char *name)
+{
+    blend_ramp r = BLEND_RAMP_DEFAULT;
+    if (strcmp(name, "linear") == 0) r.kind = BLEND_RAMP_LINEAR;
+    else if (strcmp(name, "offset") == 0) { r.kind = BLEND_RAMP_OFFSET; r.k0 = 160; }
+    else if (strcmp(name, "power") == 0) { r.kind = BLEND_RAMP_POWER; r.p = 2; r.gamma = 2.2; }
+    else if (strcmp(name, "smooth") == 0) { r.kind = BLEND_RAMP_SMOOTH; r.gamma = 2.2; }
+    else return -1;
+    s->ramp = r;
+    return 0;
+}
+
+typedef struct {
+    long raster, repeat;
+    const char *method, *ramp;
+} bench_args;
+
+static int parse(int argc, char **argv, bench_args *a)
+{
+    a->raster = 4096;
+    a->repeat = 7;
+    a->method = NULL;
+    a->ramp = "linear";
+    for (int i = 1; i < argc; i++) {
+        const char *k = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!v) {
+            cli_error("bench: %s", k[0] == '-' ? "option needs a value" : "unexpected argument");
+            return -1;
+        }
+        if (strcmp(k, "--raster") == 0) {
+            if (cli_parse_int("--raster", v, 16, 16384, &a->raster) != 0)
+                return -1;
+        } else if (strcmp(k, "--repeat") == 0) {
+            if (cli_parse_int("--repeat", v, 1, 1000, &a->repeat) != 0)
+                return -1;
+        } else if (strcmp(k, "--method") == 0) {
+            a->method = v;
+        } else if (strcmp(k, "--ramp") == 0) {
+            a->ramp = v;
+        } else {
+            cli_error("bench: unknown option '%s'", k);
+            return -1;
+        }
+        i++;
+    }
+    return 0;
+}
+
+static int apply_once(render_rig *r, const scene *s, drv_poke_mode poke, render_figures *f,
+                      char *err, size_t errlen)
+{
+    render_opts o = {.poke = poke};
+    /* A fresh, reset board each time: the full (non-incremental) apply. */
+    drv_reset(&r->drv[0]);
+    drv_cost_clear(&r->drv[0].cost);
+    if (render_blend(r, s, &o, 0, err, errlen) != 0)
+        return -1;
+    *f = r->fig[0];
+    return 0;
+}
+
+int cmd_bench(int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++)
+        if (strcmp(argv[i], "--help") == 0) {
+            fputs(usage, stdout);
+            return EXIT_OK;
+        }
+    bench_args a;
+    if (parse(argc, argv, &a) != 0)
+        return EXIT_BAD_INPUT;
+    dome_gen_opts g;
+    dome_gen_defaults(&g);
+    g.raster = (int)a.raster;
+    scene s;
+    char err[320];
+    if (render_gen_scene(&g, &s, err, sizeof err) != 0) {
+        cli_error("bench: %s", err);
+        return EXIT_BAD_INPUT;
+    }
+    if (set_ramp(&s, a.ramp) != 0) {
+        cli_error("bench: --ramp: '%s' is not linear, offset, power or smooth", a.ramp);
+        scene_free(&s);
+        return EXIT_BAD_INPUT;
+    }
+    if (a.method && cli_parse_method("bench: --method", a.method, &s.method) != 0) {
+        scene_free(&s);
+        return EXIT_BAD_INPUT;
+    }
+    /* One channel: the other is the same work mirrored. */
+    scene one = s;
+    one.nch = 1;
+    render_rig r;
+    render_opts o = {.poke = DRV_POKE_SPAN};
+    if (render_rig_open(&r, &one, &o, err, sizeof err) != 0) {
+        cli_error("bench: %s", err);
+        scene_free(&s);
+        return EXIT_IO;
+    }
+    int n = (int)a.repeat, rc = EXIT_OK;
+    double *t_memset = calloc((size_t)n, sizeof(double)), *t_plan = calloc((size_t)n, sizeof(double));
+    double *t_fill = calloc((size_t)n, sizeof(double)), *t_bus = calloc((size_t)n, sizeof(double));
+    double *t_ref = calloc((size_t)n, sizeof(double));
+    float *kref = malloc((size_t)s.w * (size_t)s.h * sizeof *kref);
+    render_figures span = {0}, pixel = {0};
+    int nref = n < 3 ? n : 3;  /* the oracle is slow on purpose */
+    if (!t_memset || !t_plan || !t_fill || !t_bus || !t_ref || !kref) {
+        cli_error("bench: out of memory");
+        rc = EXIT_IO;
+        goto out;
+    }
+    size_t npx = (size_t)s.w * (size_t)s.h;
+    for (int i = 0; i < n && rc == EXIT_OK; i++) {
+        double t0 = render_now_us();
+        memset(r.direct, i & 0xFF, npx);
+        t_memset[i] = render_now_us() - t0;
+        if (apply_once(&r, &one, DRV_POKE_SPAN, &span, err, sizeof err) != 0) {
+            cli_error("bench: %s", err);
+            rc = EXIT_BAD_INPUT;
+            break;
+        }
+        t_plan[i] = span.plan_us;
+        t_fill[i] = span.fill_us;
+        t_bus[i] = span.bus_us;
+    }
+    if (rc == EXIT_OK && apply_once(&r, &one, DRV_POKE_PIXEL, &pixel, err, sizeof err) != 0) {
+        cli_error("bench: %s", err);
+        rc = EXIT_BAD_INPUT;
+    }
+    for (int i = 0; i < nref && rc == EXIT_OK; i++) {
+        double t0 = render_now_us();
+        dome_reference(&one, 0, kref);
+        t_ref[i] = render_now_us() - t0;
+    }
+    if (rc == EXIT_OK) {
+        printf("raster=%ld\nmethod=%s\nramp=%s\nrepeat=%d\n", a.raster, scene_method_name(s.method),
+               scene_ramp_name(s.ramp.kind), n);
+        double ms = median(t_memset, n);
+        printf("memset_us=%.1f\n", ms);
+        printf("plan_us=%.1f\n", median(t_plan, n));
+        printf("fill_direct_us=%.1f\n", median(t_fill, n));
+        printf("fill_bus_us=%.1f\n", median(t_bus, n));
+        printf("band_px=%llu\neval_px=%llu\nruns=%llu\n", (unsigned long long)span.band_px,
+               (unsigned long long)span.plan.eval_px, (unsigned long long)span.plan.runs);
+        printf("bus_writes_span=%llu\n", (unsigned long long)span.cost.bus_writes);
+        printf("bus_writes_pixel=%llu\n", (unsigned long long)pixel.cost.bus_writes);
+        printf("isa_ms_span=%.3f\n", span.cost.isa_us / 1000.0);
+        printf("isa_ms_pixel=%.3f\n", pixel.cost.isa_us / 1000.0);
+        printf("reference_us=%.1f\n", median(t_ref, nref));
+        printf("direct_over_memset=%.3f\n", (median(t_plan, n) + median(t_fill, n)) / (ms > 0 ? ms : 1));
+    }
+out:
+    free(t_memset);
+    free(t_plan);
+    free(t_fill);
+    free(t_bus);
+    free(t_ref);
+    free(kref);
+    render_rig_close(&r);
+    scene_free(&s);
+    return rc;
+}

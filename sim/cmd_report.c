@@ -1,0 +1,313 @@
+/*
+ * sim/cmd_report.c — `domeblend report`: error against run time for each
+ * method, raster and geometry (issue 6), as CSV, markdown and a gnuplot
+ * plot, with memset of the same video memory measured in the same run.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim/atomic.h"
+#include "sim/cmd.h"
+#include "sim/dome.h"
+#include "sim/render.h"
+
+static const char usage[] =
+    "usage: domeblend report [-o DIR] [--rasters N,N,...]\n"
+    "For each method (quadrant, octant, normal), raster (default 1024,2048,4096) and\n"
+    "geometry (2e6, inside, overfill, offset-tilt, drift): blends a generated dome,\n"
+    "measures error against the exact reference, the seam deviation, plan and fill\n"
+    "time and bus cost, with memset of the same memory as the floor. Writes\n"
+    "DIR/report.csv, DIR/report.md and, where gnuplot is installed, DIR/report.png\n"
+    "(error against run time). DIR defaults to out/report.\n";
+
+typedef struct {
+    const char *name;
+    const char *what;
+    double radius_frac;     /* of the raster; 0: gen's default */
+    double offset[3], tilt, drift[3];
+} geometry;
+
+static const geometry geometries[] = {
+    {"2e6", "default 2E6 dome: centred projectors, 183 deg lens, band circle inside the raster", 0, {0, 0, 0}, 0, {0, 0, 0}},
+    {"inside", "smaller image circle (0.40 N): band parallel to the lines at four points", 0.40, {0, 0, 0}, 0, {0, 0, 0}},
+    {"overfill", "lens overfills the raster (0.68 N): the band crosses only the corners", 0.68, {0, 0, 0}, 0, {0, 0, 0}},
+    {"offset-tilt", "projectors off the dome centre (0.15, 0.1, 0.05) and tilted 8 deg", 0, {0.15, 0.1, 0.05}, 8, {0, 0, 0}},
+    {"drift", "channel A's light valve drifted (6, -4 px, 1.5 deg), indicators re-measured", 0, {0, 0, 0}, 0, {6, -4, 1.5}},
+};
+#define NGEOM (sizeof geometries / sizeof geometries[0])
+
+typedef struct {
+    const char *geom, *method;
+    int raster;
+    double max_err, rms_err, over1_pct, seam_dev_pct;
+    double plan_us, fill_us, bus_us, memset_us;
+    unsigned long long bus_writes, band_px, eval_px;
+    double isa_ms;
+} report_row;
+
+static double time_memset(uint8_t *buf, size_t n)
+{
+    double best = 1e300;
+    for (int i = 0; i < 3; i++) {
+        double t0 = render_now_us();
+        memset(buf, 0x11 * (i + 1), n);
+        double t = render_now_us() - t0;
+        best = t < best ? t : best;
+    }
+    return best;
+}
+
+/* Blends s with method m and fills row; kref holds both channels' references. */
+static int measure(const scene *s, blend_method m, float *const kref[2], report_row *row,
+                   char *err, size_t errlen)
+{
+    render_rig r;
+    render_opts o = {.poke = DRV_POKE_SPAN, .override_method = 1, .method = m};
+    if (render_rig_open(&r, s, &o, err, errlen) != 0)
+        return -1;
+    if (render_blend(&r, s, &o, 0, err, errlen) != 0) {
+        render_rig_close(&r);
+        return -1;
+    }
+    size_t npx = (size_t)s->w * (size_t)s->h;
+    row->memset_us = time_memset(r.direct, npx);
+    row->max_err = row->rms_err = row->over1_pct = 0;
+    row->plan_us = row->fill_us = row->bus_us = row->isa_ms = 0;
+    row->bus_writes = row->band_px = row->eval_px = 0;
+    double sq = 0, over = 0, n = 0;
+    for (int c = 0; c < s->nch && c < 2; c++) {
+        dome_error e;
+        dome_measure_error(r.gc[c].vmem, kref[c], s->w, s->h, s->kmax, &e);
+        row->max_err = e.max_err > row->max_err ? e.max_err : row->max_err;
+        sq += e.rms_err * e.rms_err * (double)e.band_px;
+        over += e.over1_pct * (double)e.band_px;
+        n += (double)e.band_px;
+        /* Run time of one channel (as bench): the mean of the channels. */
+        row->plan_us += r.fig[c].plan_us / s->nch;
+        row->fill_us += r.fig[c].fill_us / s->nch;
+        row->bus_us += r.fig[c].bus_us / s->nch;
+        row->isa_ms += r.fig[c].cost.isa_us / 1000.0 / s->nch;
+        row->bus_writes += r.fig[c].cost.bus_writes / (unsigned)s->nch;
+        row->band_px += r.fig[c].band_px / (unsigned)s->nch;
+        row->eval_px += r.fig[c].plan.eval_px / (unsigned)s->nch;
+    }
+    row->rms_err = n > 0 ? sqrt(sq / n) : 0;
+    row->over1_pct = n > 0 ? over / n : 0;
+    dome_view_input in[SCENE_MAX_CHANNELS];
+    for (int c = 0; c < s->nch; c++)
+        in[c] = (dome_view_input){s->w, s->h, r.gc[c].vmem, r.gc[c].pal};
+    int rc = dome_seam(s, in, &row->seam_dev_pct, NULL, NULL, err, errlen);
+    render_rig_close(&r);
+    return rc;
+}
+
+static int write_csv(FILE *f, const report_row *rows, int n)
+{
+    fprintf(f, "geometry,method,raster,max_err,rms_err,over1_pct,seam_dev_pct,plan_us,fill_us,"
+               "bus_us,memset_us,direct_over_memset,band_px,eval_px,bus_writes,isa_ms\n");
+    for (int i = 0; i < n; i++) {
+        const report_row *r = &rows[i];
+        fprintf(f, "%s,%s,%d,%.3f,%.4f,%.3f,%.3f,%.1f,%.1f,%.1f,%.1f,%.3f,%llu,%llu,%llu,%.3f\n",
+                r->geom, r->method, r->raster, r->max_err, r->rms_err, r->over1_pct, r->seam_dev_pct,
+                r->plan_us, r->fill_us, r->bus_us, r->memset_us,
+                (r->plan_us + r->fill_us) / (r->memset_us > 0 ? r->memset_us : 1), r->band_px,
+                r->eval_px, r->bus_writes, r->isa_ms);
+    }
+    return ferror(f) ? -1 : 0;
+}
+
+static int write_md(FILE *f, const report_row *rows, int n)
+{
+    for (size_t g = 0; g < NGEOM; g++) {
+        fprintf(f, "\n#### %s — %s\n\n", geometries[g].name, geometries[g].what);
+        fprintf(f, "| method | raster | max err | RMS err | >1 level %% | seam dev %% | plan us | "
+                   "fill us | bus us | memset us | (plan+fill)/memset | bus writes | band px | ISA ms |\n");
+        fprintf(f, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+        for (int i = 0; i < n; i++) {
+            const report_row *r = &rows[i];
+            if (strcmp(r->geom, geometries[g].name) != 0)
+                continue;
+            fprintf(f, "| %s | %d | %.2f | %.3f | %.2f | %.3f | %.0f | %.0f | %.0f | %.0f | %.2f | %llu | %llu | %.1f |\n",
+                    r->method, r->raster, r->max_err, r->rms_err, r->over1_pct, r->seam_dev_pct,
+                    r->plan_us, r->fill_us, r->bus_us, r->memset_us,
+                    (r->plan_us + r->fill_us) / (r->memset_us > 0 ? r->memset_us : 1), r->bus_writes,
+                    r->band_px, r->isa_ms);
+        }
+    }
+    return ferror(f) ? -1 : 0;
+}
+
+/* The plot: max and RMS error against (plan + fill) / memset, one series
+ * per method, every geometry and raster. */
+static int write_plot(const char *dir, const char *csv)
+{
+    FILE *p = popen("gnuplot 2>&1", "w");
+    if (!p)
+        return -1;
+    fprintf(p, "set terminal pngcairo size 1200,560\n"
+               "set output '%s/report.png.tmp'\n"
+               "set datafile separator ','\n"
+               "set key top right\n"
+               "set logscale x\n"
+               "set grid\n"
+               "set xlabel '(plan + fill) time / memset of the same memory'\n"
+               "set multiplot layout 1,2 title 'domeblend: error against run time (every geometry and raster)'\n",
+            dir);
+    static const char *const ylabel[2] = {"max error, gain levels", "RMS error, gain levels"};
+    for (int col = 4; col <= 5; col++) {
+        fprintf(p, "set ylabel '%s'\nplot ", ylabel[col - 4]);
+        static const char *const m[3] = {"quadrant", "octant", "normal"};
+        for (int k = 0; k < 3; k++)
+            fprintf(p, "%s'%s' skip 1 using (strcol(2) eq '%s' ? $12 : 1/0):%d with points pt %d ps 1.4 title '%s'",
+                    k ? ", " : "", csv, m[k], col, 7 + 2 * k, m[k]);
+        fprintf(p, "\n");
+    }
+    fprintf(p, "unset multiplot\n");
+    if (pclose(p) != 0)
+        return -1;
+    char tmp[4200], dst[4200];
+    snprintf(tmp, sizeof tmp, "%s/report.png.tmp", dir);
+    snprintf(dst, sizeof dst, "%s/report.png", dir);
+    if (rename(tmp, dst) != 0) {
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+static int parse_rasters(const char *text, int *r, int *n)
+{
+    *n = 0;
+    const char *p = text;
+    while (*p && *n < 8) {
+        char *end;
+        long v = strtol(p, &end, 10);
+        if (end == p || v < 64 || v > 16384 || (*end && *end != ','))
+            return -1;
+        r[(*n)++] = (int)v;
+        p = *end ? end + 1 : end;
+    }
+    return *n > 0 && !*p ? 0 : -1;
+}
+
+static int write_file(const char *path, int (*fn)(FILE *, const report_row *, int),
+                      const report_row *rows, int n)
+{
+    atomic_file af;
+    char err[320];
+    if (atomic_open(&af, path, err, sizeof err) != 0) {
+        cli_error("%s: %s", path, err);
+        return -1;
+    }
+    if (fn(af.f, rows, n) != 0) {
+        atomic_abort(&af);
+        cli_error("%s: write failed", path);
+        return -1;
+    }
+    if (atomic_commit(&af, err, sizeof err) != 0) {
+        cli_error("%s: %s", path, err);
+        return -1;
+    }
+    return 0;
+}
+
+int cmd_report(int argc, char **argv)
+{
+    const char *dir = "out/report";
+    int rasters[8] = {1024, 2048, 4096}, nr = 3;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0) {
+            fputs(usage, stdout);
+            return EXIT_OK;
+        }
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(argv[i], "-o") == 0 && v) {
+            dir = v;
+        } else if (strcmp(argv[i], "--rasters") == 0 && v) {
+            if (parse_rasters(v, rasters, &nr) != 0) {
+                cli_error("report: --rasters: '%s' is not a list of sizes 64..16384", v);
+                return EXIT_BAD_INPUT;
+            }
+        } else {
+            cli_error("report: unexpected argument '%s'", argv[i]);
+            return EXIT_BAD_INPUT;
+        }
+        i++;
+    }
+    if (cli_make_dir(dir) != 0)
+        return EXIT_IO;
+    report_row *rows = calloc(NGEOM * 3 * 8, sizeof *rows);
+    if (!rows) {
+        cli_error("report: out of memory");
+        return EXIT_IO;
+    }
+    int n = 0, rc = EXIT_OK;
+    char err[320];
+    for (int ri = 0; ri < nr && rc == EXIT_OK; ri++) {
+        for (size_t g = 0; g < NGEOM && rc == EXIT_OK; g++) {
+            const geometry *geo = &geometries[g];
+            dome_gen_opts go;
+            dome_gen_defaults(&go);
+            go.raster = rasters[ri];
+            go.radius = geo->radius_frac * rasters[ri];
+            memcpy(go.offset, geo->offset, sizeof go.offset);
+            go.tilt = geo->tilt;
+            memcpy(go.drift, geo->drift, sizeof go.drift);
+            scene s;
+            if (render_gen_scene(&go, &s, err, sizeof err) != 0) {
+                cli_error("report: %s: %s", geo->name, err);
+                rc = EXIT_IO;
+                break;
+            }
+            size_t npx = (size_t)s.w * (size_t)s.h;
+            float *kref[2] = {malloc(npx * sizeof(float)), malloc(npx * sizeof(float))};
+            if (!kref[0] || !kref[1]) {
+                cli_error("report: out of memory");
+                rc = EXIT_IO;
+            }
+            for (int c = 0; c < 2 && rc == EXIT_OK; c++)
+                dome_reference(&s, c, kref[c]);
+            for (int m = BLEND_QUADRANT; m <= BLEND_NORMAL && rc == EXIT_OK; m++) {
+                report_row *row = &rows[n];
+                row->geom = geo->name;
+                row->method = scene_method_name((blend_method)m);
+                row->raster = rasters[ri];
+                if (measure(&s, (blend_method)m, kref, row, err, sizeof err) != 0) {
+                    cli_error("report: %s %s %d: %s", geo->name, row->method, rasters[ri], err);
+                    rc = EXIT_IO;
+                    break;
+                }
+                printf("geometry=%s method=%s raster=%d max_err=%.3f rms_err=%.4f over1_pct=%.3f "
+                       "seam_dev_pct=%.3f plan_us=%.1f fill_us=%.1f memset_us=%.1f bus_writes=%llu isa_ms=%.3f\n",
+                       row->geom, row->method, row->raster, row->max_err, row->rms_err, row->over1_pct,
+                       row->seam_dev_pct, row->plan_us, row->fill_us, row->memset_us, row->bus_writes,
+                       row->isa_ms);
+                fflush(stdout);
+                n++;
+            }
+            free(kref[0]);
+            free(kref[1]);
+            scene_free(&s);
+        }
+    }
+    char path[4200];
+    if (rc == EXIT_OK) {
+        snprintf(path, sizeof path, "%s/report.csv", dir);
+        if (write_file(path, write_csv, rows, n) != 0)
+            rc = EXIT_IO;
+    }
+    if (rc == EXIT_OK) {
+        char md[4200];
+        snprintf(md, sizeof md, "%s/report.md", dir);
+        if (write_file(md, write_md, rows, n) != 0)
+            rc = EXIT_IO;
+    }
+    if (rc == EXIT_OK && write_plot(dir, path) != 0)
+        cli_error("report: gnuplot failed or is missing (apt-get install gnuplot-nox); "
+                  "%s/report.png not written", dir);
+    free(rows);
+    return rc;
+}
