@@ -1,0 +1,224 @@
+/*
+ * hw/gc.c — the blend graphics controller board (thesis Figure 5: the
+ * "specially developed graphics controller board" whose video memory holds
+ * palette indices and whose palette gives each index its R, G, B level).
+ *
+ * The register semantics are those of hw/gc.h and docs/registers.md. Every
+ * invalid access goes through gc_error(): it sets a sticky STATUS bit,
+ * counts, and returns before any memory or register changes.
+ */
+#include "hw/gc.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Message into err (which may be NULL or empty). */
+static void gc_set_err(char *err, size_t errlen, const char *msg, int w, int h)
+{
+    if (err && errlen)
+        snprintf(err, errlen, msg, w, h);
+}
+
+int gc_init(gc_board *gc, int w, int h, char *err, size_t errlen)
+{
+    memset(gc, 0, sizeof *gc);
+    if (w < 1 || w > GC_MAX_DIM || h < 1 || h > GC_MAX_DIM) {
+        gc_set_err(err, errlen, "raster %dx%d out of range 1..16384", w, h);
+        return -1;
+    }
+    uint8_t *vmem = calloc((size_t)w * (size_t)h, 1);
+    if (!vmem) {
+        gc_set_err(err, errlen, "out of memory for %dx%d video memory", w, h);
+        return -1;
+    }
+    gc->w = w;
+    gc->h = h;
+    gc->vmem = vmem;
+    gc_reset(gc);
+    return 0;
+}
+
+void gc_free(gc_board *gc)
+{
+    free(gc->vmem);
+    gc->vmem = NULL;
+    gc->w = gc->h = 0;
+}
+
+void gc_reset(gc_board *gc)
+{
+    gc->x = gc->y = gc->xend = 0;
+    gc->fill_latch = 0;
+    gc->pal_widx = gc->pal_wcomp = gc->pal_ridx = gc->pal_rcomp = 0;
+    memset(gc->pal_latch, 0, sizeof gc->pal_latch);
+    gc->status = 0;
+    gc->errcnt = 0;
+    if (gc->vmem)
+        memset(gc->vmem, 0, (size_t)gc->w * (size_t)gc->h);
+    /* Grey ramp: index i is gain i/255 on every channel, so a fresh board
+     * already multiplies video by what video memory holds. */
+    for (int i = 0; i < 256; i++)
+        gc->pal[i] = (gc_rgb){(uint8_t)i, (uint8_t)i, (uint8_t)i};
+}
+
+/* An invalid access: sticky bit, saturating register count, model count. */
+static void gc_error(gc_board *gc, uint8_t bit)
+{
+    gc->status |= bit;
+    if (gc->errcnt < 255)
+        gc->errcnt++;
+    gc->stats.errors++;
+}
+
+/* Replaces the low (hi == 0) or high byte of a 16-bit address register. */
+static uint16_t gc_set_byte(uint16_t reg, int hi, uint8_t v)
+{
+    return hi ? (uint16_t)((reg & 0x00FFu) | ((unsigned)v << 8))
+              : (uint16_t)((reg & 0xFF00u) | v);
+}
+
+/* The one definition of "the pixel DATA addresses": NULL when (X, Y) is off
+ * the raster. The DATA read and write paths both go through it. */
+static uint8_t *gc_data_pixel(gc_board *gc)
+{
+    if (gc->x >= gc->w || gc->y >= gc->h)
+        return NULL;
+    return &gc->vmem[(size_t)gc->y * (size_t)gc->w + gc->x];
+}
+
+static void gc_data_write(gc_board *gc, uint8_t v)
+{
+    uint8_t *px = gc_data_pixel(gc);
+    if (!px) {
+        gc_error(gc, GC_ST_ADDR);
+        return;
+    }
+    *px = v;
+    gc->x++;
+    gc->stats.data_pixels++;
+}
+
+static uint8_t gc_data_read(gc_board *gc)
+{
+    const uint8_t *px = gc_data_pixel(gc);
+    if (!px) {
+        gc_error(gc, GC_ST_ADDR);
+        return 0xFF;
+    }
+    gc->x++;
+    gc->stats.data_pixels++;
+    return *px;
+}
+
+/* FILL: X..XEND on line Y := v, then X = XEND + 1 (thesis, "Raster Filling
+ * for Spans": a constant run needs only its ends and its value). The span
+ * holds exactly the pixels that DATA writes at X, X+1, ..., XEND would. */
+static void gc_fill(gc_board *gc, uint8_t v)
+{
+    gc->fill_latch = v;
+    if (gc->y >= gc->h || gc->x >= gc->w || gc->xend >= gc->w || gc->xend < gc->x) {
+        gc_error(gc, GC_ST_SPAN);
+        return;
+    }
+    size_t n = (size_t)gc->xend - gc->x + 1;
+    memset(&gc->vmem[(size_t)gc->y * (size_t)gc->w + gc->x], v, n);
+    gc->x = (uint16_t)(gc->xend + 1);
+    gc->stats.span_fills++;
+    gc->stats.span_pixels += n;
+}
+
+/* PALDATA write: latch R, G, B; the third stores the entry (VGA DAC). */
+static void gc_pal_write(gc_board *gc, uint8_t v)
+{
+    gc->pal_latch[gc->pal_wcomp++] = v;
+    if (gc->pal_wcomp < 3)
+        return;
+    gc->pal[gc->pal_widx] = (gc_rgb){gc->pal_latch[0], gc->pal_latch[1], gc->pal_latch[2]};
+    gc->pal_widx++; /* uint8_t: 255 wraps to 0 */
+    gc->pal_wcomp = 0;
+}
+
+/* PALDATA read: R, G, B of the read entry in turn, then the next entry. */
+static uint8_t gc_pal_read(gc_board *gc)
+{
+    const gc_rgb *e = &gc->pal[gc->pal_ridx];
+    uint8_t v = gc->pal_rcomp == 0 ? e->r : gc->pal_rcomp == 1 ? e->g : e->b;
+    if (++gc->pal_rcomp == 3) {
+        gc->pal_rcomp = 0;
+        gc->pal_ridx++;
+    }
+    return v;
+}
+
+static void gc_ctrl_write(gc_board *gc, uint8_t v)
+{
+    if (v & ~GC_CTRL_MASK) {
+        gc_error(gc, GC_ST_CTRL);
+        return;
+    }
+    if (v & GC_CTRL_RESET) {
+        gc_reset(gc); /* also clears STATUS and ERRCNT: RESET|CLEAR = RESET */
+        return;
+    }
+    if (v & GC_CTRL_CLEAR) {
+        gc->status = 0;
+        gc->errcnt = 0;
+    }
+}
+
+uint8_t gc_io_read(void *dev, uint16_t offset)
+{
+    gc_board *gc = dev;
+    gc->stats.reads++;
+    switch (offset) {
+    case GC_REG_XLO:     return (uint8_t)(gc->x & 0xFF);
+    case GC_REG_XHI:     return (uint8_t)(gc->x >> 8);
+    case GC_REG_YLO:     return (uint8_t)(gc->y & 0xFF);
+    case GC_REG_YHI:     return (uint8_t)(gc->y >> 8);
+    case GC_REG_DATA:    return gc_data_read(gc);
+    case GC_REG_XENDLO:  return (uint8_t)(gc->xend & 0xFF);
+    case GC_REG_XENDHI:  return (uint8_t)(gc->xend >> 8);
+    case GC_REG_FILL:    return gc->fill_latch;
+    case GC_REG_PALWIDX: return gc->pal_widx;
+    case GC_REG_PALDATA: return gc_pal_read(gc);
+    case GC_REG_PALRIDX: return gc->pal_ridx;
+    case GC_REG_STATUS:  return gc->status;
+    case GC_REG_ERRCNT:  return gc->errcnt;
+    case GC_REG_CTRL:    return 0x00;
+    case GC_REG_ID:      return GC_ID_VALUE;
+    default:             return 0xFF; /* GC_REG_RSVD */
+    }
+}
+
+void gc_io_write(void *dev, uint16_t offset, uint8_t value)
+{
+    gc_board *gc = dev;
+    gc->stats.writes++;
+    switch (offset) {
+    case GC_REG_XLO:     gc->x = gc_set_byte(gc->x, 0, value); break;
+    case GC_REG_XHI:     gc->x = gc_set_byte(gc->x, 1, value); break;
+    case GC_REG_YLO:     gc->y = gc_set_byte(gc->y, 0, value); break;
+    case GC_REG_YHI:     gc->y = gc_set_byte(gc->y, 1, value); break;
+    case GC_REG_DATA:    gc_data_write(gc, value); break;
+    case GC_REG_XENDLO:  gc->xend = gc_set_byte(gc->xend, 0, value); break;
+    case GC_REG_XENDHI:  gc->xend = gc_set_byte(gc->xend, 1, value); break;
+    case GC_REG_FILL:    gc_fill(gc, value); break;
+    case GC_REG_PALWIDX: gc->pal_widx = value; gc->pal_wcomp = 0; break;
+    case GC_REG_PALDATA: gc_pal_write(gc, value); break;
+    case GC_REG_PALRIDX: gc->pal_ridx = value; gc->pal_rcomp = 0; break;
+    case GC_REG_CTRL:    gc_ctrl_write(gc, value); break;
+    default:             gc_error(gc, GC_ST_RO); break; /* STATUS ERRCNT ID RSVD */
+    }
+}
+
+int gc_attach(gc_board *gc, isa_bus *bus, uint16_t base, const char *name)
+{
+    return isa_bus_map(bus, base, GC_PORT_COUNT, gc_io_read, gc_io_write, gc, name);
+}
+
+double gc_modeled_us(const gc_stats *st, const gc_timing *t)
+{
+    gc_timing tm = t ? *t : GC_TIMING_DEFAULT;
+    return (double)(st->reads + st->writes) * tm.io_us + (double)st->span_pixels * tm.fill_px_us;
+}

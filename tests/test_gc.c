@@ -1,0 +1,607 @@
+/* tests/test_gc.c — the graphics controller's registers, seen through the bus. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "hw/gc.h"
+#include "hw/isa.h"
+#include "tests/hw_test.h"
+
+#define BASE 0x300u
+#define W 40
+#define H 30
+
+typedef struct {
+    isa_bus bus;
+    gc_board gc;
+} rig;
+
+static int rig_setup(void **state)
+{
+    rig *r = calloc(1, sizeof *r);
+    char err[128];
+    if (!r)
+        return -1;
+    isa_bus_init(&r->bus);
+    if (gc_init(&r->gc, W, H, err, sizeof err) < 0 || gc_attach(&r->gc, &r->bus, BASE, "A") < 0) {
+        free(r);
+        return -1;
+    }
+    *state = r;
+    return 0;
+}
+
+static int rig_teardown(void **state)
+{
+    rig *r = *state;
+    gc_free(&r->gc);
+    free(r);
+    return 0;
+}
+
+static void out(rig *r, uint16_t reg, uint8_t v) { isa_outb(&r->bus, (uint16_t)(BASE + reg), v); }
+static uint8_t in(rig *r, uint16_t reg) { return isa_inb(&r->bus, (uint16_t)(BASE + reg)); }
+
+static void set_xy(rig *r, unsigned x, unsigned y) { hwt_set_xy(&r->bus, BASE, x, y); }
+static void set_xend(rig *r, unsigned x) { hwt_out16(&r->bus, BASE, GC_REG_XENDLO, x); }
+
+/* Makes memory and palette non-trivial so "unchanged" means something. */
+static void scribble(rig *r, uint64_t seed)
+{
+    hwt_rng g = {seed};
+    for (size_t i = 0; i < (size_t)W * H; i++)
+        r->gc.vmem[i] = (uint8_t)hwt_next(&g);
+    for (int i = 0; i < 256; i++)
+        r->gc.pal[i] = (gc_rgb){(uint8_t)hwt_next(&g), (uint8_t)hwt_next(&g), (uint8_t)hwt_next(&g)};
+}
+
+/* Every register read through its port holds its power-on value. */
+static void assert_power_on_registers(rig *r)
+{
+    static const uint16_t zero_regs[] = {GC_REG_XLO, GC_REG_XHI, GC_REG_YLO, GC_REG_YHI,
+                                         GC_REG_XENDLO, GC_REG_XENDHI, GC_REG_FILL,
+                                         GC_REG_PALWIDX, GC_REG_PALRIDX, GC_REG_STATUS,
+                                         GC_REG_ERRCNT, GC_REG_CTRL};
+    for (size_t i = 0; i < sizeof zero_regs / sizeof zero_regs[0]; i++)
+        assert_int_equal(in(r, zero_regs[i]), 0x00);
+    assert_int_equal(in(r, GC_REG_ID), GC_ID_VALUE);
+    assert_int_equal(in(r, GC_REG_RSVD), 0xFF);
+    /* The grey ramp, read through PALDATA from the reset read index 0. */
+    for (int i = 0; i < 256; i++)
+        for (int c = 0; c < 3; c++)
+            assert_int_equal(in(r, GC_REG_PALDATA), i);
+    out(r, GC_REG_PALRIDX, 0);
+    /* Video memory is all zero, read through DATA from (0, 0). */
+    for (int y = 0; y < H; y++) {
+        set_xy(r, 0, (unsigned)y);
+        for (int x = 0; x < W; x++)
+            assert_int_equal(in(r, GC_REG_DATA), 0);
+    }
+    set_xy(r, 0, 0);
+}
+
+/* ---- init, reset, CTRL ------------------------------------------------ */
+
+static void test_init_rejects_raster_out_of_range(void **state)
+{
+    (void)state;
+    static const int bad[][2] = {{0, 1}, {1, 0}, {-5, 10}, {GC_MAX_DIM + 1, 1}, {1, GC_MAX_DIM + 1}};
+    gc_board gc;
+    char err[128];
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        err[0] = '\0';
+        assert_int_equal(gc_init(&gc, bad[i][0], bad[i][1], err, sizeof err), -1);
+        assert_null(gc.vmem);
+        char want[64];
+        snprintf(want, sizeof want, "raster %dx%d out of range 1..16384", bad[i][0], bad[i][1]);
+        assert_string_equal(err, want);
+    }
+    assert_int_equal(gc_init(&gc, 1, 1, NULL, 0), 0);
+    gc_free(&gc);
+    assert_int_equal(gc_init(&gc, GC_MAX_DIM, 2, err, sizeof err), 0);
+    assert_int_equal(gc.w, GC_MAX_DIM);
+    gc_free(&gc);
+}
+
+static void test_init_reports_out_of_memory(void **state)
+{
+    (void)state;
+    if (hwt_no_alloc_limit())
+        skip();
+    struct rlimit saved;
+    assert_int_equal(hwt_alloc_limit(&saved), 0);
+    gc_board gc;
+    char err[128] = "";
+    int rc = gc_init(&gc, GC_MAX_DIM, GC_MAX_DIM, err, sizeof err);
+    hwt_alloc_limit_restore(&saved);
+    assert_int_equal(rc, -1);
+    assert_null(gc.vmem);
+    assert_string_equal(err, "out of memory for 16384x16384 video memory");
+}
+
+static void test_reset_values_of_every_register(void **state)
+{
+    assert_power_on_registers(*state);
+}
+
+/* Dirties every register, memory, palette and status. */
+static void dirty_board(rig *r)
+{
+    scribble(r, 7);
+    set_xy(r, 0x123, 0x45);
+    set_xend(r, 0x678);
+    out(r, GC_REG_FILL, 0x99);       /* bad span: error, latch 0x99 */
+    out(r, GC_REG_PALWIDX, 17);
+    out(r, GC_REG_PALDATA, 1);       /* partial palette write */
+    out(r, GC_REG_PALRIDX, 200);
+    (void)in(r, GC_REG_PALDATA);     /* read counter 1 */
+    out(r, GC_REG_ID, 0);            /* RO error */
+    assert_int_not_equal(in(r, GC_REG_STATUS), 0);
+}
+
+static void test_ctrl_reset_restores_power_on_values_and_keeps_stats(void **state)
+{
+    rig *r = *state;
+    dirty_board(r);
+    gc_stats before = r->gc.stats;
+    out(r, GC_REG_CTRL, GC_CTRL_RESET);
+    assert_int_equal(r->gc.stats.writes, before.writes + 1);
+    assert_int_equal(r->gc.stats.errors, before.errors);
+    assert_int_equal(r->gc.stats.reads, before.reads);
+    /* The partial palette write was dropped: a full triple goes to entry 0. */
+    assert_int_equal(r->gc.pal_wcomp, 0);
+    assert_power_on_registers(r);
+}
+
+static void test_ctrl_reset_with_clear_is_reset(void **state)
+{
+    rig *r = *state;
+    dirty_board(r);
+    out(r, GC_REG_CTRL, GC_CTRL_RESET | GC_CTRL_CLEAR);
+    assert_power_on_registers(r);
+}
+
+static void test_ctrl_clear_clears_status_and_errcnt_only(void **state)
+{
+    rig *r = *state;
+    dirty_board(r);
+    uint8_t *vm = malloc((size_t)W * H);
+    assert_non_null(vm);
+    memcpy(vm, r->gc.vmem, (size_t)W * H);
+    gc_rgb pal[256];
+    memcpy(pal, r->gc.pal, sizeof pal);
+    out(r, GC_REG_CTRL, GC_CTRL_CLEAR);
+    assert_int_equal(in(r, GC_REG_STATUS), 0);
+    assert_int_equal(in(r, GC_REG_ERRCNT), 0);
+    assert_int_equal(hwt_read_x(&r->bus, BASE), 0x123);
+    assert_int_equal(in(r, GC_REG_YLO), 0x45);
+    assert_int_equal(in(r, GC_REG_FILL), 0x99);
+    assert_int_equal(in(r, GC_REG_PALWIDX), 17);
+    assert_int_equal(in(r, GC_REG_PALRIDX), 200);
+    assert_memory_equal(vm, r->gc.vmem, (size_t)W * H);
+    assert_memory_equal(pal, r->gc.pal, sizeof pal);
+    assert_int_equal(r->gc.stats.errors, 2); /* stats are not registers */
+    free(vm);
+}
+
+static void test_ctrl_reads_zero_and_zero_command_does_nothing(void **state)
+{
+    rig *r = *state;
+    out(r, GC_REG_ID, 1);
+    out(r, GC_REG_CTRL, 0);
+    assert_int_equal(in(r, GC_REG_CTRL), 0);
+    assert_int_equal(in(r, GC_REG_STATUS), GC_ST_RO);
+    assert_int_equal(in(r, GC_REG_ERRCNT), 1);
+}
+
+/* ---- address registers, DATA ------------------------------------------ */
+
+static void test_address_registers_assemble_lo_hi_bytes(void **state)
+{
+    rig *r = *state;
+    out(r, GC_REG_XLO, 0x34);
+    out(r, GC_REG_XHI, 0x12);
+    assert_int_equal(r->gc.x, 0x1234);
+    out(r, GC_REG_XLO, 0xCD);           /* low byte only */
+    assert_int_equal(r->gc.x, 0x12CD);
+    out(r, GC_REG_XHI, 0xAB);           /* high byte only */
+    assert_int_equal(r->gc.x, 0xABCD);
+    out(r, GC_REG_YHI, 0x3F);
+    out(r, GC_REG_YLO, 0xFF);
+    out(r, GC_REG_XENDHI, 0x01);
+    out(r, GC_REG_XENDLO, 0x02);
+    assert_int_equal(r->gc.y, 0x3FFF);
+    assert_int_equal(r->gc.xend, 0x0102);
+    static const uint8_t want[] = {0xCD, 0xAB, 0xFF, 0x3F, 0x00, 0x02, 0x01};
+    for (uint16_t reg = GC_REG_XLO; reg <= GC_REG_XENDHI; reg++)
+        if (reg != GC_REG_DATA)
+            assert_int_equal(in(r, reg), want[reg]);
+}
+
+static void test_data_write_auto_increments_and_reads_back(void **state)
+{
+    rig *r = *state;
+    hwt_rng g = {42};
+    for (int y = 0; y < H; y += 7) {
+        uint8_t run[W];
+        unsigned x0 = hwt_below(&g, W), n = 1 + hwt_below(&g, W - x0);
+        for (unsigned i = 0; i < n; i++)
+            run[i] = (uint8_t)hwt_next(&g);
+        hwt_poke_run(&r->bus, BASE, x0, (unsigned)y, run, n);
+        assert_int_equal(hwt_read_x(&r->bus, BASE), x0 + n);
+        assert_memory_equal(&r->gc.vmem[(size_t)y * W + x0], run, n);
+        /* Read-back through DATA also auto-increments. */
+        set_xy(r, x0, (unsigned)y);
+        for (unsigned i = 0; i < n; i++)
+            assert_int_equal(in(r, GC_REG_DATA), run[i]);
+        assert_int_equal(hwt_read_x(&r->bus, BASE), x0 + n);
+    }
+    /* The last pixel of the raster is addressable; X then runs off it. */
+    set_xy(r, W - 1, H - 1);
+    out(r, GC_REG_DATA, 0x5C);
+    assert_int_equal(r->gc.vmem[(size_t)W * H - 1], 0x5C);
+    assert_int_equal(r->gc.x, W);
+    assert_int_equal(in(r, GC_REG_STATUS), 0);
+}
+
+static void test_data_counts_pixels_and_every_access(void **state)
+{
+    rig *r = *state;
+    set_xy(r, 0, 0);                 /* 4 writes */
+    out(r, GC_REG_DATA, 1);          /* 5 */
+    out(r, GC_REG_DATA, 2);          /* 6 */
+    (void)in(r, GC_REG_DATA);        /* read 1: pixel (2, 0) */
+    set_xy(r, W, 0);                 /* 10 */
+    out(r, GC_REG_DATA, 3);          /* 11, error */
+    (void)in(r, GC_REG_DATA);        /* read 2, error */
+    (void)in(r, GC_REG_ID);          /* read 3 */
+    assert_int_equal(r->gc.stats.writes, 11);
+    assert_int_equal(r->gc.stats.reads, 3);
+    assert_int_equal(r->gc.stats.data_pixels, 3);
+    assert_int_equal(r->gc.stats.errors, 2);
+    assert_int_equal(r->bus.unmapped_reads + r->bus.unmapped_writes, 0);
+}
+
+/* ---- span fill --------------------------------------------------------- */
+
+static void test_span_fill_equals_pixel_pokes(void **state)
+{
+    rig *r = *state;
+    isa_bus *bus2 = malloc(sizeof *bus2);
+    gc_board poked;
+    assert_non_null(bus2);
+    isa_bus_init(bus2);
+    assert_int_equal(gc_init(&poked, W, H, NULL, 0), 0);
+    assert_int_equal(gc_attach(&poked, bus2, BASE, "P"), 0);
+
+    hwt_rng g = {2024};
+    uint64_t pixels = 0;
+    for (int k = 0; k < 400; k++) {
+        unsigned y = hwt_below(&g, H), x0, x1;
+        switch (k % 5) {
+        case 0: x0 = x1 = hwt_below(&g, W); break;             /* length 1 */
+        case 1: x0 = 0; x1 = W - 1; break;                     /* full line */
+        case 2: x0 = hwt_below(&g, W); x1 = W - 1; break;       /* last column */
+        case 3: y = H - 1; x0 = hwt_below(&g, W); x1 = x0 + hwt_below(&g, W - x0); break;
+        default: x0 = hwt_below(&g, W); x1 = x0 + hwt_below(&g, W - x0); break;
+        }
+        uint8_t v = (uint8_t)hwt_next(&g), run[W];
+        memset(run, v, sizeof run);
+        hwt_fill_span(&r->bus, BASE, x0, x1, y, v);
+        hwt_poke_run(bus2, BASE, x0, y, run, x1 - x0 + 1);
+        pixels += x1 - x0 + 1;
+        assert_int_equal(r->gc.x, x1 + 1);  /* both leave X past the run */
+        assert_int_equal(poked.x, x1 + 1);
+        assert_memory_equal(r->gc.vmem, poked.vmem, (size_t)W * H);
+    }
+    assert_int_equal(r->gc.status, 0);
+    assert_int_equal(poked.status, 0);
+    assert_int_equal(r->gc.stats.span_fills, 400);
+    assert_int_equal(r->gc.stats.span_pixels, pixels);
+    assert_int_equal(poked.stats.data_pixels, pixels);
+    assert_int_equal(r->gc.stats.data_pixels, 0);
+    gc_free(&poked);
+    free(bus2);
+}
+
+static void test_fill_read_returns_last_value_written(void **state)
+{
+    rig *r = *state;
+    hwt_fill_span(&r->bus, BASE, 2, 5, 1, 0xA7);
+    assert_int_equal(in(r, GC_REG_FILL), 0xA7);
+    out(r, GC_REG_FILL, 0x3C);                /* X = 6 > XEND: refused, latched */
+    assert_int_equal(in(r, GC_REG_FILL), 0x3C);
+    assert_int_equal(r->gc.vmem[W + 6], 0);
+}
+
+/* ---- palette ------------------------------------------------------------ */
+
+static void test_palette_three_writes_store_entry_and_auto_increment(void **state)
+{
+    rig *r = *state;
+    out(r, GC_REG_PALWIDX, 10);
+    out(r, GC_REG_PALDATA, 0x11);
+    out(r, GC_REG_PALDATA, 0x22);
+    assert_int_equal(r->gc.pal[10].r, 10);    /* not stored before the third */
+    out(r, GC_REG_PALDATA, 0x33);
+    assert_int_equal(in(r, GC_REG_PALWIDX), 11);
+    out(r, GC_REG_PALDATA, 0x44);
+    out(r, GC_REG_PALDATA, 0x55);
+    out(r, GC_REG_PALDATA, 0x66);
+    assert_int_equal(in(r, GC_REG_PALWIDX), 12);
+    assert_true(r->gc.pal[10].r == 0x11 && r->gc.pal[10].g == 0x22 && r->gc.pal[10].b == 0x33);
+    assert_true(r->gc.pal[11].r == 0x44 && r->gc.pal[11].g == 0x55 && r->gc.pal[11].b == 0x66);
+    assert_true(r->gc.pal[12].r == 12 && r->gc.pal[9].b == 9);
+}
+
+static void test_palette_write_index_wraps_255_to_0(void **state)
+{
+    rig *r = *state;
+    out(r, GC_REG_PALWIDX, 255);
+    for (int i = 0; i < 6; i++)
+        out(r, GC_REG_PALDATA, (uint8_t)(0xF0 + i));
+    assert_int_equal(in(r, GC_REG_PALWIDX), 1);
+    assert_true(r->gc.pal[255].r == 0xF0 && r->gc.pal[255].b == 0xF2);
+    assert_true(r->gc.pal[0].r == 0xF3 && r->gc.pal[0].g == 0xF4 && r->gc.pal[0].b == 0xF5);
+}
+
+static void test_palette_reads_back_every_entry(void **state)
+{
+    rig *r = *state;
+    hwt_rng g = {99};
+    uint8_t want[768];
+    for (int i = 0; i < 768; i++)
+        want[i] = (uint8_t)hwt_next(&g);
+    out(r, GC_REG_PALWIDX, 0);
+    for (int i = 0; i < 768; i++)
+        out(r, GC_REG_PALDATA, want[i]);
+    assert_int_equal(in(r, GC_REG_PALWIDX), 0); /* 256 entries: wrapped */
+    out(r, GC_REG_PALRIDX, 0);
+    for (int i = 0; i < 768; i++) {
+        assert_int_equal(in(r, GC_REG_PALDATA), want[i]);
+        if (i % 3 == 2)
+            assert_int_equal(in(r, GC_REG_PALRIDX), (uint8_t)(i / 3 + 1));
+    }
+    /* The read side wraps too, and PALRIDX restarts the component count. */
+    assert_int_equal(in(r, GC_REG_PALRIDX), 0);
+    (void)in(r, GC_REG_PALDATA);
+    out(r, GC_REG_PALRIDX, 255);
+    assert_int_equal(in(r, GC_REG_PALDATA), want[765]);
+    assert_int_equal(in(r, GC_REG_PALDATA), want[766]);
+    assert_int_equal(in(r, GC_REG_PALDATA), want[767]);
+    assert_int_equal(in(r, GC_REG_PALRIDX), 0);
+    assert_int_equal(in(r, GC_REG_STATUS), 0);
+}
+
+static void test_palette_partial_sequence_leaves_palette_unchanged(void **state)
+{
+    rig *r = *state;
+    scribble(r, 5);
+    gc_rgb pal[256];
+    memcpy(pal, r->gc.pal, sizeof pal);
+    for (int comps = 1; comps <= 2; comps++) {
+        out(r, GC_REG_PALWIDX, 40);
+        for (int c = 0; c < comps; c++)
+            out(r, GC_REG_PALDATA, 0xEE);
+        out(r, GC_REG_PALWIDX, 40);        /* abandons the partial entry */
+        assert_memory_equal(pal, r->gc.pal, sizeof pal);
+        assert_int_equal(in(r, GC_REG_PALWIDX), 40);
+    }
+    /* A fresh full sequence stores only its own three values. */
+    out(r, GC_REG_PALDATA, 1);
+    out(r, GC_REG_PALDATA, 2);
+    out(r, GC_REG_PALDATA, 3);
+    pal[40] = (gc_rgb){1, 2, 3};
+    assert_memory_equal(pal, r->gc.pal, sizeof pal);
+}
+
+/* ---- invalid accesses ---------------------------------------------------- */
+
+/* One invalid access: X, Y, XEND are set (validly) first, then one access
+ * of reg: a write of value, or a read (dir 'r'). */
+typedef struct {
+    unsigned x, y, xend;
+    uint16_t reg;
+    char dir;
+    uint8_t value;
+} bad_access;
+
+/* Runs a on a scribbled board with STATUS already holding another error:
+ * its bit is set (and the old one kept), ERRCNT and stats.errors count it,
+ * video memory and palette are byte-identical, no register moves. A read
+ * returns want_read. */
+static void check_invalid(rig *r, bad_access a, uint8_t bit, int want_read)
+{
+    scribble(r, bit);
+    set_xy(r, a.x, a.y);
+    set_xend(r, a.xend);
+    uint8_t other = bit == GC_ST_RO ? GC_ST_CTRL : GC_ST_RO;
+    r->gc.status = other;
+    r->gc.errcnt = 3;
+    uint8_t *vm = malloc((size_t)W * H);
+    assert_non_null(vm);
+    memcpy(vm, r->gc.vmem, (size_t)W * H);
+    gc_rgb pal[256];
+    memcpy(pal, r->gc.pal, sizeof pal);
+    gc_board regs = r->gc;
+    gc_stats st = r->gc.stats;
+
+    if (a.dir == 'r')
+        assert_int_equal(in(r, a.reg), want_read);
+    else
+        out(r, a.reg, a.value);
+
+    assert_int_equal(r->gc.status, other | bit);
+    assert_int_equal(r->gc.errcnt, 4);
+    assert_int_equal(r->gc.stats.errors, st.errors + 1);
+    assert_int_equal(r->gc.stats.data_pixels, st.data_pixels);
+    assert_int_equal(r->gc.stats.span_fills, st.span_fills);
+    assert_int_equal(r->gc.stats.span_pixels, st.span_pixels);
+    assert_memory_equal(vm, r->gc.vmem, (size_t)W * H);
+    assert_memory_equal(pal, r->gc.pal, sizeof pal);
+    assert_int_equal(r->gc.x, regs.x);
+    assert_int_equal(r->gc.y, regs.y);
+    assert_int_equal(r->gc.xend, regs.xend);
+    assert_int_equal(r->gc.pal_widx, regs.pal_widx);
+    assert_int_equal(r->gc.pal_ridx, regs.pal_ridx);
+    /* A refused FILL still latches its value (FILL reads it back). */
+    assert_int_equal(r->gc.fill_latch, a.reg == GC_REG_FILL ? a.value : regs.fill_latch);
+    /* ... and the same through the ports. */
+    assert_int_equal(in(r, GC_REG_STATUS), other | bit);
+    assert_int_equal(in(r, GC_REG_ERRCNT), 4);
+    free(vm);
+}
+
+#define BAD_W(x, y, xend, reg, v) ((bad_access){x, y, xend, reg, 'w', v})
+#define BAD_R(x, y, reg) ((bad_access){x, y, 0, reg, 'r', 0})
+
+static void test_data_write_past_x_is_addr_error(void **s)
+{ check_invalid(*s, BAD_W(W, 3, 0, GC_REG_DATA, 0x77), GC_ST_ADDR, -1); }
+static void test_data_write_past_y_is_addr_error(void **s)
+{ check_invalid(*s, BAD_W(3, H, 0, GC_REG_DATA, 0x77), GC_ST_ADDR, -1); }
+static void test_data_write_far_off_raster_is_addr_error(void **s)
+{ check_invalid(*s, BAD_W(0xFFFF, 0xFFFF, 0, GC_REG_DATA, 0x77), GC_ST_ADDR, -1); }
+static void test_data_read_past_x_is_addr_error_reading_ff(void **s)
+{ check_invalid(*s, BAD_R(W, 3, GC_REG_DATA), GC_ST_ADDR, 0xFF); }
+static void test_data_read_past_y_is_addr_error_reading_ff(void **s)
+{ check_invalid(*s, BAD_R(3, H, GC_REG_DATA), GC_ST_ADDR, 0xFF); }
+static void test_fill_with_y_past_raster_is_span_error(void **s)
+{ check_invalid(*s, BAD_W(0, H, 5, GC_REG_FILL, 0x66), GC_ST_SPAN, -1); }
+static void test_fill_with_x_past_line_is_span_error(void **s)
+{ check_invalid(*s, BAD_W(W, 0, W, GC_REG_FILL, 0x66), GC_ST_SPAN, -1); }
+static void test_fill_with_xend_past_line_is_span_error(void **s)
+{ check_invalid(*s, BAD_W(3, 0, W, GC_REG_FILL, 0x66), GC_ST_SPAN, -1); }
+static void test_fill_with_xend_before_x_is_span_error(void **s)
+{ check_invalid(*s, BAD_W(9, 0, 8, GC_REG_FILL, 0x66), GC_ST_SPAN, -1); }
+static void test_write_to_status_is_ro_error(void **s)
+{ check_invalid(*s, BAD_W(1, 1, 1, GC_REG_STATUS, 0), GC_ST_RO, -1); }
+static void test_write_to_errcnt_is_ro_error(void **s)
+{ check_invalid(*s, BAD_W(1, 1, 1, GC_REG_ERRCNT, 0), GC_ST_RO, -1); }
+static void test_write_to_id_is_ro_error(void **s)
+{ check_invalid(*s, BAD_W(1, 1, 1, GC_REG_ID, GC_ID_VALUE), GC_ST_RO, -1); }
+static void test_write_to_rsvd_is_ro_error(void **s)
+{ check_invalid(*s, BAD_W(1, 1, 1, GC_REG_RSVD, 0xFF), GC_ST_RO, -1); }
+static void test_ctrl_undefined_bit_is_ctrl_error(void **s)
+{ check_invalid(*s, BAD_W(1, 1, 1, GC_REG_CTRL, 0x80), GC_ST_CTRL, -1); }
+/* RESET or CLEAR with an undefined bit: the whole command is ignored. */
+static void test_ctrl_reset_with_undefined_bit_is_ignored(void **s)
+{ check_invalid(*s, BAD_W(1, 1, 1, GC_REG_CTRL, GC_CTRL_RESET | 0x04), GC_ST_CTRL, -1); }
+static void test_ctrl_clear_with_undefined_bit_is_ignored(void **s)
+{ check_invalid(*s, BAD_W(1, 1, 1, GC_REG_CTRL, GC_CTRL_CLEAR | 0x10), GC_ST_CTRL, -1); }
+
+static void test_errcnt_saturates_at_255_while_stats_count_on(void **state)
+{
+    rig *r = *state;
+    for (int i = 0; i < 300; i++)
+        out(r, GC_REG_RSVD, 0);
+    assert_int_equal(in(r, GC_REG_ERRCNT), 255);
+    assert_int_equal(r->gc.stats.errors, 300);
+    assert_int_equal(in(r, GC_REG_STATUS), GC_ST_RO);
+}
+
+/* ---- several boards, timing -------------------------------------------- */
+
+static void test_two_boards_never_touch_each_others_memory(void **state)
+{
+    rig *r = *state;               /* board A at 0x300, W x H */
+    gc_board b;
+    const uint16_t bbase = BASE + 0x10;
+    assert_int_equal(gc_init(&b, W + 3, H - 4, NULL, 0), 0);
+    assert_int_equal(gc_attach(&b, &r->bus, bbase, "B"), 0);
+    assert_int_equal(gc_attach(&b, &r->bus, BASE + 8, "B2"), -1); /* overlaps A */
+
+    hwt_rng g = {77};
+    for (int k = 0; k < 200; k++) {
+        unsigned y = hwt_below(&g, H), x0 = hwt_below(&g, W), x1 = x0 + hwt_below(&g, W - x0);
+        hwt_fill_span(&r->bus, BASE, x0, x1, y, (uint8_t)(1 + hwt_below(&g, 255)));
+        uint8_t v = (uint8_t)(1 + hwt_below(&g, 255));
+        hwt_poke_run(&r->bus, BASE, x0, y, &v, 1);
+    }
+    out(r, GC_REG_PALWIDX, 0);
+    out(r, GC_REG_PALDATA, 9);
+    out(r, GC_REG_PALDATA, 9);
+    out(r, GC_REG_PALDATA, 9);
+    for (size_t i = 0; i < (size_t)b.w * b.h; i++)
+        assert_int_equal(b.vmem[i], 0);
+    assert_int_equal(b.pal[0].r, 0);
+    assert_int_equal(b.stats.reads + b.stats.writes, 0);
+    assert_int_equal(b.x, 0);
+
+    /* And the other way round: B's traffic leaves A alone. */
+    uint8_t *vm = malloc((size_t)W * H);
+    assert_non_null(vm);
+    memcpy(vm, r->gc.vmem, (size_t)W * H);
+    gc_stats ast = r->gc.stats;
+    hwt_fill_span(&r->bus, bbase, 0, (unsigned)b.w - 1, 0, 0x42);
+    hwt_poke_run(&r->bus, bbase, 5, (unsigned)b.h - 1, (const uint8_t *)"xyz", 3);
+    isa_outb(&r->bus, (uint16_t)(bbase + GC_REG_CTRL), GC_CTRL_RESET);
+    assert_memory_equal(vm, r->gc.vmem, (size_t)W * H);
+    assert_int_equal(r->gc.stats.writes, ast.writes);
+    assert_int_equal(r->gc.pal[0].r, 9);
+    assert_int_equal(b.stats.span_fills, 1);
+    free(vm);
+    gc_free(&b);
+}
+
+static void test_modeled_time_is_accesses_plus_filled_pixels(void **state)
+{
+    rig *r = *state;
+    hwt_fill_span(&r->bus, BASE, 0, W - 1, 0, 1);     /* 7 writes, W pixels */
+    (void)in(r, GC_REG_STATUS);                      /* 1 read */
+    gc_timing def = GC_TIMING_DEFAULT;
+    assert_true(def.io_us == 1.0 && def.fill_px_us == 0.1);
+    assert_float_equal(gc_modeled_us(&r->gc.stats, &def), 8 * 1.0 + W * 0.1, 1e-9);
+    gc_timing slow = {2.5, 0.5};
+    assert_float_equal(gc_modeled_us(&r->gc.stats, &slow), 8 * 2.5 + W * 0.5, 1e-9);
+    assert_float_equal(gc_modeled_us(&r->gc.stats, NULL), 8 * 1.0 + W * 0.1, 1e-9);
+}
+
+#define T(f) cmocka_unit_test_setup_teardown(f, rig_setup, rig_teardown)
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_init_rejects_raster_out_of_range),
+        cmocka_unit_test(test_init_reports_out_of_memory),
+        T(test_reset_values_of_every_register),
+        T(test_ctrl_reset_restores_power_on_values_and_keeps_stats),
+        T(test_ctrl_reset_with_clear_is_reset),
+        T(test_ctrl_clear_clears_status_and_errcnt_only),
+        T(test_ctrl_reads_zero_and_zero_command_does_nothing),
+        T(test_address_registers_assemble_lo_hi_bytes),
+        T(test_data_write_auto_increments_and_reads_back),
+        T(test_data_counts_pixels_and_every_access),
+        T(test_span_fill_equals_pixel_pokes),
+        T(test_fill_read_returns_last_value_written),
+        T(test_palette_three_writes_store_entry_and_auto_increment),
+        T(test_palette_write_index_wraps_255_to_0),
+        T(test_palette_reads_back_every_entry),
+        T(test_palette_partial_sequence_leaves_palette_unchanged),
+        T(test_data_write_past_x_is_addr_error),
+        T(test_data_write_past_y_is_addr_error),
+        T(test_data_write_far_off_raster_is_addr_error),
+        T(test_data_read_past_x_is_addr_error_reading_ff),
+        T(test_data_read_past_y_is_addr_error_reading_ff),
+        T(test_fill_with_y_past_raster_is_span_error),
+        T(test_fill_with_x_past_line_is_span_error),
+        T(test_fill_with_xend_past_line_is_span_error),
+        T(test_fill_with_xend_before_x_is_span_error),
+        T(test_write_to_status_is_ro_error),
+        T(test_write_to_errcnt_is_ro_error),
+        T(test_write_to_id_is_ro_error),
+        T(test_write_to_rsvd_is_ro_error),
+        T(test_ctrl_undefined_bit_is_ctrl_error),
+        T(test_ctrl_reset_with_undefined_bit_is_ignored),
+        T(test_ctrl_clear_with_undefined_bit_is_ignored),
+        T(test_errcnt_saturates_at_255_while_stats_count_on),
+        T(test_two_boards_never_touch_each_others_memory),
+        T(test_modeled_time_is_accesses_plus_filled_pixels),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
