@@ -1,0 +1,340 @@
+/*
+ * hw/trace.c — the text bus trace (docs/registers.md, "Trace").
+ *
+ * Writing: a head that declares every board, then one line per bus access,
+ * formatted by hand because the driver may trace millions of accesses.
+ * Replaying: line by line through one fixed buffer, so memory is bounded by
+ * the boards the head declares, whatever the trace's length.
+ */
+#include "hw/trace.h"
+
+#include <stdarg.h>
+#include <string.h>
+
+#define TRACE_MAGIC     "domeblend-trace"
+#define TRACE_VERSION   "1"
+#define TRACE_LINE_MAX  255  /* characters per line, without the newline */
+#define TRACE_MAX_TOK   6    /* more than any statement has, to see extras */
+#define TRACE_TOK_SHOW  "%.40s" /* how much of a bad token a message quotes */
+
+#ifdef __GNUC__
+#define TRACE_PRINTF(f, a) __attribute__((format(printf, f, a)))
+#else
+#define TRACE_PRINTF(f, a)
+#endif
+
+int trace_write_head(FILE *f, const trace_board_decl *boards, int n)
+{
+    if (!f || n < 0 || (n > 0 && !boards))
+        return -1;
+    if (fputs(TRACE_MAGIC " " TRACE_VERSION "\n", f) < 0)
+        return -1;
+    for (int i = 0; i < n; i++)
+        if (fprintf(f, "board %s 0x%03X %d %d\n", boards[i].name, (unsigned)boards[i].base,
+                    boards[i].w, boards[i].h) < 0)
+            return -1;
+    return ferror(f) ? -1 : 0;
+}
+
+void trace_sink_file(void *ctx, char dir, uint16_t port, uint8_t value)
+{
+    static const char hex[] = "0123456789ABCDEF";
+    /* "w 0xPPPP 0xVV\n": same bytes as fprintf("%c 0x%04X 0x%02X\n"). A
+     * write error stays in the stream's error flag for the caller's ferror. */
+    const char line[14] = {
+        dir, ' ', '0', 'x',
+        hex[(port >> 12) & 0xF], hex[(port >> 8) & 0xF], hex[(port >> 4) & 0xF], hex[port & 0xF],
+        ' ', '0', 'x', hex[value >> 4], hex[value & 0xF], '\n',
+    };
+    fwrite(line, 1, sizeof line, (FILE *)ctx);
+}
+
+/* ---- replay ---------------------------------------------------------- */
+
+typedef struct {
+    FILE *f;
+    long lineno;
+    char buf[TRACE_LINE_MAX + 1];
+    char *tok[TRACE_MAX_TOK];
+    int ntok;
+} trace_reader;
+
+TRACE_PRINTF(3, 4)
+static int trace_fail(trace_error *err, long line, const char *fmt, ...)
+{
+    va_list ap;
+    err->line = line;
+    va_start(ap, fmt);
+    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+    va_end(ap);
+    return -1;
+}
+
+/* Next line into rd->buf (newline and a trailing CR removed). 1: a line,
+ * 0: end of file, -1: error in err. */
+static int trace_read_line(trace_reader *rd, trace_error *err)
+{
+    size_t n = 0;
+    int c, any = 0;
+    while ((c = getc(rd->f)) != EOF) {
+        any = 1;
+        if (c == '\n')
+            break;
+        if (c == '\0')
+            return trace_fail(err, rd->lineno + 1, "NUL byte in line");
+        if (n == TRACE_LINE_MAX)
+            return trace_fail(err, rd->lineno + 1, "line longer than %d characters",
+                              TRACE_LINE_MAX);
+        rd->buf[n++] = (char)c;
+    }
+    if (c == EOF && ferror(rd->f))
+        return trace_fail(err, rd->lineno + 1, "read error");
+    if (!any)
+        return 0;
+    if (n > 0 && rd->buf[n - 1] == '\r')
+        n--;
+    rd->buf[n] = '\0';
+    rd->lineno++;
+    return 1;
+}
+
+/* Splits rd->buf at blanks, up to a '#' comment. */
+static void trace_tokenize(trace_reader *rd)
+{
+    char *s = rd->buf;
+    rd->ntok = 0;
+    for (;;) {
+        while (*s == ' ' || *s == '\t')
+            s++;
+        if (*s == '\0' || *s == '#')
+            return;
+        if (rd->ntok < TRACE_MAX_TOK)
+            rd->tok[rd->ntok++] = s;
+        while (*s && *s != ' ' && *s != '\t' && *s != '#')
+            s++;
+        if (*s == '#') {
+            *s = '\0';
+            return;
+        }
+        if (*s)
+            *s++ = '\0';
+    }
+}
+
+/* "0x" then 1.. hex digits. *v saturates at 0xFFFFFFFF so a huge number
+ * still reads as out of range. 0, or -1 on bad syntax. */
+static int trace_parse_hex(const char *s, unsigned long *v)
+{
+    if (s[0] != '0' || (s[1] != 'x' && s[1] != 'X') || s[2] == '\0')
+        return -1;
+    unsigned long acc = 0;
+    for (s += 2; *s; s++) {
+        int d;
+        if (*s >= '0' && *s <= '9')
+            d = *s - '0';
+        else if (*s >= 'a' && *s <= 'f')
+            d = *s - 'a' + 10;
+        else if (*s >= 'A' && *s <= 'F')
+            d = *s - 'A' + 10;
+        else
+            return -1;
+        acc = acc > 0x0FFFFFFFul ? 0xFFFFFFFFul : acc * 16 + (unsigned long)d;
+    }
+    *v = acc;
+    return 0;
+}
+
+/* Decimal digits; *v saturates like trace_parse_hex. 0, or -1. */
+static int trace_parse_dec(const char *s, unsigned long *v)
+{
+    if (*s == '\0')
+        return -1;
+    unsigned long acc = 0;
+    for (; *s; s++) {
+        if (*s < '0' || *s > '9')
+            return -1;
+        acc = acc > 99999999ul ? 0xFFFFFFFFul : acc * 10 + (unsigned long)(*s - '0');
+    }
+    *v = acc;
+    return 0;
+}
+
+/* [A-Za-z0-9_-]{1,ISA_NAME_MAX-1} */
+static int trace_name_ok(const char *s)
+{
+    size_t n = strlen(s);
+    if (n < 1 || n > ISA_NAME_MAX - 1)
+        return 0;
+    for (; *s; s++) {
+        char c = *s;
+        if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+              c == '_' || c == '-'))
+            return 0;
+    }
+    return 1;
+}
+
+static int trace_parse_dim(const trace_reader *rd, const char *what, const char *s, int *out,
+                           trace_error *err)
+{
+    unsigned long v;
+    if (trace_parse_dec(s, &v) < 0)
+        return trace_fail(err, rd->lineno, "bad %s '" TRACE_TOK_SHOW "': expected a number",
+                          what, s);
+    if (v < 1 || v > GC_MAX_DIM)
+        return trace_fail(err, rd->lineno, "%s " TRACE_TOK_SHOW " out of range 1..%d", what, s,
+                          GC_MAX_DIM);
+    *out = (int)v;
+    return 0;
+}
+
+/* "board NAME 0xBASE W H": checks it, then builds and maps the board. */
+static int trace_add_board(const trace_reader *rd, trace_replay *r, trace_error *err)
+{
+    long ln = rd->lineno;
+    if (rd->ntok != 5)
+        return trace_fail(err, ln, "expected 'board NAME 0xBASE W H'");
+    const char *name = rd->tok[1];
+    if (!trace_name_ok(name))
+        return trace_fail(err, ln, "bad board name '" TRACE_TOK_SHOW "': 1..%d of A-Z a-z 0-9 _ -",
+                          name, ISA_NAME_MAX - 1);
+    unsigned long base;
+    if (trace_parse_hex(rd->tok[2], &base) < 0)
+        return trace_fail(err, ln, "bad base port '" TRACE_TOK_SHOW "': expected 0xPPPP",
+                          rd->tok[2]);
+    if (base > 0xFFFFul)
+        return trace_fail(err, ln, "port " TRACE_TOK_SHOW " out of range", rd->tok[2]);
+    if (base + GC_PORT_COUNT > ISA_PORT_SPACE)
+        return trace_fail(err, ln, "board %s at 0x%04lX runs past port 0xFFFF", name, base);
+    int w, h;
+    if (trace_parse_dim(rd, "width", rd->tok[3], &w, err) < 0 ||
+        trace_parse_dim(rd, "height", rd->tok[4], &h, err) < 0)
+        return -1;
+    if (r->nboards >= ISA_MAX_DEVICES)
+        return trace_fail(err, ln, "more than %d boards", ISA_MAX_DEVICES);
+    for (int i = 0; i < r->nboards; i++) {
+        const trace_board_decl *o = &r->decl[i];
+        if (strcmp(o->name, name) == 0)
+            return trace_fail(err, ln, "board %s declared twice", name);
+        if (base < (unsigned long)o->base + GC_PORT_COUNT && o->base < base + GC_PORT_COUNT)
+            return trace_fail(err, ln, "board %s overlaps board %s", name, o->name);
+    }
+
+    int i = r->nboards;
+    char gerr[128];
+    if (gc_init(&r->gc[i], w, h, gerr, sizeof gerr) < 0)
+        return trace_fail(err, ln, "board %s: %s", name, gerr);
+    trace_board_decl *d = &r->decl[i];
+    memset(d, 0, sizeof *d);
+    memcpy(d->name, name, strlen(name) + 1);
+    d->base = (uint16_t)base;
+    d->w = w;
+    d->h = h;
+    r->nboards++;
+    /* Cannot fail: the range was checked against every board above. */
+    return gc_attach(&r->gc[i], &r->bus, d->base, d->name) < 0
+               ? trace_fail(err, ln, "board %s: cannot map its ports", name)
+               : 0;
+}
+
+/* "w 0xPPPP 0xVV" / "r 0xPPPP 0xVV": replays one access. */
+static int trace_do_access(const trace_reader *rd, trace_replay *r, trace_error *err)
+{
+    long ln = rd->lineno;
+    if (rd->ntok < 3)
+        return trace_fail(err, ln, "expected '%s 0xPPPP 0xVV'", rd->tok[0]);
+    if (rd->ntok > 3)
+        return trace_fail(err, ln, "unexpected '" TRACE_TOK_SHOW "' after the value", rd->tok[3]);
+    unsigned long port, value;
+    if (trace_parse_hex(rd->tok[1], &port) < 0)
+        return trace_fail(err, ln, "bad port '" TRACE_TOK_SHOW "': expected 0xPPPP", rd->tok[1]);
+    if (port > 0xFFFFul)
+        return trace_fail(err, ln, "port " TRACE_TOK_SHOW " out of range", rd->tok[1]);
+    if (trace_parse_hex(rd->tok[2], &value) < 0)
+        return trace_fail(err, ln, "bad value '" TRACE_TOK_SHOW "': expected 0xVV", rd->tok[2]);
+    if (value > 0xFFul)
+        return trace_fail(err, ln, "value " TRACE_TOK_SHOW " out of range", rd->tok[2]);
+
+    if (rd->tok[0][0] == 'w') {
+        isa_outb(&r->bus, (uint16_t)port, (uint8_t)value);
+    } else if (isa_inb(&r->bus, (uint16_t)port) != value) {
+        if (r->read_mismatches++ == 0)
+            r->first_mismatch_line = ln;
+    }
+    r->accesses++;
+    return 0;
+}
+
+static int trace_is_access(const char *t)
+{
+    return (t[0] == 'w' || t[0] == 'r') && t[1] == '\0';
+}
+
+/* The statement on the current line; *phase: 0 before the magic line,
+ * 1 in the board declarations, 2 once an access has been seen. */
+static int trace_statement(const trace_reader *rd, trace_replay *r, int *phase, trace_error *err)
+{
+    const char *t0 = rd->tok[0];
+    if (*phase == 0) {
+        if (strcmp(t0, TRACE_MAGIC) != 0 || rd->ntok != 2)
+            return trace_fail(err, rd->lineno, "expected '" TRACE_MAGIC " " TRACE_VERSION "'");
+        if (strcmp(rd->tok[1], TRACE_VERSION) != 0)
+            return trace_fail(err, rd->lineno,
+                              "unsupported trace version '" TRACE_TOK_SHOW "' (expected "
+                              TRACE_VERSION ")", rd->tok[1]);
+        *phase = 1;
+        return 0;
+    }
+    if (strcmp(t0, "board") == 0) {
+        if (*phase == 2)
+            return trace_fail(err, rd->lineno, "board line after the first access");
+        return trace_add_board(rd, r, err);
+    }
+    if (!trace_is_access(t0))
+        return trace_fail(err, rd->lineno,
+                          *phase == 1 ? "expected 'board', 'w' or 'r'" : "expected 'w' or 'r'");
+    if (*phase == 1) {
+        if (r->nboards == 0)
+            return trace_fail(err, rd->lineno, "no board declared");
+        *phase = 2;
+    }
+    return trace_do_access(rd, r, err);
+}
+
+int trace_replay_file(FILE *f, trace_replay *out, trace_error *err)
+{
+    trace_error local;
+    if (!err)
+        err = &local;
+    err->line = 0;
+    err->msg[0] = '\0';
+    memset(out, 0, sizeof *out);
+    isa_bus_init(&out->bus);
+
+    trace_reader rd = {.f = f, .lineno = 0};
+    int phase = 0, rc;
+    while ((rc = trace_read_line(&rd, err)) > 0) {
+        trace_tokenize(&rd);
+        if (rd.ntok == 0)
+            continue; /* blank or comment */
+        if ((rc = trace_statement(&rd, out, &phase, err)) < 0)
+            break;
+    }
+    if (rc == 0 && phase == 0)
+        rc = trace_fail(err, rd.lineno, "missing '" TRACE_MAGIC " " TRACE_VERSION "' head");
+    else if (rc == 0 && out->nboards == 0)
+        rc = trace_fail(err, rd.lineno, "no board declared");
+    if (rc < 0) {
+        trace_replay_free(out);
+        return -1;
+    }
+    return 0;
+}
+
+void trace_replay_free(trace_replay *r)
+{
+    for (int i = 0; i < r->nboards; i++)
+        gc_free(&r->gc[i]);
+    r->nboards = 0;
+    isa_bus_init(&r->bus); /* its mappings pointed at the freed boards */
+}
