@@ -1,6 +1,7 @@
 /* tests/test_scene.c — scene files, version 1 (blend/scene.c,
  * docs/scene-format.md): every statement, every error class, and the
  * channel input handed to the planner. */
+#include <dirent.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -640,6 +641,57 @@ static void test_doc_example_parses(void **state)
     scene_free(&s);
 }
 
+/* Checks one fixture against its first line, "# expect: LINE: FIELD: MSG". */
+static void check_bad_fixture(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        fail_msg("%s: cannot open", path);
+    static char text[64 * 1024];
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = '\0';
+    int line, off = 0;
+    if (sscanf(text, "# expect: %d: %n", &line, &off) != 1 || off == 0)
+        fail_msg("%s: no '# expect: LINE: FIELD: MSG' first line", path);
+    const char *fld = text + off;
+    const char *sep = strstr(fld, ": ");
+    const char *eol = strpbrk(fld, "\r\n");
+    if (!sep || !eol || sep > eol)
+        fail_msg("%s: bad expect line", path);
+    scene s;
+    blend_error err;
+    int rc = parse(text, n, &s, &err);
+    size_t flen = (size_t)(sep - fld), mlen = (size_t)(eol - sep - 2);
+    if (rc != -1 || err.line != line || strlen(err.field) != flen ||
+        memcmp(err.field, fld, flen) != 0 || strlen(err.msg) != mlen ||
+        memcmp(err.msg, sep + 2, mlen) != 0)
+        fail_msg("%s: got %d: %s: %s", path, err.line, err.field, err.msg);
+    assert_failed_empty(rc, &s);
+}
+
+/* Every fixtures/bad/ scene fails exactly as its first line says, so the
+ * CLI tests may rely on those messages. */
+static void test_bad_fixtures_fail_as_they_expect(void **state)
+{
+    (void)state;
+    DIR *d = opendir("fixtures/bad");
+    if (!d)
+        fail_msg("fixtures/bad: cannot open (run from the top folder)");
+    int checked = 0;
+    for (struct dirent *e; (e = readdir(d)) != NULL;) {
+        size_t len = strlen(e->d_name);
+        if (len < 6 || strcmp(e->d_name + len - 6, ".scene") != 0)
+            continue;
+        char path[512];
+        snprintf(path, sizeof path, "fixtures/bad/%s", e->d_name);
+        check_bad_fixture(path);
+        checked++;
+    }
+    closedir(d);
+    assert_true(checked >= 8);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -658,6 +710,7 @@ int main(void)
         cmocka_unit_test(test_channel_input_copies_rows_and_scene_settings),
         cmocka_unit_test(test_odd_raster_default_centre_is_exact_half),
         cmocka_unit_test(test_doc_example_parses),
+        cmocka_unit_test(test_bad_fixtures_fail_as_they_expect),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
