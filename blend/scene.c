@@ -760,13 +760,10 @@ static void scene_defaults(scene *s)
 
 int scene_parse(const char *text, size_t len, scene *s, blend_error *err)
 {
-    parser *p = calloc(1, sizeof *p);   /* ~5 KiB: kept off the caller's stack */
+    /* ~4.6 KiB on the stack: the rows are the only allocation (scene.h). */
+    parser state = {0}, *p = &state;
     memset(err, 0, sizeof *err);
     scene_defaults(s);
-    if (!p) {
-        snprintf(err->msg, sizeof err->msg, "out of memory");
-        return -1;
-    }
     p->s = s;
     p->err = err;
     int rc = 0;
@@ -783,7 +780,6 @@ int scene_parse(const char *text, size_t len, scene *s, blend_error *err)
     }
     if (rc == 0)
         rc = finish(p, p->line + 1);
-    free(p);
     if (rc != 0) {
         scene_free(s);
         return -1;
