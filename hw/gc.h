@@ -89,7 +89,8 @@ void gc_io_write(void *dev, uint16_t offset, uint8_t value);
 /* Maps the board's GC_PORT_COUNT ports at base on bus. 0 or -1 (overlap). */
 int gc_attach(gc_board *gc, isa_bus *bus, uint16_t base, const char *name);
 
-/* Modeled ISA time (docs/registers.md, "Timing model"). */
+/* Modeled ISA time (docs/registers.md, "Timing model"): (reads + writes)
+ * io_us + span_pixels fill_px_us. gc_modeled_us takes t NULL as the default. */
 typedef struct {
     double io_us;       /* per 8-bit I/O access; default 1.0 */
     double fill_px_us;  /* per pixel written by FILL; default 0.1 */

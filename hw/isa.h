@@ -44,7 +44,8 @@ typedef struct {
 void isa_bus_init(isa_bus *bus);
 
 /* Registers [base, base+len) for dev. Returns 0, or -1 when the range
- * overlaps another device, wraps past 0xFFFF, len is 0 or the map is full. */
+ * overlaps another device, wraps past 0xFFFF, len is 0 or the map is full.
+ * A NULL rd makes the ports read 0xFF; a NULL wr drops writes. */
 int isa_bus_map(isa_bus *bus, uint16_t base, uint16_t len, isa_read_fn rd,
                 isa_write_fn wr, void *dev, const char *name);
 

@@ -27,7 +27,8 @@ typedef struct {
 /* Writes the head. Returns 0, or -1 on a write error. */
 int trace_write_head(FILE *f, const trace_board_decl *boards, int n);
 
-/* An isa_trace_fn: ctx is a FILE *; writes one access line. */
+/* An isa_trace_fn: ctx is a FILE *; writes one access line. A write error
+ * stays in the stream's error flag: check ferror(f) when done. */
 void trace_sink_file(void *ctx, char dir, uint16_t port, uint8_t value);
 
 /* Error of replay: line number (0: none) and message. */

@@ -288,6 +288,31 @@ static void test_replay_of_head_only_gives_power_on_boards(void **state)
     free(r);
 }
 
+/* The example of docs/registers.md, "Trace". */
+static void test_replay_of_datasheet_example(void **state)
+{
+    (void)state;
+    trace_replay *r = new_replay();
+    trace_error e;
+    assert_int_equal(replay_text("domeblend-trace 1\n"
+                                 "board A 0x300 64 48\n"
+                                 "w 0x0300 0x05\n"
+                                 "w 0x0301 0x00\n"
+                                 "w 0x0302 0x02\n"
+                                 "w 0x0303 0x00\n"
+                                 "w 0x0304 0x07\n"
+                                 "w 0x0300 0x05\n"
+                                 "r 0x0304 0x07\n"
+                                 "r 0x030E 0xDB\n",
+                                 r, &e), 0);
+    assert_int_equal(r->accesses, 8);
+    assert_int_equal(r->read_mismatches, 0);
+    assert_int_equal(r->gc[0].vmem[2 * 64 + 5], 7);
+    assert_int_equal(r->gc[0].x, 6);
+    trace_replay_free(r);
+    free(r);
+}
+
 /* ---- replay errors ----------------------------------------------------- */
 
 #define HEAD "domeblend-trace 1\nboard A 0x300 8 8\n"
@@ -432,6 +457,7 @@ int main(void)
         cmocka_unit_test(test_replay_counts_read_mismatches_and_first_line),
         cmocka_unit_test(test_replay_ignores_comments_blank_lines_and_crlf),
         cmocka_unit_test(test_replay_of_head_only_gives_power_on_boards),
+        cmocka_unit_test(test_replay_of_datasheet_example),
         cmocka_unit_test(test_replay_errors_name_the_line_and_free_everything),
         cmocka_unit_test(test_replay_rejects_nul_byte),
         cmocka_unit_test(test_replay_rejects_lines_longer_than_255),
