@@ -1,0 +1,352 @@
+/*
+ * sim/gen.c — `domeblend gen`: a two-channel dome scene with ground-truth
+ * projectors (design 5, docs/dome-model.md "The generated scene"), laid out
+ * like the 2E6: two opposite fisheyes whose 183-degree fields overlap in a
+ * 3-degree band at the equator (thesis, "Blending Region Definition").
+ */
+#include "sim/dome.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim/atomic.h"
+#include "sim/cmd.h"
+
+#define GEN_RADIUS_SHARE 0.48   /* image circle inside the raster */
+
+void dome_gen_defaults(dome_gen_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->raster = 1024;
+    o->fov = 183.0;
+    o->radius = 0.0;
+    o->band = 3.0;
+    o->step = 10.0;
+}
+
+static double gen_radius(const dome_gen_opts *o)
+{
+    return o->radius > 0.0 ? o->radius : GEN_RADIUS_SHARE * o->raster;
+}
+
+static int gen_rows(const dome_gen_opts *o)
+{
+    /* Azimuths 0, step, 2 step, ... below 360: a closed loop. */
+    return (int)ceil(360.0 / o->step - 1e-9);
+}
+
+/* The ranges gen accepts: those of the scene parser, plus a loop of 4 or
+ * more rows. 0, or -1 with err. */
+static int gen_check(const dome_gen_opts *o, char *err, size_t errlen)
+{
+    const char *bad = NULL;
+    double off2 = o->offset[0] * o->offset[0] + o->offset[1] * o->offset[1] +
+                  o->offset[2] * o->offset[2];
+    if (o->raster < 2 || o->raster > BLEND_MAX_DIM)
+        bad = "raster must be 2..16384";
+    else if (!(o->fov >= 1.0 && o->fov < 360.0))
+        bad = "fov must be 1..360 degrees (360 excluded)";
+    else if (!(isfinite(o->radius) && gen_radius(o) < 1e6))
+        bad = "radius must be a number of pixels below 1e6";
+    else if (!(o->band > 0.0 && o->band < 90.0))
+        bad = "band must lie strictly between 0 and 90 degrees";
+    else if (!(o->step >= 360.0 / SCENE_MAX_ROWS && o->step <= 90.0))
+        bad = "step must be 0.087890625..90 degrees (4..4096 rows)";
+    else if (!(off2 < 1.0))
+        bad = "offset must lie inside the unit dome (|offset| < 1)";
+    else if (!(o->tilt > -90.0 && o->tilt < 90.0))
+        bad = "tilt must lie strictly between -90 and 90 degrees";
+    else if (!(isfinite(o->drift[0]) && isfinite(o->drift[1]) && fabs(o->drift[0]) < 1e6 &&
+               fabs(o->drift[1]) < 1e6 && fabs(o->drift[2]) <= 360.0))
+        bad = "drift must be DX,DY below 1e6 px and ROT within +-360 degrees";
+    if (bad) {
+        snprintf(err, errlen, "%s", bad);
+        return -1;
+    }
+    return 0;
+}
+
+/* The shortest decimal that reads back as x: the scene reproduces the model
+ * bit for bit without printing 491.51999999999998 for 491.52, and in fixed
+ * notation where that is exact (10, not 1e+01). */
+static void put_num(FILE *f, double x)
+{
+    char buf[64];
+    x = x == 0.0 ? 0.0 : x;     /* no "-0" */
+    for (int prec = 0; prec <= 17; prec++) {
+        snprintf(buf, sizeof buf, "%.*f", prec, x);
+        if (strtod(buf, NULL) == x) {
+            fputs(buf, f);
+            return;
+        }
+    }
+    fprintf(f, "%.17g", x);     /* tiny or huge: exponent form */
+}
+
+/* " KEY v1 v2 ..." (sep between the values: " " in a scene, "," on the
+ * command line that the header comment repeats). */
+static void put_key(FILE *f, const char *key, const double *v, int n, char sep)
+{
+    fprintf(f, " %s ", key);
+    for (int k = 0; k < n; k++) {
+        if (k)
+            fputc(sep, f);
+        put_num(f, v[k]);
+    }
+}
+
+/* Channel A looks up, B down; B is A turned over about the y axis, so the
+ * tilt turns both axes the same way (toward azimuth 0 at the top) and B's
+ * raster is A's mirrored in y (raster right is azimuth 0 in both). */
+static void gen_projector(const dome_gen_opts *o, int side, scene_projector *p)
+{
+    memset(p, 0, sizeof *p);
+    p->present = 1;
+    p->fov_deg = o->fov;
+    p->radius_px = gen_radius(o);
+    p->cx = p->cy = o->raster / 2.0;
+    for (int k = 0; k < 3; k++)
+        p->pos[k] = side * o->offset[k];
+    p->aim_az = side > 0 ? 0.0 : 180.0;
+    p->aim_el = side * (90.0 - o->tilt);
+    if (side > 0)
+        for (int k = 0; k < 3; k++)
+            p->drift[k] = o->drift[k];
+    p->band_deg = o->band;
+    p->side = side;
+}
+
+static void dome_point(double lat_deg, double az_deg, double v[3])
+{
+    double cl = cos(lat_deg * DOME_DEG);
+    v[0] = cl * cos(az_deg * DOME_DEG);
+    v[1] = cl * sin(az_deg * DOME_DEG);
+    v[2] = sin(lat_deg * DOME_DEG);
+}
+
+/* One channel block. The indicators are the perceived raster positions of
+ * the dome marks (thesis Figure 7): through the drifted model, or with
+ * o->stale through the model before the drift while the projector line
+ * keeps it. Returns the count of marks the lens field misses. */
+static int gen_channel(const dome_gen_opts *o, FILE *f, const char *name, int port, int side)
+{
+    scene_projector sp, seen;
+    dome_projector meas;
+    gen_projector(o, side, &sp);
+    seen = sp;
+    if (o->stale)
+        seen.drift[0] = seen.drift[1] = seen.drift[2] = 0.0;
+    /* gen_check has made the lens valid. */
+    (void)dome_projector_init(&meas, &seen);
+
+    /* The quadrant origin: where the lens axis lands, as measured. */
+    double axis[3], ccx, ccy;
+    for (int k = 0; k < 3; k++)
+        axis[k] = meas.pos[k] + meas.a[k];
+    (void)dome_dome_to_raster(&meas, axis, &ccx, &ccy);
+    fprintf(f, "\nchannel %s port 0x%03X\n", name, port);
+    fprintf(f, "center %.6f %.6f\n", ccx, ccy);
+    fputs("projector", f);
+    put_key(f, "fov", &sp.fov_deg, 1, ' ');
+    put_key(f, "radius", &sp.radius_px, 1, ' ');
+    put_key(f, "center", (const double[]){sp.cx, sp.cy}, 2, ' ');
+    put_key(f, "pos", sp.pos, 3, ' ');
+    put_key(f, "aim", (const double[]){sp.aim_az, sp.aim_el}, 2, ' ');
+    put_key(f, "roll", &sp.roll_deg, 1, ' ');
+    put_key(f, "drift", sp.drift, 3, ' ');
+    put_key(f, "band", &sp.band_deg, 1, ' ');
+    fprintf(f, " side %+d\n", sp.side);
+    int n = gen_rows(o), missed = 0;
+    for (int k = 0; k < n; k++) {
+        double az = k * o->step, lat = (k % 2 == 0 ? 0.5 : -0.5) * o->band;
+        double vc[3], va[3], xc, yc, xa, ya;
+        dome_point(0.0, az, vc);
+        dome_point(lat, az, va);
+        missed += dome_dome_to_raster(&meas, vc, &xc, &yc) != 0;
+        missed += dome_dome_to_raster(&meas, va, &xa, &ya) != 0;
+        fputs("indicator ", f);
+        put_num(f, az);
+        fprintf(f, " %.6f %.6f %.6f %.6f %s\n", xc, yc, xa, ya, side * lat > 0.0 ? "inner" : "outer");
+    }
+    return missed;
+}
+
+int dome_gen_write(const dome_gen_opts *o, FILE *f, char *err, size_t errlen)
+{
+    if (gen_check(o, err, errlen) != 0)
+        return -1;
+    double radius = gen_radius(o);
+    fprintf(f, "domeblend-scene 1\n# domeblend gen --raster %d", o->raster);
+    put_key(f, "--fov", &o->fov, 1, ',');
+    put_key(f, "--radius", &radius, 1, ',');
+    put_key(f, "--band", &o->band, 1, ',');
+    put_key(f, "--step", &o->step, 1, ',');
+    put_key(f, "--offset", o->offset, 3, ',');
+    put_key(f, "--tilt", &o->tilt, 1, ',');
+    put_key(f, "--drift", o->drift, 3, ',');
+    fputs(o->stale ? " --stale\n" : "\n", f);
+    fprintf(f, "# Two opposite f-theta projectors (the 2E6 layout); docs/dome-model.md.\n");
+    if (o->stale)
+        fprintf(f, "# stale: channel A's indicators were measured before its drift.\n");
+    fprintf(f, "raster %d %d\nkmax 255\nramp linear\nmethod quadrant\nresponse gamma 1 black 0\n",
+            o->raster, o->raster);
+    int missed = gen_channel(o, f, "A", 0x300, +1);
+    missed += gen_channel(o, f, "B", 0x310, -1);
+    if (missed)
+        fprintf(f, "# note: %d indicator(s) lie outside their lens field "
+                   "(extrapolated f-theta positions)\n", missed);
+    if (fflush(f) != 0 || ferror(f)) {
+        snprintf(err, errlen, "write error");
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- the command */
+
+static const char gen_usage[] =
+    "usage: domeblend gen [--raster N] [--fov DEG] [--radius PX] [--band DEG] [--step DEG]\n"
+    "                     [--offset X,Y,Z] [--tilt DEG] [--drift DX,DY,ROT] [--stale]\n"
+    "                     [-o SCENE]\n"
+    "\n"
+    "Writes a two-channel dome scene with ground-truth projector models (the\n"
+    "2E6 layout): channel A (port 0x300) looks up and shows latitudes > 0,\n"
+    "channel B (port 0x310) looks down; indicators every STEP degrees of\n"
+    "azimuth on the seam, associated ones alternately at +-BAND/2.\n"
+    "\n"
+    "  --raster N          raster N x N (default 1024)\n"
+    "  --fov DEG           f-theta lens field (default 183)\n"
+    "  --radius PX         raster radius of the field's rim (default 0.48 N)\n"
+    "  --band DEG          blend band width on the dome (default 3)\n"
+    "  --step DEG          indicator spacing in azimuth (default 10)\n"
+    "  --offset X,Y,Z      channel A at +offset, B at -offset (dome radii)\n"
+    "  --tilt DEG          both lens axes tilted from vertical toward azimuth 0\n"
+    "  --drift DX,DY,ROT   channel A's light-valve drift: px, px, degrees\n"
+    "  --stale             indicators as measured before the drift\n"
+    "  -o SCENE            write SCENE (whole or not at all); default stdout\n"
+    "\n"
+    "See docs/dome-model.md.\n";
+
+/* "X,Y,Z" into v[3]. 0, or -1 with a message. */
+static int gen_parse_triple(const char *opt, const char *text, double lo, double hi, double v[3])
+{
+    char buf[256];
+    if (strlen(text) >= sizeof buf) {
+        cli_error("gen: %s: value too long", opt);
+        return -1;
+    }
+    strcpy(buf, text);
+    char *part = buf;
+    for (int k = 0; k < 3; k++) {
+        char *comma = strchr(part, ',');
+        if ((k < 2) != (comma != NULL)) {
+            cli_error("gen: %s: '%s' is not three numbers A,B,C", opt, text);
+            return -1;
+        }
+        if (comma)
+            *comma = '\0';
+        if (cli_parse_double(opt, part, lo, hi, &v[k]) != 0)
+            return -1;
+        if (comma)
+            part = comma + 1;
+    }
+    return 0;
+}
+
+/* EXIT_OK, or EXIT_BAD_INPUT with a message; *help set for --help. */
+static int gen_parse_args(int argc, char **argv, dome_gen_opts *o, const char **out, int *help)
+{
+    *out = NULL;
+    *help = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            *help = 1;
+            return EXIT_OK;
+        }
+        if (!strcmp(a, "--stale")) {
+            o->stale = 1;
+            continue;
+        }
+        static const char *const with_value[] = {"--raster", "--fov",  "--radius", "--band",
+                                                 "--step",   "--offset", "--tilt", "--drift",
+                                                 "-o"};
+        size_t k = 0, nk = sizeof with_value / sizeof with_value[0];
+        while (k < nk && strcmp(a, with_value[k]) != 0)
+            k++;
+        if (k == nk) {
+            cli_error("gen: unknown %s '%s' (see domeblend gen --help)",
+                      a[0] == '-' ? "option" : "argument", a);
+            return EXIT_BAD_INPUT;
+        }
+        if (i + 1 >= argc) {
+            cli_error("gen: %s needs a value", a);
+            return EXIT_BAD_INPUT;
+        }
+        const char *v = argv[++i];
+        long n;
+        int rc = 0;
+        switch (k) {
+        case 0:
+            rc = cli_parse_int(a, v, 2, BLEND_MAX_DIM, &n);
+            o->raster = (int)n;
+            break;
+        case 1: rc = cli_parse_double(a, v, 1.0, 359.999999, &o->fov); break;
+        case 2: rc = cli_parse_double(a, v, 1e-6, 1e6, &o->radius); break;
+        case 3: rc = cli_parse_double(a, v, 1e-6, 89.999999, &o->band); break;
+        case 4: rc = cli_parse_double(a, v, 360.0 / SCENE_MAX_ROWS, 90.0, &o->step); break;
+        case 5: rc = gen_parse_triple(a, v, -0.999999, 0.999999, o->offset); break;
+        case 6: rc = cli_parse_double(a, v, -89.999999, 89.999999, &o->tilt); break;
+        case 7: rc = gen_parse_triple(a, v, -1e5, 1e5, o->drift); break;
+        default: *out = v; break;
+        }
+        if (rc != 0)
+            return EXIT_BAD_INPUT;
+    }
+    return EXIT_OK;
+}
+
+int cmd_gen(int argc, char **argv)
+{
+    dome_gen_opts o;
+    const char *out;
+    int help;
+    char err[512];
+    dome_gen_defaults(&o);
+    int rc = gen_parse_args(argc, argv, &o, &out, &help);
+    if (rc != EXIT_OK)
+        return rc;
+    if (help) {
+        fputs(gen_usage, stdout);
+        return EXIT_OK;
+    }
+    /* Option values that pass one by one may still fail together (|offset|,
+     * the drift rotation): a usage error, before any file is touched. */
+    if (gen_check(&o, err, sizeof err) != 0) {
+        cli_error("gen: %s", err);
+        return EXIT_BAD_INPUT;
+    }
+    if (!out) {
+        if (dome_gen_write(&o, stdout, err, sizeof err) != 0) {
+            cli_error("gen: stdout: %s", err);
+            return EXIT_IO;
+        }
+        return EXIT_OK;
+    }
+    atomic_file af;
+    if (atomic_open(&af, out, err, sizeof err) != 0) {
+        cli_error("gen: %s", err);
+        return EXIT_IO;
+    }
+    if (dome_gen_write(&o, af.f, err, sizeof err) != 0) {
+        atomic_abort(&af);
+        cli_error("gen: %s: %s", out, err);
+        return EXIT_IO;
+    }
+    if (atomic_commit(&af, err, sizeof err) != 0) {
+        cli_error("gen: %s", err);
+        return EXIT_IO;
+    }
+    return EXIT_OK;
+}

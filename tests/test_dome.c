@@ -1,0 +1,661 @@
+/*
+ * tests/test_dome.c — the dome and projector model, the reference gains,
+ * the error measure, the seam deviation, the test pattern and gen
+ * (sim/dome.h, docs/dome-model.md).
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "sim/cmd.h"
+#include "sim/dome.h"
+
+/* ---- helpers */
+
+static scene_projector centred_projector(double raster, int side)
+{
+    scene_projector p;
+    memset(&p, 0, sizeof p);
+    p.present = 1;
+    p.fov_deg = 183.0;
+    p.radius_px = 0.48 * raster;
+    p.cx = p.cy = raster / 2.0;
+    p.aim_az = side > 0 ? 0.0 : 180.0;
+    p.aim_el = side * 90.0;
+    p.band_deg = 3.0;
+    p.side = side;
+    return p;
+}
+
+/* A deterministic generator, so a failure reproduces. */
+static double unit_random(uint64_t *state)
+{
+    *state = *state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*state >> 11) / 9007199254740992.0;
+}
+
+/* The text gen writes for o, NUL-terminated (free()). */
+static char *gen_text(const dome_gen_opts *o, size_t *len)
+{
+    char *buf = NULL;
+    size_t n = 0;
+    FILE *f = open_memstream(&buf, &n);
+    assert_non_null(f);
+    char err[256] = "";
+    assert_int_equal(dome_gen_write(o, f, err, sizeof err), 0);
+    assert_int_equal(fclose(f), 0);
+    *len = n;
+    return buf;
+}
+
+static void gen_scene(const dome_gen_opts *o, scene *s)
+{
+    size_t len;
+    char *text = gen_text(o, &len);
+    blend_error e;
+    memset(&e, 0, sizeof e);
+    int rc = scene_parse(text, len, s, &e);
+    if (rc != 0)
+        fprintf(stderr, "line %d: %s: %s\n", e.line, e.field, e.msg);
+    assert_int_equal(rc, 0);
+    free(text);
+}
+
+static double raster_radius(const dome_projector *p, double x, double y)
+{
+    return hypot(x - p->cx - p->dx, y - p->cy - p->dy);
+}
+
+/* ---- the projector model */
+
+static void raster_to_dome_to_raster_round_trips(void **state)
+{
+    (void)state;
+    static const struct {
+        double pos[3], az, el, roll, drift[3];
+    } cfg[] = {
+        {{0, 0, 0}, 0, 90, 0, {0, 0, 0}},
+        {{0.1, -0.05, 0.02}, 0, 87, 0, {0, 0, 0}},
+        {{-0.2, 0.1, -0.1}, 180, -80, 33, {4.5, -2.25, 1.5}},
+        {{0.3, 0.3, 0.3}, 47, 12, -120, {-10, 7, -3}},
+        {{0, 0, -0.6}, 250, 0, 5, {0.5, 0.5, 0.1}},
+    };
+    uint64_t rng = 42;
+    for (size_t k = 0; k < sizeof cfg / sizeof cfg[0]; k++) {
+        scene_projector sp = centred_projector(1024, 1);
+        memcpy(sp.pos, cfg[k].pos, sizeof sp.pos);
+        sp.aim_az = cfg[k].az;
+        sp.aim_el = cfg[k].el;
+        sp.roll_deg = cfg[k].roll;
+        memcpy(sp.drift, cfg[k].drift, sizeof sp.drift);
+        dome_projector p;
+        assert_int_equal(dome_projector_init(&p, &sp), 0);
+        int lit = 0;
+        for (int n = 0; n < 2000; n++) {
+            double x = 1024 * unit_random(&rng), y = 1024 * unit_random(&rng), v[3];
+            if (dome_raster_to_dome(&p, x, y, v) != 0) {
+                assert_true(raster_radius(&p, x, y) > sp.radius_px - 1e-9);
+                continue;
+            }
+            lit++;
+            assert_true(fabs(sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) - 1.0) < 1e-12);
+            double x2, y2;
+            assert_int_equal(dome_dome_to_raster(&p, v, &x2, &y2), 0);
+            assert_true(fabs(x2 - x) < 1e-9);
+            assert_true(fabs(y2 - y) < 1e-9);
+        }
+        assert_true(lit > 1000);    /* the image circle is most of the raster */
+    }
+}
+
+static void zenith_projector_maps_azimuth_to_raster_angle(void **state)
+{
+    (void)state;
+    /* Channel A's convention: raster right is azimuth 0, raster up 90. */
+    scene_projector sp = centred_projector(1024, 1);
+    dome_projector p;
+    assert_int_equal(dome_projector_init(&p, &sp), 0);
+    double x, y, east[3] = {1, 0, 0}, north[3] = {0, 1, 0};
+    assert_int_equal(dome_dome_to_raster(&p, east, &x, &y), 0);
+    assert_true(x > 512 + 400 && fabs(y - 512) < 1e-9);
+    assert_int_equal(dome_dome_to_raster(&p, north, &x, &y), 0);
+    assert_true(y < 512 - 400 && fabs(x - 512) < 1e-9);
+    /* Channel B (looking down, aim az 180) is its mirror image in y. */
+    scene_projector sb = centred_projector(1024, -1);
+    dome_projector b;
+    assert_int_equal(dome_projector_init(&b, &sb), 0);
+    assert_int_equal(dome_dome_to_raster(&b, north, &x, &y), 0);
+    assert_true(y > 512 + 400 && fabs(x - 512) < 1e-9);
+}
+
+static void centred_projector_puts_band_edges_on_closed_form_circles(void **state)
+{
+    (void)state;
+    scene_projector sp = centred_projector(1024, 1);
+    dome_projector p;
+    assert_int_equal(dome_projector_init(&p, &sp), 0);
+    for (int e = -1; e <= 1; e += 2) {
+        double lat = e * 1.5;
+        double want = sp.radius_px * (90.0 - lat) / 91.5;
+        for (double az = 0; az < 360; az += 7.5) {
+            double v[3] = {cos(lat * DOME_DEG) * cos(az * DOME_DEG),
+                           cos(lat * DOME_DEG) * sin(az * DOME_DEG), sin(lat * DOME_DEG)};
+            double x, y;
+            assert_int_equal(dome_dome_to_raster(&p, v, &x, &y), 0);
+            assert_true(fabs(hypot(x - 512, y - 512) - want) < 1e-9);
+        }
+    }
+}
+
+static void reference_follows_latitude_on_known_radii(void **state)
+{
+    (void)state;
+    scene s;
+    memset(&s, 0, sizeof s);
+    s.w = s.h = 1024;
+    s.kmax = 255;
+    s.ramp = BLEND_RAMP_DEFAULT;
+    s.nch = 1;
+    s.ch[0].proj = centred_projector(1024, 1);
+    float *k = malloc(sizeof *k * 1024 * 1024);
+    assert_non_null(k);
+    assert_int_equal(dome_reference(&s, 0, k), 0);
+    double r_in = 491.52 * 88.5 / 91.5, r_out = 491.52;
+    int ramp_px = 0;
+    /* Along the row next to the centre, pixel centres lie at radius
+     * hypot(i+0.5-512, 0.5): the ramp in latitude is linear in radius, 255
+     * inside, 0 outside. */
+    for (int i = 512; i < 1024; i++) {
+        double r = hypot(i + 0.5 - 512, 0.5), lat = 90.0 - r / 491.52 * 91.5;
+        float got = k[512 * 1024 + i];
+        if (r < r_in)
+            assert_true(got == 255.0f);
+        else if (r > r_out)
+            assert_true(got == 0.0f);
+        else {
+            assert_true(fabs(got - 255.0 * (lat + 1.5) / 3.0) < 1e-3);
+            ramp_px++;
+        }
+    }
+    assert_true(ramp_px >= 15 && ramp_px <= 17);    /* 3 degrees of 0.186 deg/px */
+    assert_true(k[0] == 0.0f);                      /* the corner misses the dome */
+    /* B's reference is the complement at the same dome latitudes. */
+    s.ch[0].proj = centred_projector(1024, -1);
+    assert_int_equal(dome_reference(&s, 0, k), 0);
+    int i = 512 + (int)(0.5 * (r_in + r_out));
+    double lat = 90.0 - hypot(i + 0.5 - 512, 0.5) / 491.52 * 91.5;
+    double lat_b = -lat;  /* B's theta from its axis equals A's */
+    assert_true(fabs(k[512 * 1024 + i] - 255.0 * (1.5 - lat_b) / 3.0) < 1e-3);
+    s.ch[0].proj.present = 0;
+    assert_int_equal(dome_reference(&s, 0, k), -1);
+    assert_int_equal(dome_reference(&s, 1, k), -1);
+    free(k);
+}
+
+static void points_outside_the_field_are_reported(void **state)
+{
+    (void)state;
+    scene_projector sp = centred_projector(1024, 1);
+    dome_projector p;
+    assert_int_equal(dome_projector_init(&p, &sp), 0);
+    double v[3], x, y, below[3] = {0, 0.6, -0.8};
+    assert_int_equal(dome_raster_to_dome(&p, 512 + 491.6, 512, v), -1);
+    assert_int_equal(dome_raster_to_dome(&p, 512 + 491.4, 512, v), 0);
+    assert_int_equal(dome_raster_lit(&p, 512 + 491.6, 512), 0);
+    assert_int_equal(dome_raster_lit(&p, 512, 512 - 491.4), 1);
+    assert_int_equal(dome_dome_to_raster(&p, below, &x, &y), -1);
+    /* The extrapolation continues the f-theta map past the rim. */
+    double theta = 90.0 + asin(0.8) / DOME_DEG;
+    assert_true(fabs(hypot(x - 512, y - 512) - 491.52 * theta / 91.5) < 1e-9);
+    sp.pos[0] = 1.0;
+    assert_int_equal(dome_projector_init(&p, &sp), -1);
+    sp.pos[0] = 0.0;
+    sp.fov_deg = 360.0;
+    assert_int_equal(dome_projector_init(&p, &sp), -1);
+}
+
+static void band_position_is_clamped_and_sided(void **state)
+{
+    (void)state;
+    assert_true(dome_band_t(0.0, 3.0, 1) == 0.5);
+    assert_true(dome_band_t(1.5, 3.0, 1) == 1.0);
+    assert_true(dome_band_t(-1.5, 3.0, 1) == 0.0);
+    assert_true(dome_band_t(-1.5, 3.0, -1) == 1.0);
+    assert_true(dome_band_t(40.0, 3.0, -1) == 0.0);
+    assert_true(fabs(dome_band_t(0.75, 3.0, 1) - 0.75) < 1e-15);
+    assert_true(dome_band_t(0.1, 0.0, 1) == 1.0 && dome_band_t(-0.1, 0.0, 1) == 0.0);
+}
+
+/* ---- the error measure */
+
+static void error_counts_only_band_pixels(void **state)
+{
+    (void)state;
+    /* Pixel 0, 1: both at an end (not counted). 2: reference inside, K 0.
+     * 3: K inside, reference at kmax. 4, 5: both inside. */
+    const uint8_t lv[6] = {0, 255, 0, 200, 100, 50};
+    const float kr[6] = {0.0f, 255.0f, 3.0f, 255.0f, 100.5f, 51.5f};
+    dome_error e;
+    dome_measure_error(lv, kr, 3, 2, 255, &e);
+    assert_int_equal(e.band_px, 4);
+    assert_true(fabs(e.max_err - 55.0) < 1e-9);
+    double rms = sqrt((9.0 + 55.0 * 55.0 + 0.25 + 2.25) / 4.0);
+    assert_true(fabs(e.rms_err - rms) < 1e-9);
+    assert_true(fabs(e.over1_pct - 75.0) < 1e-9);   /* 3, 55, 1.5 exceed 1 */
+}
+
+static void error_of_no_band_is_zero(void **state)
+{
+    (void)state;
+    const uint8_t lv[4] = {0, 0, 255, 255};
+    const float kr[4] = {0.0f, 0.0f, 255.0f, 255.0f};
+    dome_error e;
+    memset(&e, 0xAB, sizeof e);
+    dome_measure_error(lv, kr, 2, 2, 255, &e);
+    assert_int_equal(e.band_px, 0);
+    assert_true(e.max_err == 0.0 && e.rms_err == 0.0 && e.over1_pct == 0.0);
+}
+
+/* ---- the seam */
+
+typedef struct {
+    scene s;
+    uint8_t *vmem[2];
+    float *kref;
+    gc_rgb pal[256];
+    dome_view_input in[2];
+} seam_fixture;
+
+/* A perfect blend of the default dome with ramp r: every channel's video
+ * memory the reference rounded to the nearest level, a grey palette. */
+static void seam_fixture_init_ramp(seam_fixture *f, int raster, blend_ramp r)
+{
+    dome_gen_opts o;
+    dome_gen_defaults(&o);
+    o.raster = raster;
+    gen_scene(&o, &f->s);
+    f->s.ramp = r;
+    size_t np = (size_t)raster * (size_t)raster;
+    f->kref = malloc(sizeof *f->kref * np);
+    assert_non_null(f->kref);
+    for (int i = 0; i < 256; i++)
+        f->pal[i] = (gc_rgb){(uint8_t)i, (uint8_t)i, (uint8_t)i};
+    for (int c = 0; c < 2; c++) {
+        f->vmem[c] = malloc(np);
+        assert_non_null(f->vmem[c]);
+        assert_int_equal(dome_reference(&f->s, c, f->kref), 0);
+        for (size_t p = 0; p < np; p++)
+            f->vmem[c][p] = (uint8_t)lround(f->kref[p]);
+        f->in[c] = (dome_view_input){raster, raster, f->vmem[c], f->pal};
+    }
+}
+
+static void seam_fixture_init(seam_fixture *f, int raster)
+{
+    seam_fixture_init_ramp(f, raster, BLEND_RAMP_DEFAULT);
+}
+
+static void seam_fixture_free(seam_fixture *f)
+{
+    for (int c = 0; c < 2; c++)
+        free(f->vmem[c]);
+    free(f->kref);
+    scene_free(&f->s);
+}
+
+static void perfect_blend_has_small_seam_deviation(void **state)
+{
+    (void)state;
+    seam_fixture f;
+    seam_fixture_init(&f, 1024);
+    double dev = -1;
+    char err[256] = "";
+    assert_int_equal(dome_seam(&f.s, f.in, &dev, NULL, NULL, err, sizeof err), 0);
+    /* Measured 1.43 %, at the band edges: bilinear reconstruction rounds
+     * off the linear ramp's kinks, by up to slope * pixel / 4 = 1/64 of full
+     * light with 16 pixels across the band, on two differently phased grids.
+     * The seam itself is flat: see the smooth ramp below. */
+    assert_true(dev >= 0.0 && dev < 100.0 / 64.0);
+    seam_fixture_free(&f);
+}
+
+static void perfect_smooth_blend_stays_under_half_a_percent(void **state)
+{
+    (void)state;
+    seam_fixture f;
+    /* The same dome with a smoothstep ramp: no kink at the band edges, so
+     * only level rounding (0.2 % per channel) and curvature remain.
+     * Measured 0.42 %. */
+    seam_fixture_init_ramp(&f, 1024, (blend_ramp){BLEND_RAMP_SMOOTH, 160.0, 1.0, 1.0, 0.5});
+    double dev = -1;
+    char err[256] = "";
+    assert_int_equal(dome_seam(&f.s, f.in, &dev, NULL, NULL, err, sizeof err), 0);
+    assert_true(dev >= 0.0 && dev < 0.5);
+    seam_fixture_free(&f);
+}
+
+static void channel_zeroed_in_band_breaks_the_seam(void **state)
+{
+    (void)state;
+    seam_fixture f;
+    seam_fixture_init(&f, 512);
+    /* kref holds channel B's reference now: black out its ramp. */
+    for (size_t p = 0; p < (size_t)512 * 512; p++)
+        if (f.kref[p] > 0.0f && f.kref[p] < 255.0f)
+            f.vmem[1][p] = 0;
+    double dev = -1;
+    char err[256] = "";
+    assert_int_equal(dome_seam(&f.s, f.in, &dev, NULL, NULL, err, sizeof err), 0);
+    assert_true(dev > 45.0);
+    seam_fixture_free(&f);
+}
+
+static void black_level_raises_the_reference(void **state)
+{
+    (void)state;
+    seam_fixture f;
+    seam_fixture_init(&f, 512);
+    double dev0, dev1;
+    char err[256] = "";
+    assert_int_equal(dome_seam(&f.s, f.in, &dev0, NULL, NULL, err, sizeof err), 0);
+    /* With black 0.02 the band holds two covering channels: L_ref is 1.02
+     * and the linear ramp still sums to it, deviation stays small. */
+    f.s.resp_black = 0.02;
+    assert_int_equal(dome_seam(&f.s, f.in, &dev1, NULL, NULL, err, sizeof err), 0);
+    assert_true(dev1 < dev0 + 0.2);
+    /* A gamma of 2.2 on a linear ramp darkens mid-band: about -50 %. */
+    f.s.resp_black = 0.0;
+    f.s.resp_gamma = 2.2;
+    assert_int_equal(dome_seam(&f.s, f.in, &dev1, NULL, NULL, err, sizeof err), 0);
+    assert_true(dev1 > 40.0 && dev1 < 60.0);
+    seam_fixture_free(&f);
+}
+
+static void seam_needs_two_projector_channels(void **state)
+{
+    (void)state;
+    seam_fixture f;
+    seam_fixture_init(&f, 64);
+    f.s.ch[1].proj.present = 0;
+    double dev;
+    char err[256] = "";
+    assert_int_equal(dome_seam(&f.s, f.in, &dev, NULL, NULL, err, sizeof err), -1);
+    assert_non_null(strstr(err, "two or more"));
+    f.s.ch[1].proj.present = 1;
+    f.in[1].w = 63;
+    assert_int_equal(dome_seam(&f.s, f.in, &dev, NULL, NULL, err, sizeof err), -1);
+    seam_fixture_free(&f);
+}
+
+static void seam_figures_are_written(void **state)
+{
+    (void)state;
+    seam_fixture f;
+    seam_fixture_init(&f, 256);
+    char dir[] = "/tmp/test_dome_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char dome[64], seam[64];
+    snprintf(dome, sizeof dome, "%s/dome.png", dir);
+    snprintf(seam, sizeof seam, "%s/seam.png", dir);
+    double dev;
+    char err[256] = "";
+    int rc = dome_seam(&f.s, f.in, &dev, dome, seam, err, sizeof err);
+    if (rc != 0)
+        fprintf(stderr, "%s\n", err);
+    assert_int_equal(rc, 0);
+    assert_int_equal(access(dome, R_OK), 0);
+    assert_int_equal(access(seam, R_OK), 0);
+    unlink(dome);
+    unlink(seam);
+    rmdir(dir);
+    seam_fixture_free(&f);
+}
+
+/* ---- the test pattern */
+
+static void pattern_matches_across_the_seam(void **state)
+{
+    (void)state;
+    dome_gen_opts o;
+    dome_gen_defaults(&o);
+    o.raster = 512;
+    scene s;
+    gen_scene(&o, &s);
+    uint8_t *rgb[2];
+    dome_projector p[2];
+    for (int c = 0; c < 2; c++) {
+        rgb[c] = malloc((size_t)512 * 512 * 3);
+        assert_non_null(rgb[c]);
+        assert_int_equal(dome_pattern(&s, c, rgb[c]), 0);
+        assert_int_equal(dome_projector_init(&p[c], &s.ch[c].proj), 0);
+        assert_int_equal(rgb[c][0] | rgb[c][1] | rgb[c][2], 0);  /* dark corner */
+    }
+    /* The same dome point seen by both channels shows the same colour,
+     * except where a grid line or the ground banding passes between the two
+     * nearest pixel centres. */
+    int agree = 0, n = 0;
+    for (double az = 0.3; az < 360; az += 1.1, n++) {
+        double v[3] = {cos(az * DOME_DEG), sin(az * DOME_DEG), 0};
+        const uint8_t *q[2];
+        for (int c = 0; c < 2; c++) {
+            double x, y;
+            assert_int_equal(dome_dome_to_raster(&p[c], v, &x, &y), 0);
+            q[c] = rgb[c] + 3 * ((size_t)floor(y) * 512 + (size_t)floor(x));
+        }
+        agree += abs(q[0][0] - q[1][0]) < 12 && abs(q[0][1] - q[1][1]) < 12 &&
+                 abs(q[0][2] - q[1][2]) < 12;
+    }
+    assert_true(agree > 0.9 * n);
+    free(rgb[0]);
+    free(rgb[1]);
+    /* Without a projector: a raster-space pattern, sky on top. */
+    s.ch[0].proj.present = 0;
+    uint8_t *r = malloc((size_t)512 * 512 * 3);
+    assert_non_null(r);
+    assert_int_equal(dome_pattern(&s, 0, r), 0);
+    const uint8_t *top = r + 3 * (5 * 512 + 5), *bottom = r + 3 * (500 * 512 + 5);
+    assert_true(top[2] > top[1] && bottom[1] > bottom[2]);
+    assert_int_equal(dome_pattern(&s, 2, r), -1);
+    free(r);
+    scene_free(&s);
+}
+
+/* ---- gen */
+
+static void gen_scene_has_two_channels_of_36_rows(void **state)
+{
+    (void)state;
+    dome_gen_opts o;
+    dome_gen_defaults(&o);
+    scene s;
+    gen_scene(&o, &s);
+    assert_int_equal(s.w, 1024);
+    assert_int_equal(s.h, 1024);
+    assert_int_equal(s.kmax, 255);
+    assert_int_equal(s.nch, 2);
+    assert_int_equal(scene_channel_port(&s, 0), 0x300);
+    assert_int_equal(scene_channel_port(&s, 1), 0x310);
+    for (int c = 0; c < 2; c++) {
+        const scene_channel *ch = &s.ch[c];
+        assert_int_equal(ch->nrows, 36);
+        assert_true(ch->proj.present);
+        assert_int_equal(ch->proj.side, c ? -1 : 1);
+        assert_true(ch->proj.fov_deg == 183.0 && ch->proj.radius_px == 491.52);
+        assert_true(ch->proj.band_deg == 3.0);
+        assert_true(ch->has_center && ch->cx == 512.0 && ch->cy == 512.0);
+        for (int k = 0; k < 36; k++)
+            assert_true(ch->rows[k].az == 10.0 * k);
+    }
+    scene_free(&s);
+}
+
+/* The perceived boundary point of each row is where the model puts its
+ * band-edge mark, and the imaginary one (2C - A) near the other edge's. */
+static void gen_indicators_lie_on_the_band_edges(void **state)
+{
+    (void)state;
+    dome_gen_opts o;
+    dome_gen_defaults(&o);
+    o.offset[0] = 0.05;
+    o.offset[1] = -0.03;
+    o.drift[0] = 6;
+    o.drift[1] = -4;
+    o.drift[2] = 0.7;
+    scene s;
+    gen_scene(&o, &s);
+    for (int c = 0; c < 2; c++) {
+        dome_projector p;
+        assert_int_equal(dome_projector_init(&p, &s.ch[c].proj), 0);
+        int side = s.ch[c].proj.side;
+        for (int k = 0; k < s.ch[c].nrows; k++) {
+            const scene_row *r = &s.ch[c].rows[k];
+            double lat_a = (k % 2 ? -1.5 : 1.5), az = s.ch[c].rows[k].az;
+            int a_inner = side * lat_a > 0;
+            blend_pt pa = a_inner ? r->inner : r->outer, pi = a_inner ? r->outer : r->inner;
+            for (int e = 0; e < 2; e++) {
+                double lat = e ? -lat_a : lat_a, x, y;
+                double v[3] = {cos(lat * DOME_DEG) * cos(az * DOME_DEG),
+                               cos(lat * DOME_DEG) * sin(az * DOME_DEG), sin(lat * DOME_DEG)};
+                /* The offset lens may miss part of the far edge: the
+                 * extrapolated position is still the mark's. */
+                (void)dome_dome_to_raster(&p, v, &x, &y);
+                blend_pt q = e ? pi : pa;
+                /* %.6f in the file; the imaginary point is a linear guess. */
+                assert_true(hypot(q.x - x, q.y - y) < (e ? 0.05 : 1e-5));
+            }
+        }
+    }
+    scene_free(&s);
+}
+
+static void stale_indicators_ignore_the_drift(void **state)
+{
+    (void)state;
+    dome_gen_opts o;
+    dome_gen_defaults(&o);
+    scene plain, drifted, stale;
+    gen_scene(&o, &plain);
+    o.drift[0] = 5;
+    o.drift[1] = -3;
+    o.drift[2] = 0.5;
+    gen_scene(&o, &drifted);
+    o.stale = 1;
+    gen_scene(&o, &stale);
+    /* The projector line keeps the drift in both. */
+    assert_true(stale.ch[0].proj.drift[0] == 5 && drifted.ch[0].proj.drift[2] == 0.5);
+    assert_true(stale.ch[1].proj.drift[0] == 0);
+    for (int k = 0; k < 36; k++) {
+        const scene_row *a = &plain.ch[0].rows[k], *d = &drifted.ch[0].rows[k],
+                        *st = &stale.ch[0].rows[k];
+        assert_true(fabs(st->inner.x - a->inner.x) < 1e-12 && fabs(st->outer.y - a->outer.y) < 1e-12);
+        assert_true(hypot(d->inner.x - a->inner.x, d->inner.y - a->inner.y) > 1.0);
+        /* Channel B has no drift: identical in all three. */
+        assert_true(drifted.ch[1].rows[k].inner.x == plain.ch[1].rows[k].inner.x);
+    }
+    assert_true(drifted.ch[0].cx == 517.0 && drifted.ch[0].cy == 509.0);
+    scene_free(&plain);
+    scene_free(&drifted);
+    scene_free(&stale);
+}
+
+static void gen_rejects_options_out_of_range(void **state)
+{
+    (void)state;
+    dome_gen_opts o;
+    char err[256];
+    dome_gen_defaults(&o);
+    o.offset[0] = 0.8;
+    o.offset[1] = 0.8;
+    err[0] = '\0';
+    assert_int_equal(dome_gen_write(&o, stdout, err, sizeof err), -1);
+    assert_non_null(strstr(err, "offset"));
+    dome_gen_defaults(&o);
+    o.step = 120;
+    assert_int_equal(dome_gen_write(&o, stdout, err, sizeof err), -1);
+    dome_gen_defaults(&o);
+    o.band = 0;
+    assert_int_equal(dome_gen_write(&o, stdout, err, sizeof err), -1);
+}
+
+static void gen_command_parses_options_and_writes_atomically(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/test_dome_gen_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    char *ok[] = {"gen", "--raster", "256", "--step", "30", "--offset", "0.01,0,0",
+                  "--drift", "1,2,0.5", "--stale", "-o", path};
+    assert_int_equal(cmd_gen(12, ok), EXIT_OK);
+    scene s;
+    assert_int_equal(cli_load_scene(path, &s), EXIT_OK);
+    assert_int_equal(s.w, 256);
+    assert_int_equal(s.ch[0].nrows, 12);
+    assert_true(s.ch[0].proj.pos[0] == 0.01 && s.ch[1].proj.pos[0] == -0.01);
+    assert_true(s.ch[0].proj.drift[1] == 2.0);
+    scene_free(&s);
+    char *bad1[] = {"gen", "--offset", "0.1,0.2"};
+    assert_int_equal(cmd_gen(3, bad1), EXIT_BAD_INPUT);
+    char *bad2[] = {"gen", "--raster", "1"};
+    assert_int_equal(cmd_gen(3, bad2), EXIT_BAD_INPUT);
+    char *bad3[] = {"gen", "--frobnicate"};
+    assert_int_equal(cmd_gen(2, bad3), EXIT_BAD_INPUT);
+    char *bad4[] = {"gen", "--offset", "0.8,0.8,0", "-o", path};
+    assert_int_equal(cmd_gen(5, bad4), EXIT_BAD_INPUT);
+    /* The failed run left the earlier file whole. */
+    assert_int_equal(cli_load_scene(path, &s), EXIT_OK);
+    scene_free(&s);
+    char *bad5[] = {"gen", "--step"};
+    assert_int_equal(cmd_gen(2, bad5), EXIT_BAD_INPUT);
+    unlink(path);
+}
+
+static void fixture_is_the_default_gen_scene(void **state)
+{
+    (void)state;
+    dome_gen_opts o;
+    dome_gen_defaults(&o);
+    size_t len, flen;
+    char *want = gen_text(&o, &len), *got;
+    assert_int_equal(cli_read_file("fixtures/dome-2e6.scene", 1 << 20, &got, &flen), 0);
+    assert_int_equal(flen, len);
+    assert_memory_equal(got, want, len);
+    free(want);
+    free(got);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(raster_to_dome_to_raster_round_trips),
+        cmocka_unit_test(zenith_projector_maps_azimuth_to_raster_angle),
+        cmocka_unit_test(centred_projector_puts_band_edges_on_closed_form_circles),
+        cmocka_unit_test(reference_follows_latitude_on_known_radii),
+        cmocka_unit_test(points_outside_the_field_are_reported),
+        cmocka_unit_test(band_position_is_clamped_and_sided),
+        cmocka_unit_test(error_counts_only_band_pixels),
+        cmocka_unit_test(error_of_no_band_is_zero),
+        cmocka_unit_test(perfect_blend_has_small_seam_deviation),
+        cmocka_unit_test(perfect_smooth_blend_stays_under_half_a_percent),
+        cmocka_unit_test(channel_zeroed_in_band_breaks_the_seam),
+        cmocka_unit_test(black_level_raises_the_reference),
+        cmocka_unit_test(seam_needs_two_projector_channels),
+        cmocka_unit_test(seam_figures_are_written),
+        cmocka_unit_test(pattern_matches_across_the_seam),
+        cmocka_unit_test(gen_scene_has_two_channels_of_36_rows),
+        cmocka_unit_test(gen_indicators_lie_on_the_band_edges),
+        cmocka_unit_test(stale_indicators_ignore_the_drift),
+        cmocka_unit_test(gen_rejects_options_out_of_range),
+        cmocka_unit_test(gen_command_parses_options_and_writes_atomically),
+        cmocka_unit_test(fixture_is_the_default_gen_scene),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
