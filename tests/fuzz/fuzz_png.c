@@ -1,0 +1,29 @@
+/* tests/fuzz/fuzz_png.c — libFuzzer target: the PNG reader behind `diff`. */
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <unistd.h>
+
+#include "sim/png.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    char path[] = "/tmp/domeblend-fuzz-png-XXXXXX";
+    int fd = mkstemp(path);
+    if (fd < 0)
+        return 0;
+    FILE *f = fdopen(fd, "wb");
+    if (!f) {
+        close(fd);
+        unlink(path);
+        return 0;
+    }
+    fwrite(data, 1, size, f);
+    fclose(f);
+    png_image img;
+    char err[256];
+    if (png_read(path, &img, err, sizeof err) == 0)
+        png_image_free(&img);
+    unlink(path);
+    return 0;
+}
