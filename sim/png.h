@@ -28,11 +28,21 @@ typedef struct {
     gc_rgb pal[256];
     int npal;
     uint8_t *rgb;
-} png_image;
+} sim_png_image;
 
 /* Reads path. Returns 0; -1 on a bad or unreadable file (err says which),
  * *img then owning nothing. Refuses images over 16384 x 16384. */
-int png_read(const char *path, png_image *img, char *err, size_t errlen);
-void png_image_free(png_image *img);
+int png_read(const char *path, sim_png_image *img, char *err, size_t errlen);
+void sim_png_image_free(sim_png_image *img);
+
+/* The first names of the two above. libpng's own <png.h> declares a
+ * png_image type and an exported png_image_free function (its simplified
+ * API), so the library cannot define them; they remain as aliases for code
+ * that does not include <png.h>. A file that needs both includes <png.h>
+ * first and uses the sim_ names. */
+#ifndef PNG_H
+typedef sim_png_image png_image;
+static inline void png_image_free(png_image *img) { sim_png_image_free(img); }
+#endif
 
 #endif

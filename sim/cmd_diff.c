@@ -1,0 +1,152 @@
+/*
+ * sim/cmd_diff.c — `domeblend diff A.png B.png [-o DIFF.png]`: compares two
+ * video memory dumps index by index (docs/cli.md, "diff").
+ *
+ * The pixel indices decide: they are what the board stores, and the golden
+ * model of a replacement board is judged on them. A palette difference is
+ * reported on its own line but does not change the exit status, because a
+ * dump read back from real hardware often carries a palette that was loaded
+ * separately (or not at all).
+ */
+#include "sim/cmd.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "sim/args.h"
+#include "sim/png.h"
+
+#define DIFF_SHOW_MAX 10    /* coordinate lines printed, first in row order */
+
+static const char diff_usage[] =
+    "usage: domeblend diff A.png B.png [-o DIFF.png]\n"
+    "\n"
+    "Compares two indexed (palette) PNGs of the same size index by index.\n"
+    "Prints 'differ=N total=M', then up to 10 lines 'x=.. y=.. a=.. b=..'\n"
+    "(the first differing pixels in row order), then 'palette differs at N\n"
+    "entries (first: index I)' when the palettes differ.\n"
+    "\n"
+    "  -o DIFF.png  write an RGB difference image: equal pixels grey at a\n"
+    "               quarter of their index, differing pixels red, brighter\n"
+    "               with |a - b|\n"
+    "\n"
+    "Exit status: 0 same indices, 1 indices differ (the palette does not\n"
+    "count), 2 bad input or usage, 3 the difference image could not be written.\n";
+
+/* Reads path and checks that it is an indexed PNG. EXIT_OK or EXIT_BAD_INPUT. */
+static int diff_load(const char *path, sim_png_image *img)
+{
+    char err[512];
+    if (png_read(path, img, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        return EXIT_BAD_INPUT;
+    }
+    if (!img->idx) {
+        cli_error("%s: not an indexed PNG", path);
+        sim_png_image_free(img);
+        return EXIT_BAD_INPUT;
+    }
+    return EXIT_OK;
+}
+
+/* Entries i < max(npal) where one palette lacks i or the colours differ;
+ * *first is the lowest such index (-1: none). */
+static int diff_palettes(const sim_png_image *a, const sim_png_image *b, int *first)
+{
+    int n = a->npal > b->npal ? a->npal : b->npal, count = 0;
+    *first = -1;
+    for (int i = 0; i < n; i++) {
+        const gc_rgb *p = &a->pal[i], *q = &b->pal[i];
+        int differ = i >= a->npal || i >= b->npal || p->r != q->r || p->g != q->g || p->b != q->b;
+        if (differ && count++ == 0)
+            *first = i;
+    }
+    return count;
+}
+
+/* The difference image (design §5): equal pixels grey at index / 4, so the
+ * blend stays faintly visible as context; differing pixels red from 128
+ * (|a - b| = 1 must still stand out) to 255 (|a - b| = 255). */
+static void diff_pixel_rgb(uint8_t a, uint8_t b, uint8_t *rgb)
+{
+    if (a == b) {
+        rgb[0] = rgb[1] = rgb[2] = (uint8_t)(a / 4);
+        return;
+    }
+    unsigned d = a > b ? (unsigned)(a - b) : (unsigned)(b - a);
+    rgb[0] = (uint8_t)(128 + (d * 127 + 127) / 255);
+    rgb[1] = rgb[2] = 0;
+}
+
+/* Writes the difference image. EXIT_OK or EXIT_IO. */
+static int diff_write_image(const char *path, const sim_png_image *a, const sim_png_image *b)
+{
+    size_t npx = (size_t)a->w * (size_t)a->h;
+    uint8_t *rgb = malloc(npx * 3);
+    if (!rgb) {
+        cli_error("%s: out of memory", path);
+        return EXIT_IO;
+    }
+    for (size_t i = 0; i < npx; i++)
+        diff_pixel_rgb(a->idx[i], b->idx[i], rgb + 3 * i);
+    char err[512];
+    int rc = png_write_rgb(path, a->w, a->h, rgb, err, sizeof err);
+    free(rgb);
+    if (rc != 0) {
+        cli_error("%s", err);
+        return EXIT_IO;
+    }
+    return EXIT_OK;
+}
+
+/* Prints the report of two same-size images; returns the number of
+ * differing pixels. */
+static size_t diff_report(const sim_png_image *a, const sim_png_image *b)
+{
+    size_t npx = (size_t)a->w * (size_t)a->h, n = 0;
+    for (size_t i = 0; i < npx; i++)
+        n += a->idx[i] != b->idx[i];
+    printf("differ=%zu total=%zu\n", n, npx);
+    size_t shown = 0;
+    for (size_t i = 0; i < npx && shown < DIFF_SHOW_MAX && shown < n; i++)
+        if (a->idx[i] != b->idx[i]) {
+            printf("x=%zu y=%zu a=%u b=%u\n", i % (size_t)a->w, i / (size_t)a->w,
+                   a->idx[i], b->idx[i]);
+            shown++;
+        }
+    int first;
+    int npal = diff_palettes(a, b, &first);
+    if (npal)
+        printf("palette differs at %d entries (first: index %d)\n", npal, first);
+    return n;
+}
+
+int cmd_diff(int argc, char **argv)
+{
+    const char *files[2] = {NULL, NULL}, *out = NULL;
+    const args_opt opts[] = {{"-o", &out, "a file name"}};
+    int n, rc = args_scan(argc, argv, diff_usage, opts, 1, files, 2, 2, &n);
+    if (rc != ARGS_GO_ON)
+        return rc;
+    sim_png_image a, b;
+    if ((rc = diff_load(files[0], &a)) != EXIT_OK)
+        return rc;
+    if ((rc = diff_load(files[1], &b)) != EXIT_OK) {
+        sim_png_image_free(&a);
+        return rc;
+    }
+    if (a.w != b.w || a.h != b.h) {
+        cli_error("%s: %dx%d but %s: %dx%d", files[0], a.w, a.h, files[1], b.w, b.h);
+        rc = EXIT_BAD_INPUT;
+    } else {
+        rc = diff_report(&a, &b) ? EXIT_DIFFERENT : EXIT_OK;
+        if (out) {
+            int wrc = diff_write_image(out, &a, &b);
+            if (wrc != EXIT_OK)
+                rc = wrc;
+        }
+    }
+    sim_png_image_free(&a);
+    sim_png_image_free(&b);
+    return rc;
+}

@@ -1,0 +1,105 @@
+/*
+ * sim/cmd_replay.c — `domeblend replay TRACE [-o DIR]`: rebuilds the boards
+ * that a bus trace declares, replays every access into them and dumps each
+ * board's video memory and palette as DIR/NAME.png (docs/cli.md, "replay").
+ *
+ * A trace from a real board whose reads differ from what the model returns
+ * is still a complete replay (the writes decide what memory holds), so read
+ * mismatches are a warning on stderr, not a failure: exit 0. A trace that
+ * cannot be parsed is bad input: "domeblend: TRACE:LINE: message", exit 2.
+ */
+#include "sim/cmd.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "hw/trace.h"
+#include "sim/args.h"
+#include "sim/png.h"
+
+#define REPLAY_DEFAULT_DIR "out"
+
+static const char replay_usage[] =
+    "usage: domeblend replay TRACE [-o DIR]\n"
+    "\n"
+    "Replays a bus trace (docs/registers.md, \"Trace\"; '-' reads stdin) into\n"
+    "fresh boards as its head declares and writes DIR/NAME.png per board:\n"
+    "its video memory as an 8-bit palette PNG whose PLTE is its palette.\n"
+    "Prints one line per board:\n"
+    "  board=NAME port=0xBASE raster=WxH accesses=N read_mismatches=M errors=E\n"
+    "\n"
+    "  -o DIR  output folder, created if missing (default: out)\n"
+    "\n"
+    "Exit status: 0 replayed (read mismatches only warn), 2 bad trace or\n"
+    "usage, 3 a PNG could not be written.\n";
+
+/* Replays the trace at path ('-': stdin) into *r. EXIT_OK, or a message and
+ * EXIT_BAD_INPUT (missing or bad trace) / EXIT_IO (unreadable). */
+static int replay_load(const char *path, trace_replay *r)
+{
+    int is_stdin = !strcmp(path, "-");
+    FILE *f = is_stdin ? stdin : fopen(path, "r");
+    if (!f) {
+        int e = errno;
+        cli_error("%s: %s", path, strerror(e));
+        return e == ENOENT || e == EISDIR ? EXIT_BAD_INPUT : EXIT_IO;
+    }
+    trace_error err = {0, ""};
+    int rc = trace_replay_file(f, r, &err);
+    if (!is_stdin)
+        fclose(f);
+    if (rc != 0) {
+        if (err.line > 0)
+            cli_error("%s:%ld: %s", path, err.line, err.msg);
+        else
+            cli_error("%s: %s", path, err.msg);
+        return EXIT_BAD_INPUT;
+    }
+    return EXIT_OK;
+}
+
+/* Writes DIR/NAME.png for board i and prints its line. EXIT_OK or EXIT_IO. */
+static int replay_dump_board(const trace_replay *r, int i, const char *dir)
+{
+    const trace_board_decl *d = &r->decl[i];
+    const gc_board *gc = &r->gc[i];
+    char path[4096], err[512];
+    if (snprintf(path, sizeof path, "%s/%s.png", dir, d->name) >= (int)sizeof path) {
+        cli_error("%s/%s.png: %s", dir, d->name, strerror(ENAMETOOLONG));
+        return EXIT_IO;
+    }
+    if (png_write_indexed(path, gc->w, gc->h, gc->vmem, gc->pal, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        return EXIT_IO;
+    }
+    /* read_mismatches: the replay counts them for the whole trace. */
+    printf("board=%s port=0x%03X raster=%dx%d accesses=%llu read_mismatches=%llu errors=%llu\n",
+           d->name, (unsigned)d->base, gc->w, gc->h,
+           (unsigned long long)(gc->stats.writes + gc->stats.reads),
+           (unsigned long long)r->read_mismatches, (unsigned long long)gc->stats.errors);
+    return EXIT_OK;
+}
+
+int cmd_replay(int argc, char **argv)
+{
+    const char *trace = NULL, *dir = REPLAY_DEFAULT_DIR;
+    const args_opt opts[] = {{"-o", &dir, "a folder"}};
+    int n, rc = args_scan(argc, argv, replay_usage, opts, 1, &trace, 1, 1, &n);
+    if (rc != ARGS_GO_ON)
+        return rc;
+    trace_replay r;
+    if ((rc = replay_load(trace, &r)) != EXIT_OK)
+        return rc;
+    if (cli_make_dir(dir) != 0) {
+        trace_replay_free(&r);
+        return EXIT_IO;
+    }
+    for (int i = 0; i < r.nboards && rc == EXIT_OK; i++)
+        rc = replay_dump_board(&r, i, dir);
+    if (rc == EXIT_OK && r.read_mismatches > 0)
+        cli_error("warning: %s: %llu read(s) differ from the model, the first at line %ld",
+                  trace, (unsigned long long)r.read_mismatches, r.first_mismatch_line);
+    trace_replay_free(&r);
+    return rc;
+}

@@ -1,0 +1,35 @@
+/*
+ * tests/support/cli_run.h — runs the domeblend binary for CLI tests and
+ * captures what it printed and how it exited. No shell is involved: the
+ * arguments reach the program exactly as given.
+ *
+ * The binary is $DOMEBLEND (the Makefile sets it), else build/domeblend.
+ * With DOMEBLEND_VALGRIND=1 it runs under valgrind, whose findings turn into
+ * exit status 99.
+ */
+#ifndef DOMEBLEND_TESTS_CLI_RUN_H
+#define DOMEBLEND_TESTS_CLI_RUN_H
+
+#include <stddef.h>
+
+#define CLI_RUN_MAX_ARGS 32
+#define CLI_RUN_VALGRIND_STATUS 99
+
+typedef struct {
+    int status;         /* exit status; 128 + N when killed by signal N; -1: not run */
+    char *out, *err;    /* captured stdout and stderr, NUL-terminated */
+    size_t outlen, errlen;
+} cli_result;
+
+/* Runs the binary with args (NULL-terminated, not counting the program
+ * name), stdin from stdin_path (NULL: /dev/null). 0 when it ran (see
+ * r->status), -1 when it could not be started or captured (r->err then
+ * holds why). Free r with cli_result_free either way. */
+int cli_run_stdin(const char *const *args, const char *stdin_path, cli_result *r);
+
+/* cli_run_stdin with stdin from /dev/null. */
+int cli_run(const char *const *args, cli_result *r);
+
+void cli_result_free(cli_result *r);
+
+#endif

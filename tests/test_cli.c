@@ -1,0 +1,519 @@
+/*
+ * tests/test_cli.c — the domeblend command as a user runs it: --help,
+ * --version, unknown commands, diff and replay end to end, on fixtures made
+ * in a private temporary folder.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "sim/png.h"
+#include "tests/support/cli_run.h"
+#include "tests/support/tmpdir.h"
+
+/* Runs domeblend with the NULL-terminated arguments; fails the test when it
+ * could not run at all (or valgrind found errors). */
+static void run_in(cli_result *r, const char *stdin_path, const char *first, ...)
+{
+    const char *args[CLI_RUN_MAX_ARGS + 1];
+    int n = 0;
+    va_list ap;
+    va_start(ap, first);
+    for (const char *a = first; a && n < CLI_RUN_MAX_ARGS; a = va_arg(ap, const char *))
+        args[n++] = a;
+    va_end(ap);
+    args[n] = NULL;
+    if (cli_run_stdin(args, stdin_path, r) != 0)
+        fail_msg("%s", r->err ? r->err : "cli_run failed");
+    if (r->status == CLI_RUN_VALGRIND_STATUS)
+        fail_msg("valgrind: %s", r->err);
+}
+#define run(r, ...) run_in(r, NULL, __VA_ARGS__, (const char *)NULL)
+
+static void assert_contains(const char *hay, const char *needle)
+{
+    if (!strstr(hay, needle))
+        fail_msg("'%s' not in:\n%s", needle, hay);
+}
+
+/* An indexed PNG whose index is f(x, y); returns its path in buf. */
+static const char *make_png(const tmpdir *t, const char *name, int w, int h,
+                            uint8_t (*f)(int x, int y), const gc_rgb *pal, char *buf, size_t cap)
+{
+    uint8_t *idx = malloc((size_t)w * h);
+    assert_non_null(idx);
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+            idx[y * w + x] = f(x, y);
+    gc_rgb grey[256];
+    for (int i = 0; i < 256; i++)
+        grey[i] = (gc_rgb){(uint8_t)i, (uint8_t)i, (uint8_t)i};
+    char err[512] = "";
+    tmpdir_file(t, name, buf, cap);
+    assert_int_equal(png_write_indexed(buf, w, h, idx, pal ? pal : grey, err, sizeof err), 0);
+    free(idx);
+    return buf;
+}
+
+static uint8_t ramp(int x, int y)
+{
+    return (uint8_t)(x * 16 + y);
+}
+
+/* ramp, but 12 pixels differ: row 1 x = 2..7 by +1, row 3 x = 0..5 by 100. */
+static uint8_t ramp_changed(int x, int y)
+{
+    if (y == 1 && x >= 2)
+        return (uint8_t)(ramp(x, y) + 1);
+    if (y == 3 && x <= 5)
+        return (uint8_t)(ramp(x, y) + 100);
+    return ramp(x, y);
+}
+
+/* Reads path with png_read; fails the test with its message if it cannot. */
+static void read_ok(const char *path, sim_png_image *img)
+{
+    char err[512] = "";
+    if (png_read(path, img, err, sizeof err) != 0)
+        fail_msg("%s", err);
+}
+
+/* ---- frame ----------------------------------------------------------------- */
+
+static void test_help_prints_the_synopsis_on_stdout(void **state)
+{
+    (void)state;
+    cli_result r;
+    run(&r, "--help");
+    assert_int_equal(r.status, 0);
+    assert_contains(r.out, "domeblend render SCENE [-o DIR]");
+    assert_contains(r.out, "domeblend replay TRACE [-o DIR]");
+    assert_contains(r.out, "domeblend diff A.png B.png [-o DIFF.png]");
+    assert_contains(r.out, "domeblend bench");
+    assert_int_equal(r.errlen, 0);
+    cli_result_free(&r);
+}
+
+static void test_version_prints_name_and_version(void **state)
+{
+    (void)state;
+    cli_result r;
+    run(&r, "--version");
+    assert_int_equal(r.status, 0);
+#ifdef DOMEBLEND_VERSION
+    assert_string_equal(r.out, "domeblend " DOMEBLEND_VERSION "\n");
+#else
+    assert_memory_equal(r.out, "domeblend ", 10);
+#endif
+    cli_result_free(&r);
+}
+
+static void test_no_command_prints_usage_on_stderr_and_exits_2(void **state)
+{
+    (void)state;
+    cli_result r;
+    const char *none[] = {NULL};
+    assert_int_equal(cli_run(none, &r), 0);
+    assert_int_equal(r.status, 2);
+    assert_int_equal(r.outlen, 0);
+    assert_contains(r.err, "usage: domeblend");
+    cli_result_free(&r);
+}
+
+static void test_unknown_command_exits_2_with_message(void **state)
+{
+    (void)state;
+    cli_result r;
+    run(&r, "frobnicate", "x");
+    assert_int_equal(r.status, 2);
+    assert_contains(r.err, "domeblend: unknown command 'frobnicate'");
+    assert_contains(r.err, "usage: domeblend");
+    assert_int_equal(r.outlen, 0);
+    cli_result_free(&r);
+    run(&r, "--frobnicate");
+    assert_int_equal(r.status, 2);
+    assert_contains(r.err, "domeblend: unknown option '--frobnicate'");
+    cli_result_free(&r);
+}
+
+static void test_command_help_goes_to_the_command(void **state)
+{
+    (void)state;
+    static const char *const cmds[] = {"diff", "replay"};
+    for (size_t i = 0; i < 2; i++) {
+        char want[64];
+        snprintf(want, sizeof want, "usage: domeblend %s", cmds[i]);
+        cli_result r, h;
+        run(&r, cmds[i], "--help");
+        assert_int_equal(r.status, 0);
+        assert_contains(r.out, want);
+        run(&h, "help", cmds[i]);
+        assert_int_equal(h.status, 0);
+        assert_string_equal(h.out, r.out);
+        cli_result_free(&r);
+        cli_result_free(&h);
+    }
+}
+
+/* ---- diff ------------------------------------------------------------------ */
+
+static void test_diff_of_identical_images_exits_0(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024];
+    make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
+    make_png(t, "b.png", 8, 4, ramp, NULL, b, sizeof b);
+    cli_result r;
+    run(&r, "diff", a, b);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.out, "differ=0 total=32\n");
+    assert_int_equal(r.errlen, 0);
+    cli_result_free(&r);
+}
+
+static void test_diff_counts_and_lists_the_first_ten_in_row_order(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024];
+    make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
+    make_png(t, "b.png", 8, 4, ramp_changed, NULL, b, sizeof b);
+    cli_result r;
+    run(&r, "diff", a, b);
+    assert_int_equal(r.status, 1);
+    assert_string_equal(r.out,
+                        "differ=12 total=32\n"
+                        "x=2 y=1 a=33 b=34\n"
+                        "x=3 y=1 a=49 b=50\n"
+                        "x=4 y=1 a=65 b=66\n"
+                        "x=5 y=1 a=81 b=82\n"
+                        "x=6 y=1 a=97 b=98\n"
+                        "x=7 y=1 a=113 b=114\n"
+                        "x=0 y=3 a=3 b=103\n"
+                        "x=1 y=3 a=19 b=119\n"
+                        "x=2 y=3 a=35 b=135\n"
+                        "x=3 y=3 a=51 b=151\n");
+    cli_result_free(&r);
+}
+
+static void test_diff_reports_a_palette_difference_but_indices_decide(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024];
+    gc_rgb pal[256];
+    for (int i = 0; i < 256; i++)
+        pal[i] = (gc_rgb){(uint8_t)i, (uint8_t)i, (uint8_t)i};
+    pal[7].g = 0;
+    pal[9].b = 1;
+    make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
+    make_png(t, "b.png", 8, 4, ramp, pal, b, sizeof b);
+    cli_result r;
+    run(&r, "diff", a, b);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.out, "differ=0 total=32\npalette differs at 2 entries (first: index 7)\n");
+    cli_result_free(&r);
+}
+
+static void test_diff_size_mismatch_exits_2_naming_both(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024];
+    make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
+    make_png(t, "b.png", 4, 4, ramp, NULL, b, sizeof b);
+    cli_result r;
+    run(&r, "diff", a, b);
+    assert_int_equal(r.status, 2);
+    char want[2200];
+    snprintf(want, sizeof want, "domeblend: %s: 8x4 but %s: 4x4\n", a, b);
+    assert_string_equal(r.err, want);
+    assert_int_equal(r.outlen, 0);
+    cli_result_free(&r);
+}
+
+static void test_diff_refuses_an_rgb_png(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024], err[512];
+    make_png(t, "a.png", 2, 2, ramp, NULL, a, sizeof a);
+    uint8_t rgb[12] = {0};
+    tmpdir_file(t, "rgb.png", b, sizeof b);
+    assert_int_equal(png_write_rgb(b, 2, 2, rgb, err, sizeof err), 0);
+    cli_result r;
+    run(&r, "diff", a, b);
+    assert_int_equal(r.status, 2);
+    char want[1100];
+    snprintf(want, sizeof want, "domeblend: %s: not an indexed PNG", b);
+    assert_contains(r.err, want);
+    cli_result_free(&r);
+}
+
+static void test_diff_missing_file_exits_2_with_message(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024];
+    make_png(t, "a.png", 2, 2, ramp, NULL, a, sizeof a);
+    tmpdir_file(t, "missing.png", b, sizeof b);
+    cli_result r;
+    run(&r, "diff", a, b);
+    assert_int_equal(r.status, 2);
+    assert_contains(r.err, "domeblend: ");
+    assert_contains(r.err, "missing.png: No such file or directory");
+    cli_result_free(&r);
+}
+
+static void test_diff_usage_errors_exit_2(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024];
+    make_png(t, "a.png", 2, 2, ramp, NULL, a, sizeof a);
+    cli_result r;
+    run(&r, "diff", a);
+    assert_int_equal(r.status, 2);
+    assert_contains(r.err, "domeblend: diff: ");
+    cli_result_free(&r);
+    run(&r, "diff", a, a, "--colour");
+    assert_int_equal(r.status, 2);
+    assert_contains(r.err, "unknown option '--colour'");
+    cli_result_free(&r);
+    run(&r, "diff", a, a, "-o");
+    assert_int_equal(r.status, 2);
+    assert_contains(r.err, "-o needs a file name");
+    cli_result_free(&r);
+}
+
+static void test_diff_writes_the_difference_image(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024], d[1024];
+    make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
+    make_png(t, "b.png", 8, 4, ramp_changed, NULL, b, sizeof b);
+    tmpdir_file(t, "d.png", d, sizeof d);
+    cli_result r;
+    run(&r, "diff", a, b, "-o", d);
+    assert_int_equal(r.status, 1);
+    cli_result_free(&r);
+
+    sim_png_image img;
+    read_ok(d, &img);
+    assert_non_null(img.rgb);
+    assert_int_equal(img.w, 8);
+    assert_int_equal(img.h, 4);
+    const uint8_t *same = img.rgb + 3 * (0 * 8 + 5);      /* index 80 */
+    assert_int_equal(same[0], 20);
+    assert_int_equal(same[1], 20);
+    assert_int_equal(same[2], 20);
+    const uint8_t *near = img.rgb + 3 * (1 * 8 + 2);      /* |a - b| = 1 */
+    const uint8_t *far = img.rgb + 3 * (3 * 8 + 0);       /* |a - b| = 100 */
+    assert_true(near[0] >= 128);
+    assert_true(far[0] > near[0]);
+    assert_int_equal(near[1], 0);
+    assert_int_equal(far[2], 0);
+    sim_png_image_free(&img);
+}
+
+static void test_diff_that_cannot_write_its_image_exits_3(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], d[1024];
+    make_png(t, "a.png", 2, 2, ramp, NULL, a, sizeof a);
+    tmpdir_file(t, "no/such/d.png", d, sizeof d);
+    cli_result r;
+    run(&r, "diff", a, a, "-o", d);
+    assert_int_equal(r.status, 3);
+    assert_contains(r.err, "no/such/d.png");
+    cli_result_free(&r);
+}
+
+/* ---- replay ---------------------------------------------------------------- */
+
+/* Board A (8x4 at 0x300): pixels 7, 9 at (2, 1) and (3, 1) through DATA,
+ * palette entry 5 = (10, 20, 30), line 3 filled with 0x42, the ID read back.
+ * Board B (4x2 at 0x310): 0xAA at (1, 1). */
+static const char good_trace[] =
+    "domeblend-trace 1\n"
+    "# two boards\n"
+    "board A 0x300 8 4\n"
+    "board B 0x310 4 2\n"
+    "w 0x0300 0x02\n"
+    "w 0x0301 0x00\n"
+    "w 0x0302 0x01\n"
+    "w 0x0303 0x00\n"
+    "w 0x0304 0x07\n"
+    "w 0x0304 0x09\n"
+    "w 0x0308 0x05\n"
+    "w 0x0309 0x0A\n"
+    "w 0x0309 0x14\n"
+    "w 0x0309 0x1E\n"
+    "w 0x0300 0x00\n"
+    "w 0x0302 0x03\n"
+    "w 0x0305 0x07\n"
+    "w 0x0306 0x00\n"
+    "w 0x0307 0x42\n"
+    "r 0x030E 0xDB\n"
+    "\n"
+    "w 0x0310 0x01\n"
+    "w 0x0312 0x01\n"
+    "w 0x0314 0xAA\n";
+
+/* Puts text into DIR/name; trace gets its path, dir that of DIR/out. */
+static void put_trace(const tmpdir *t, const char *name, const char *text, char *trace,
+                      char *dir)
+{
+    assert_int_equal(tmpdir_put(t, name, text, strlen(text)), 0);
+    tmpdir_file(t, name, trace, 1024);
+    tmpdir_file(t, "out", dir, 1024);
+}
+
+static void test_replay_writes_each_boards_video_memory_and_palette(void **state)
+{
+    tmpdir *t = *state;
+    char trace[1024], dir[1024], png[1100];
+    put_trace(t, "good.trace", good_trace, trace, dir);
+    cli_result r;
+    run(&r, "replay", trace, "-o", dir);
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.out,
+                        "board=A port=0x300 raster=8x4 accesses=16 read_mismatches=0 errors=0\n"
+                        "board=B port=0x310 raster=4x2 accesses=3 read_mismatches=0 errors=0\n");
+    assert_int_equal(r.errlen, 0);
+    cli_result_free(&r);
+
+    sim_png_image img;
+    snprintf(png, sizeof png, "%s/A.png", dir);
+    read_ok(png, &img);
+    assert_int_equal(img.w, 8);
+    assert_int_equal(img.h, 4);
+    assert_int_equal(img.npal, 256);
+    uint8_t want[32] = {0};
+    want[1 * 8 + 2] = 7;
+    want[1 * 8 + 3] = 9;
+    memset(want + 3 * 8, 0x42, 8);
+    assert_memory_equal(img.idx, want, sizeof want);
+    assert_int_equal(img.pal[5].r, 10);
+    assert_int_equal(img.pal[5].g, 20);
+    assert_int_equal(img.pal[5].b, 30);
+    assert_int_equal(img.pal[6].r, 6);  /* the power-on grey ramp elsewhere */
+    sim_png_image_free(&img);
+
+    snprintf(png, sizeof png, "%s/B.png", dir);
+    read_ok(png, &img);
+    uint8_t want_b[8] = {0, 0, 0, 0, 0, 0xAA, 0, 0};
+    assert_memory_equal(img.idx, want_b, sizeof want_b);
+    sim_png_image_free(&img);
+}
+
+static void test_replay_reads_a_trace_from_stdin(void **state)
+{
+    tmpdir *t = *state;
+    char trace[1024], dir[1024], png[1100];
+    put_trace(t, "in.trace", good_trace, trace, dir);
+    cli_result r;
+    run_in(&r, trace, "replay", "-", "-o", dir, (const char *)NULL);
+    assert_int_equal(r.status, 0);
+    assert_contains(r.out, "board=A port=0x300");
+    cli_result_free(&r);
+    struct stat st;
+    snprintf(png, sizeof png, "%s/B.png", dir);
+    assert_int_equal(stat(png, &st), 0);
+}
+
+static void test_replay_read_mismatch_warns_and_exits_0(void **state)
+{
+    tmpdir *t = *state;
+    static const char text[] =
+        "domeblend-trace 1\n"
+        "board A 0x300 2 2\n"
+        "w 0x0304 0x05\n"
+        "r 0x030E 0x00\n";
+    char trace[1024], dir[1024];
+    put_trace(t, "mm.trace", text, trace, dir);
+    cli_result r;
+    run(&r, "replay", trace, "-o", dir);
+    assert_int_equal(r.status, 0);
+    assert_contains(r.out, "accesses=2 read_mismatches=1 ");
+    assert_contains(r.err, "domeblend: warning: ");
+    assert_contains(r.err, "first at line 4");
+    cli_result_free(&r);
+}
+
+static void test_replay_of_a_bad_trace_exits_2_naming_file_and_line(void **state)
+{
+    tmpdir *t = *state;
+    static const char text[] =
+        "domeblend-trace 1\n"
+        "board A 0x300 8 4\n"
+        "w 0x0304 0x07\n"
+        "w 0x0304 seven\n";
+    char trace[1024], dir[1024], want[1100];
+    put_trace(t, "bad.trace", text, trace, dir);
+    cli_result r;
+    run(&r, "replay", trace, "-o", dir);
+    assert_int_equal(r.status, 2);
+    snprintf(want, sizeof want, "domeblend: %s:4: ", trace);
+    assert_contains(r.err, want);
+    assert_int_equal(r.outlen, 0);
+    cli_result_free(&r);
+    /* Nothing was written for a trace that did not replay. */
+    struct stat st;
+    assert_int_not_equal(stat(dir, &st), 0);
+}
+
+static void test_replay_of_a_missing_trace_exits_2(void **state)
+{
+    tmpdir *t = *state;
+    char trace[1024];
+    tmpdir_file(t, "none.trace", trace, sizeof trace);
+    cli_result r;
+    run(&r, "replay", trace, "-o", t->path);
+    assert_int_equal(r.status, 2);
+    assert_contains(r.err, "none.trace: No such file or directory");
+    cli_result_free(&r);
+}
+
+static void test_replay_into_an_unusable_folder_exits_3(void **state)
+{
+    tmpdir *t = *state;
+    char trace[1024], dir[1024];
+    put_trace(t, "good.trace", good_trace, trace, dir);
+    assert_int_equal(tmpdir_put(t, "out", "x", 1), 0);  /* a file where the folder goes */
+    cli_result r;
+    run(&r, "replay", trace, "-o", dir);
+    assert_int_equal(r.status, 3);
+    assert_contains(r.err, "not a directory");
+    cli_result_free(&r);
+}
+
+int main(void)
+{
+#define T(f) cmocka_unit_test_setup_teardown(f, tmpdir_setup, tmpdir_teardown)
+    const struct CMUnitTest tests[] = {
+        T(test_help_prints_the_synopsis_on_stdout),
+        T(test_version_prints_name_and_version),
+        T(test_no_command_prints_usage_on_stderr_and_exits_2),
+        T(test_unknown_command_exits_2_with_message),
+        T(test_command_help_goes_to_the_command),
+        T(test_diff_of_identical_images_exits_0),
+        T(test_diff_counts_and_lists_the_first_ten_in_row_order),
+        T(test_diff_reports_a_palette_difference_but_indices_decide),
+        T(test_diff_size_mismatch_exits_2_naming_both),
+        T(test_diff_refuses_an_rgb_png),
+        T(test_diff_missing_file_exits_2_with_message),
+        T(test_diff_usage_errors_exit_2),
+        T(test_diff_writes_the_difference_image),
+        T(test_diff_that_cannot_write_its_image_exits_3),
+        T(test_replay_writes_each_boards_video_memory_and_palette),
+        T(test_replay_reads_a_trace_from_stdin),
+        T(test_replay_read_mismatch_warns_and_exits_0),
+        T(test_replay_of_a_bad_trace_exits_2_naming_file_and_line),
+        T(test_replay_of_a_missing_trace_exits_2),
+        T(test_replay_into_an_unusable_folder_exits_3),
+    };
+#undef T
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
