@@ -99,3 +99,4 @@ clean:
 	rm -rf build out
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)
+include mk/fuzz.mk
