@@ -1,6 +1,9 @@
 /*
  * sim/atomic.h — output files that appear whole or not at all: written to a
  * temporary name in the target folder, flushed, then renamed.
+ *
+ * Every err message begins with the target's path and ends with strerror
+ * ("out/A.png: rename: Is a directory"), ready for cli_error("%s", err).
  */
 #ifndef DOMEBLEND_SIM_ATOMIC_H
 #define DOMEBLEND_SIM_ATOMIC_H

@@ -2,6 +2,9 @@
  * sim/png.h — PNG files through libpng: 8-bit palette images (video memory
  * dumps) and 8-bit RGB images (multiplier output, dome and seam views).
  * Files are written whole or not at all (sim/atomic.h).
+ *
+ * Every err message begins with the file's path ("out/A.png: truncated"),
+ * ready for cli_error("%s", err).
  */
 #ifndef DOMEBLEND_SIM_PNG_H
 #define DOMEBLEND_SIM_PNG_H
