@@ -2,6 +2,9 @@
  * sim/cmd_replay.c — `domeblend replay TRACE [-o DIR]`: rebuilds the boards
  * that a bus trace declares, replays every access into them and dumps each
  * board's video memory and palette as DIR/NAME.png (docs/cli.md, "replay").
+ * Design §2: a trace replays on its own and reproduces video memory and
+ * palette exactly, so `domeblend diff` of a render's dump against the
+ * replay of its --trace is the end-to-end check of the bus model.
  *
  * A trace from a real board whose reads differ from what the model returns
  * is still a complete replay (the writes decide what memory holds), so read

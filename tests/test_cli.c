@@ -146,8 +146,8 @@ static void test_unknown_command_exits_2_with_message(void **state)
 static void test_command_help_goes_to_the_command(void **state)
 {
     (void)state;
-    static const char *const cmds[] = {"diff", "replay"};
-    for (size_t i = 0; i < 2; i++) {
+    static const char *const cmds[] = {"render", "gen", "replay", "diff", "report", "bench"};
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++) {
         char want[64];
         snprintf(want, sizeof want, "usage: domeblend %s", cmds[i]);
         cli_result r, h;
@@ -160,6 +160,17 @@ static void test_command_help_goes_to_the_command(void **state)
         cli_result_free(&r);
         cli_result_free(&h);
     }
+}
+
+static void test_output_that_cannot_be_written_exits_3(void **state)
+{
+    (void)state;
+    cli_result r;
+    const char *args[] = {"--help", NULL};
+    assert_int_equal(cli_run_redirected(args, NULL, "/dev/full", &r), 0);
+    assert_int_equal(r.status, 3);
+    assert_contains(r.err, "domeblend: stdout: ");
+    cli_result_free(&r);
 }
 
 /* ---- diff ------------------------------------------------------------------ */
@@ -498,6 +509,7 @@ int main(void)
         T(test_no_command_prints_usage_on_stderr_and_exits_2),
         T(test_unknown_command_exits_2_with_message),
         T(test_command_help_goes_to_the_command),
+        T(test_output_that_cannot_be_written_exits_3),
         T(test_diff_of_identical_images_exits_0),
         T(test_diff_counts_and_lists_the_first_ten_in_row_order),
         T(test_diff_reports_a_palette_difference_but_indices_decide),

@@ -92,7 +92,8 @@ static int cli_run_failed(cli_result *r, const char *what, int e)
     return -1;
 }
 
-int cli_run_stdin(const char *const *args, const char *stdin_path, cli_result *r)
+int cli_run_redirected(const char *const *args, const char *stdin_path, const char *stdout_path,
+                       cli_result *r)
 {
     memset(r, 0, sizeof *r);
     r->status = -1;
@@ -112,7 +113,10 @@ int cli_run_stdin(const char *const *args, const char *stdin_path, cli_result *r
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 0, stdin_path ? stdin_path : "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_adddup2(&fa, out, 1);
+    if (stdout_path)
+        posix_spawn_file_actions_addopen(&fa, 1, stdout_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    else
+        posix_spawn_file_actions_adddup2(&fa, out, 1);
     posix_spawn_file_actions_adddup2(&fa, err, 2);
     posix_spawn_file_actions_addclose(&fa, out);
     posix_spawn_file_actions_addclose(&fa, err);
@@ -139,6 +143,11 @@ int cli_run_stdin(const char *const *args, const char *stdin_path, cli_result *r
     close(out);
     close(err);
     return rc;
+}
+
+int cli_run_stdin(const char *const *args, const char *stdin_path, cli_result *r)
+{
+    return cli_run_redirected(args, stdin_path, NULL, r);
 }
 
 int cli_run(const char *const *args, cli_result *r)

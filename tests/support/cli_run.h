@@ -27,6 +27,11 @@ typedef struct {
  * holds why). Free r with cli_result_free either way. */
 int cli_run_stdin(const char *const *args, const char *stdin_path, cli_result *r);
 
+/* cli_run_stdin, but stdout goes to stdout_path (opened for writing; NULL:
+ * captured as usual), e.g. /dev/full to see how write errors are met. */
+int cli_run_redirected(const char *const *args, const char *stdin_path, const char *stdout_path,
+                       cli_result *r);
+
 /* cli_run_stdin with stdin from /dev/null. */
 int cli_run(const char *const *args, cli_result *r);
 
