@@ -11,8 +11,10 @@
  */
 #include "sim/atomic.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -46,6 +48,14 @@ int atomic_open(atomic_file *a, const char *path, char *err, size_t errlen)
     size_t n = strlen(path);
     if (n == 0 || n + sizeof ATOMIC_SUFFIX > sizeof a->tmp) {
         atomic_fail(err, errlen, n ? path : "(empty path)", "", ENAMETOOLONG);
+        return -1;
+    }
+    struct stat st;
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        /* Never rename over a device, a folder or a pipe (root could
+         * replace /dev/full itself). */
+        if (err && errlen)
+            snprintf(err, errlen, "%s: not a regular file", path);
         return -1;
     }
     memcpy(a->path, path, n + 1);
@@ -145,4 +155,89 @@ void atomic_abort(atomic_file *a)
         unlink(a->tmp);
         a->tmp[0] = '\0';
     }
+}
+
+int atomic_dir_open(atomic_dir *d, const char *dir, char *err, size_t errlen)
+{
+    size_t n = strlen(dir);
+    static const char suffix[] = "/.domeblend-stage.XXXXXX";
+    if (n + sizeof suffix > sizeof d->stage) {
+        atomic_fail(err, errlen, dir, "", ENAMETOOLONG);
+        return -1;
+    }
+    memcpy(d->dir, dir, n + 1);
+    memcpy(d->stage, dir, n);
+    memcpy(d->stage + n, suffix, sizeof suffix);
+    if (!mkdtemp(d->stage)) {
+        atomic_fail(err, errlen, dir, "", errno);
+        d->stage[0] = '\0';
+        return -1;
+    }
+    return 0;
+}
+
+const char *atomic_dir_stage(const atomic_dir *d)
+{
+    return d->stage;
+}
+
+/* Applies fn to every entry of the stage; stops at the first failure. */
+static int atomic_dir_each(atomic_dir *d, int (*fn)(atomic_dir *, const char *, char *, size_t),
+                           char *err, size_t errlen)
+{
+    DIR *dp = opendir(d->stage);
+    if (!dp) {
+        atomic_fail(err, errlen, d->stage, "", errno);
+        return -1;
+    }
+    struct dirent *e;
+    int rc = 0;
+    while (rc == 0 && (e = readdir(dp)) != NULL)
+        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
+            rc = fn(d, e->d_name, err, errlen);
+    closedir(dp);
+    return rc;
+}
+
+static int atomic_dir_move(atomic_dir *d, const char *name, char *err, size_t errlen)
+{
+    char from[8192], to[8192];
+    snprintf(from, sizeof from, "%s/%s", d->stage, name);
+    snprintf(to, sizeof to, "%s/%s", d->dir, name);
+    if (rename(from, to) != 0) {
+        atomic_fail(err, errlen, to, "rename", errno);
+        return -1;
+    }
+    return 0;
+}
+
+static int atomic_dir_unlink(atomic_dir *d, const char *name, char *err, size_t errlen)
+{
+    (void)err;
+    (void)errlen;
+    char path[8192];
+    snprintf(path, sizeof path, "%s/%s", d->stage, name);
+    unlink(path);
+    return 0;
+}
+
+int atomic_dir_commit(atomic_dir *d, char *err, size_t errlen)
+{
+    int rc = atomic_dir_each(d, atomic_dir_move, err, errlen);
+    if (rc == 0) {
+        char probe[8192];
+        snprintf(probe, sizeof probe, "%s/.", d->dir);
+        atomic_sync_dir(probe);
+    }
+    atomic_dir_abort(d);
+    return rc;
+}
+
+void atomic_dir_abort(atomic_dir *d)
+{
+    if (!d->stage[0])
+        return;
+    atomic_dir_each(d, atomic_dir_unlink, NULL, 0);
+    rmdir(d->stage);
+    d->stage[0] = '\0';
 }

@@ -83,32 +83,35 @@ static int parse_args(int argc, char **argv, render_args *a)
     return 0;
 }
 
-/* The multiplier's input for channel c: a user image or the test pattern. */
-static int load_input(const render_args *a, const scene *s, int c, uint8_t *rgb)
+/* Reads a user image for --input and checks it against the raster, before
+ * any work: rgb gets w*h*3 bytes (free()). */
+static int read_input(const char *path, const scene *s, uint8_t **rgb)
 {
-    if (strcmp(a->input, "pattern") == 0)
-        return dome_pattern(s, c, rgb) == 0 ? EXIT_OK : EXIT_IO;
-    png_image img;
-    char err[256];
-    if (png_read(a->input, &img, err, sizeof err) != 0) {
-        cli_error("%s: %s", a->input, err);
+    sim_png_image img;
+    char err[320];
+    if (png_read(path, &img, err, sizeof err) != 0) {
+        cli_error("%s", err);
         return EXIT_BAD_INPUT;
     }
     int rc = EXIT_OK;
+    size_t npx = (size_t)s->w * (size_t)s->h;
     if (img.w != s->w || img.h != s->h) {
-        cli_error("%s: %dx%d, but the scene's raster is %dx%d", a->input, img.w, img.h, s->w, s->h);
+        cli_error("%s: %dx%d, but the scene's raster is %dx%d", path, img.w, img.h, s->w, s->h);
         rc = EXIT_BAD_INPUT;
+    } else if (!(*rgb = malloc(npx * 3))) {
+        cli_error("%s: out of memory", path);
+        rc = EXIT_IO;
     } else if (img.rgb) {
-        memcpy(rgb, img.rgb, (size_t)s->w * (size_t)s->h * 3);
+        memcpy(*rgb, img.rgb, npx * 3);
     } else {
-        for (size_t p = 0; p < (size_t)s->w * (size_t)s->h; p++) {
+        for (size_t p = 0; p < npx; p++) {
             gc_rgb q = img.pal[img.idx[p]];
-            rgb[3 * p] = q.r;
-            rgb[3 * p + 1] = q.g;
-            rgb[3 * p + 2] = q.b;
+            (*rgb)[3 * p] = q.r;
+            (*rgb)[3 * p + 1] = q.g;
+            (*rgb)[3 * p + 2] = q.b;
         }
     }
-    png_image_free(&img);
+    sim_png_image_free(&img);
     return rc;
 }
 
@@ -117,15 +120,18 @@ typedef struct {
     dome_error e;
 } channel_ref;
 
-static int write_outputs(const render_args *a, const scene *s, render_rig *r,
-                         channel_ref *ref, int *has_dome, double *seam_dev)
+/* Writes every output into dir (the staging folder) and measures the
+ * reference figures. input: the user image, or NULL for the pattern. */
+static int write_outputs(const render_args *a, const char *dir, const uint8_t *input,
+                         const scene *s, render_rig *r, channel_ref *ref, int *has_dome,
+                         double *seam_dev)
 {
     char path[4096], err[256];
     size_t npx = (size_t)s->w * (size_t)s->h;
     for (int c = 0; c < s->nch; c++) {
-        snprintf(path, sizeof path, "%s/%s.png", a->dir, s->ch[c].name);
+        snprintf(path, sizeof path, "%s/%s.png", dir, s->ch[c].name);
         if (png_write_indexed(path, s->w, s->h, r->gc[c].vmem, r->gc[c].pal, err, sizeof err) != 0) {
-            cli_error("%s: %s", path, err);
+            cli_error("%s", err);
             return EXIT_IO;
         }
     }
@@ -136,15 +142,14 @@ static int write_outputs(const render_args *a, const scene *s, render_rig *r,
             return EXIT_IO;
         }
         for (int c = 0; c < s->nch; c++) {
-            int rc = load_input(a, s, c, rgb);
-            if (rc != EXIT_OK) {
-                free(rgb);
-                return rc;
-            }
+            if (input)
+                memcpy(rgb, input, npx * 3);
+            else
+                dome_pattern(s, c, rgb);
             vmb_multiply(&r->gc[c], rgb, rgb);
-            snprintf(path, sizeof path, "%s/%s.out.png", a->dir, s->ch[c].name);
+            snprintf(path, sizeof path, "%s/%s.out.png", dir, s->ch[c].name);
             if (png_write_rgb(path, s->w, s->h, rgb, err, sizeof err) != 0) {
-                cli_error("%s: %s", path, err);
+                cli_error("%s", err);
                 free(rgb);
                 return EXIT_IO;
             }
@@ -187,8 +192,8 @@ static int write_outputs(const render_args *a, const scene *s, render_rig *r,
         for (int c = 0; c < s->nch; c++)
             in[c] = (dome_view_input){s->w, s->h, r->gc[c].vmem, r->gc[c].pal};
         char dome_png[4096], seam_png[4096];
-        snprintf(dome_png, sizeof dome_png, "%s/dome.png", a->dir);
-        snprintf(seam_png, sizeof seam_png, "%s/seam.png", a->dir);
+        snprintf(dome_png, sizeof dome_png, "%s/dome.png", dir);
+        snprintf(seam_png, sizeof seam_png, "%s/seam.png", dir);
         if (dome_seam(s, in, seam_dev, dome_png, seam_png, err, sizeof err) != 0) {
             cli_error("dome view: %s", err);
             return EXIT_IO;
@@ -258,7 +263,7 @@ static int open_trace(const render_args *a, const scene *s, atomic_file *af)
 {
     char err[256];
     if (atomic_open(af, a->trace, err, sizeof err) != 0) {
-        cli_error("%s: %s", a->trace, err);
+        cli_error("%s", err);
         return EXIT_IO;
     }
     trace_board_decl decl[SCENE_MAX_CHANNELS];
@@ -294,15 +299,25 @@ static int run(const render_args *a, const scene *s, const scene *old)
     char err[320];
     if (cli_make_dir(a->dir) != 0)
         return EXIT_IO;
+    uint8_t *input = NULL;
+    if (a->input && strcmp(a->input, "pattern") != 0) {
+        int rc = read_input(a->input, s, &input);
+        if (rc != EXIT_OK)
+            return rc;
+    }
     atomic_file trace;
     render_opts o = a->o;
     if (a->trace) {
         int rc = open_trace(a, s, &trace);
-        if (rc != EXIT_OK)
+        if (rc != EXIT_OK) {
+            free(input);
             return rc;
+        }
         o.trace = trace.f;
     }
     render_rig r;
+    atomic_dir stage;
+    stage.stage[0] = '\0';
     int rc = EXIT_OK;
     if (render_rig_open(&r, s, &o, err, sizeof err) != 0) {
         cli_error("%s", err);
@@ -313,23 +328,31 @@ static int run(const render_args *a, const scene *s, const scene *old)
     } else if (render_blend(&r, s, &o, old != NULL, err, sizeof err) != 0) {
         cli_error("%s: %s", a->scene, err);
         rc = EXIT_BAD_INPUT;
+    } else if (atomic_dir_open(&stage, a->dir, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        rc = EXIT_IO;
     }
     channel_ref ref[SCENE_MAX_CHANNELS];
     int has_dome = 0;
     double seam_dev = 0;
     if (rc == EXIT_OK)
-        rc = write_outputs(a, s, &r, ref, &has_dome, &seam_dev);
-    if (a->trace) {
-        if (rc == EXIT_OK && atomic_commit(&trace, err, sizeof err) != 0) {
-            cli_error("%s: %s", a->trace, err);
-            rc = EXIT_IO;
-        } else if (rc != EXIT_OK) {
-            atomic_abort(&trace);
-        }
+        rc = write_outputs(a, atomic_dir_stage(&stage), input, s, &r, ref, &has_dome, &seam_dev);
+    /* All or nothing: the trace and the outputs land together. */
+    if (rc == EXIT_OK && a->trace && atomic_commit(&trace, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        rc = EXIT_IO;
+    } else if (rc != EXIT_OK && a->trace) {
+        atomic_abort(&trace);
     }
+    if (rc == EXIT_OK && atomic_dir_commit(&stage, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        rc = EXIT_IO;
+    }
+    atomic_dir_abort(&stage);
     if (rc == EXIT_OK)
         print_figures(a, s, &r, ref, has_dome, seam_dev);
     render_rig_close(&r);
+    free(input);
     return rc;
 }
 

@@ -1,0 +1,365 @@
+/*
+ * tests/test_render.c — `domeblend render` and `gen` end to end, as a user
+ * runs them (issue 5): the PNGs hold the boards' memory and palette; render
+ * -> replay -> diff gives no difference; span and pixel renders are the
+ * same; generated scenes print finite error and seam figures; a drifted
+ * projector whose indicators were not re-measured shows a worse seam; every
+ * error path exits with its status and message, leaving older outputs.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "sim/cmd.h"
+#include "sim/png.h"
+#include "sim/render.h"
+#include "tests/support/cli_run.h"
+#include "tests/support/tmpdir.h"
+
+#define run(r, ...) cli_run_args(r, __VA_ARGS__, (const char *)NULL)
+
+static void cli_run_args(cli_result *r, const char *first, ...)
+{
+    const char *args[CLI_RUN_MAX_ARGS + 1];
+    int n = 0;
+    va_list ap;
+    va_start(ap, first);
+    for (const char *a = first; a && n < CLI_RUN_MAX_ARGS; a = va_arg(ap, const char *))
+        args[n++] = a;
+    va_end(ap);
+    args[n] = NULL;
+    if (cli_run(args, r) != 0)
+        fail_msg("%s", r->err ? r->err : "cli_run failed");
+    if (r->status == CLI_RUN_VALGRIND_STATUS)
+        fail_msg("valgrind: %s", r->err);
+}
+
+#define expect_status(r, status) expect_status_at(r, status, __LINE__)
+static void expect_status_at(const cli_result *r, int status, int line)
+{
+    if (r->status != status)
+        fail_msg("line %d: exit %d, want %d\nstdout:\n%s\nstderr:\n%s", line, r->status, status,
+                 r->out, r->err);
+}
+
+static void expect_in(const char *hay, const char *needle)
+{
+    if (!strstr(hay, needle))
+        fail_msg("'%s' not in:\n%s", needle, hay);
+}
+
+/* The number after "key=" in text (its first occurrence after from). */
+static double figure(const char *text, const char *key)
+{
+    char pat[64];
+    snprintf(pat, sizeof pat, " %s=", key);
+    const char *p = strstr(text, pat);
+    if (!p)
+        fail_msg("no %s in:\n%s", key, text);
+    return strtod(p + strlen(pat), NULL);
+}
+
+/* gen into DIR/name with extra options. */
+static void gen_at(const tmpdir *t, const char *raster, const char *name, char *path, size_t cap,
+                   const char *opt1, const char *val1, const char *opt2)
+{
+    tmpdir_file(t, name, path, cap);
+    cli_result r;
+    if (opt2)
+        run(&r, "gen", "--raster", raster, opt1, val1, opt2, "-o", path);
+    else if (opt1)
+        run(&r, "gen", "--raster", raster, opt1, val1, "-o", path);
+    else
+        run(&r, "gen", "--raster", raster, "-o", path);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+}
+
+static void gen(const tmpdir *t, const char *name, char *path, size_t cap, const char *opt1,
+                const char *val1, const char *opt2)
+{
+    gen_at(t, "128", name, path, cap, opt1, val1, opt2);
+}
+
+/* The PNGs are the boards' memory and palette, index = stored byte. */
+static void test_render_pngs_hold_board_memory(void **state)
+{
+    tmpdir *t = *state;
+    char scene_path[600], out[600], png[700];
+    gen(t, "s.scene", scene_path, sizeof scene_path, NULL, NULL, NULL);
+    tmpdir_file(t, "out", out, sizeof out);
+    cli_result r;
+    run(&r, "render", scene_path, "-o", out, "--gain", "palette");
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    scene s;
+    assert_int_equal(cli_load_scene(scene_path, &s), EXIT_OK);
+    render_rig rig;
+    render_opts o = {.poke = DRV_POKE_SPAN, .gain = GAIN_IN_PALETTE};
+    char err[320];
+    assert_int_equal(render_rig_open(&rig, &s, &o, err, sizeof err), 0);
+    assert_int_equal(render_blend(&rig, &s, &o, 0, err, sizeof err), 0);
+    for (int c = 0; c < s.nch; c++) {
+        snprintf(png, sizeof png, "%s/%s.png", out, s.ch[c].name);
+        png_image img;
+        assert_int_equal(png_read(png, &img, err, sizeof err), 0);
+        assert_int_equal(img.w, s.w);
+        assert_int_equal(img.h, s.h);
+        assert_non_null(img.idx);
+        assert_int_equal(img.npal, 256);
+        assert_memory_equal(img.idx, rig.gc[c].vmem, (size_t)s.w * s.h);
+        assert_memory_equal(img.pal, rig.gc[c].pal, sizeof img.pal);
+        png_image_free(&img);
+    }
+    render_rig_close(&rig);
+    scene_free(&s);
+}
+
+/* render --trace, replay into fresh boards, diff: no difference. Span and
+ * pixel renders of the same scene: no difference either. */
+static void test_render_replay_diff_and_span_pixel_agree(void **state)
+{
+    tmpdir *t = *state;
+    char scene_path[600], o1[600], o2[600], o3[600], trace[600], a[700], b[700];
+    gen(t, "s.scene", scene_path, sizeof scene_path, "--tilt", "3", NULL);
+    tmpdir_file(t, "span", o1, sizeof o1);
+    tmpdir_file(t, "pixel", o2, sizeof o2);
+    tmpdir_file(t, "replay", o3, sizeof o3);
+    tmpdir_file(t, "bus.trace", trace, sizeof trace);
+    cli_result r;
+    run(&r, "render", scene_path, "-o", o1, "--trace", trace);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    run(&r, "render", scene_path, "-o", o2, "--poke", "pixel", "--method", "octant");
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    run(&r, "replay", trace, "-o", o3);
+    expect_status(&r, 0);
+    expect_in(r.out, "board=A");
+    expect_in(r.out, "board=B");
+    cli_result_free(&r);
+    const char *names[] = {"A", "B"};
+    for (int c = 0; c < 2; c++) {
+        snprintf(a, sizeof a, "%s/%s.png", o1, names[c]);
+        snprintf(b, sizeof b, "%s/%s.png", o3, names[c]);
+        run(&r, "diff", a, b);
+        expect_status(&r, 0);
+        cli_result_free(&r);
+    }
+    /* span/quadrant vs pixel/octant differ (other method); same method: */
+    run(&r, "render", scene_path, "-o", o2, "--poke", "pixel");
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    for (int c = 0; c < 2; c++) {
+        snprintf(a, sizeof a, "%s/%s.png", o1, names[c]);
+        snprintf(b, sizeof b, "%s/%s.png", o2, names[c]);
+        run(&r, "diff", a, b);
+        expect_status(&r, 0);
+        cli_result_free(&r);
+    }
+}
+
+static void test_render_prints_finite_figures_and_writes_views(void **state)
+{
+    tmpdir *t = *state;
+    char scene_path[600], out[600], f[700];
+    gen(t, "s.scene", scene_path, sizeof scene_path, NULL, NULL, NULL);
+    tmpdir_file(t, "out", out, sizeof out);
+    cli_result r;
+    run(&r, "render", scene_path, "-o", out, "--input", "pattern", "--method", "normal");
+    expect_status(&r, 0);
+    static const char *const keys[] = {"band_px", "eval_px", "runs", "bus_writes", "isa_ms", "plan_us",
+                                       "fill_us", "max_err", "rms_err", "over1_pct", "seam_dev_pct"};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+        double v = figure(r.out, keys[k]);
+        assert_true(isfinite(v));
+        assert_true(v >= 0);
+    }
+    expect_in(r.out, "channel=A ");
+    expect_in(r.out, "channel=B ");
+    expect_in(r.out, "\ndome seam_dev_pct=");
+    /* eval_px is the band, not the raster. */
+    assert_true(figure(r.out, "eval_px") < 128.0 * 128.0 / 4);
+    cli_result_free(&r);
+    static const char *const files[] = {"A.png", "B.png", "A.out.png", "B.out.png", "dome.png", "seam.png"};
+    for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
+        struct stat st;
+        snprintf(f, sizeof f, "%s/%s", out, files[k]);
+        assert_int_equal(stat(f, &st), 0);
+        assert_true(st.st_size > 0);
+    }
+    run(&r, "render", scene_path, "-o", out, "--json");
+    expect_status(&r, 0);
+    expect_in(r.out, "{\"channels\":[{\"channel\":\"A\"");
+    expect_in(r.out, "\"dome\":{\"seam_dev_pct\":");
+    cli_result_free(&r);
+}
+
+/* The thesis' reason for perceived indicators: a light valve drifts; with
+ * the indicators re-measured the seam holds, with the old ones it breaks. */
+static void test_stale_indicators_show_a_worse_seam(void **state)
+{
+    tmpdir *t = *state;
+    char fresh[600], stale[600], out[600];
+    gen_at(t, "512", "fresh.scene", fresh, sizeof fresh, "--drift", "4,-3,1", NULL);
+    gen_at(t, "512", "stale.scene", stale, sizeof stale, "--drift", "4,-3,1", "--stale");
+    tmpdir_file(t, "out", out, sizeof out);
+    cli_result r1, r2;
+    run(&r1, "render", fresh, "-o", out, "--method", "normal");
+    expect_status(&r1, 0);
+    run(&r2, "render", stale, "-o", out, "--method", "normal");
+    expect_status(&r2, 0);
+    double d1 = figure(r1.out, "seam_dev_pct"), d2 = figure(r2.out, "seam_dev_pct");
+    print_message("seam deviation: re-measured %.2f %%, stale %.2f %%\n", d1, d2);
+    assert_true(d2 > 2 * d1);
+    cli_result_free(&r1);
+    cli_result_free(&r2);
+}
+
+static void test_render_from_old_scene_is_incremental(void **state)
+{
+    tmpdir *t = *state;
+    char a[600], b[600], out[600];
+    gen(t, "a.scene", a, sizeof a, NULL, NULL, NULL);
+    gen(t, "b.scene", b, sizeof b, "--drift", "1,0,0", NULL);
+    tmpdir_file(t, "out", out, sizeof out);
+    cli_result r;
+    run(&r, "render", b, "--from", a, "-o", out);
+    expect_status(&r, 0);
+    assert_true(figure(r.out, "runs_skipped") > 0);
+    cli_result_free(&r);
+    /* Same scene: nothing to write. */
+    run(&r, "render", a, "--from", a, "-o", out);
+    expect_status(&r, 0);
+    assert_true(figure(r.out, "bus_writes") == 0);
+    cli_result_free(&r);
+}
+
+static void test_render_errors(void **state)
+{
+    tmpdir *t = *state;
+    char s[600], out[600], missing[600], other[600], png[700];
+    gen(t, "s.scene", s, sizeof s, NULL, NULL, NULL);
+    tmpdir_file(t, "out", out, sizeof out);
+    tmpdir_file(t, "no/such/dir", missing, sizeof missing);
+    cli_result r;
+    run(&r, "render", "/nonexistent.scene");
+    expect_status(&r, 2);
+    expect_in(r.err, "domeblend: /nonexistent.scene: No such file or directory");
+    cli_result_free(&r);
+    run(&r, "render", "fixtures/bad/raster-too-big.scene", "-o", out);
+    expect_status(&r, 2);
+    expect_in(r.err, "domeblend: fixtures/bad/raster-too-big.scene:");
+    cli_result_free(&r);
+    run(&r, "render", s, "--poke", "fast");
+    expect_status(&r, 2);
+    expect_in(r.err, "--poke: 'fast' is not span, pixel or auto");
+    cli_result_free(&r);
+    run(&r, "render", s, "--method", "hexant");
+    expect_status(&r, 2);
+    expect_in(r.err, "'hexant' is not quadrant, octant or normal");
+    cli_result_free(&r);
+    run(&r, "render", s, "--bogus");
+    expect_status(&r, 2);
+    expect_in(r.err, "unknown option '--bogus'");
+    cli_result_free(&r);
+    run(&r, "render");
+    expect_status(&r, 2);
+    cli_result_free(&r);
+    run(&r, "render", s, "-o", missing);
+    expect_status(&r, 3);
+    expect_in(r.err, "domeblend: ");
+    cli_result_free(&r);
+    /* --from with another raster */
+    tmpdir_file(t, "other.scene", other, sizeof other);
+    run(&r, "gen", "--raster", "64", "-o", other);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    run(&r, "render", s, "--from", other, "-o", out);
+    expect_status(&r, 2);
+    expect_in(r.err, "the scenes must have the same raster and channels");
+    cli_result_free(&r);
+    /* --input of another size: refused before any output is written */
+    char out64[600];
+    tmpdir_file(t, "out64", out64, sizeof out64);
+    run(&r, "render", other, "-o", out64);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    snprintf(png, sizeof png, "%s/A.png", out64);
+    run(&r, "render", s, "-o", out, "--input", png);
+    expect_status(&r, 2);
+    expect_in(r.err, "64x64, but the scene's raster is 128x128");
+    cli_result_free(&r);
+    tmpdir o;
+    tmpdir_file(t, "out", o.path, sizeof o.path);
+    assert_int_equal(tmpdir_count(&o, ""), 0);
+    /* The trace may not replace a device. */
+    run(&r, "render", s, "-o", out, "--trace", "/dev/full");
+    expect_status(&r, 3);
+    expect_in(r.err, "domeblend: /dev/full: not a regular file");
+    cli_result_free(&r);
+    run(&r, "render", "--help");
+    expect_status(&r, 0);
+    expect_in(r.out, "usage: domeblend render SCENE");
+    cli_result_free(&r);
+}
+
+/* A write that fails in the middle of a render (a full disk: RLIMIT_FSIZE,
+ * which the child inherits) exits 3 with a message, leaves no temporary
+ * file, and leaves the older outputs byte-identical. */
+static void test_failed_render_leaves_older_outputs(void **state)
+{
+    tmpdir *t = *state;
+    char s[600], out[600], a_png[700];
+    gen(t, "s.scene", s, sizeof s, NULL, NULL, NULL);
+    tmpdir_file(t, "out", out, sizeof out);
+    cli_result r;
+    run(&r, "render", s, "-o", out);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    snprintf(a_png, sizeof a_png, "%s/A.png", out);
+    size_t len0;
+    char *before = tmpdir_slurp(a_png, &len0);
+    assert_non_null(before);
+    tmpdir_fsize l;
+    assert_int_equal(tmpdir_fsize_limit(&l, 2000), 0);
+    run(&r, "render", s, "-o", out, "--method", "normal", "--input", "pattern");
+    tmpdir_fsize_restore(&l);
+    expect_status(&r, 3);
+    expect_in(r.err, "domeblend: ");
+    cli_result_free(&r);
+    size_t len1;
+    char *after = tmpdir_slurp(a_png, &len1);
+    assert_non_null(after);
+    assert_int_equal(len0, len1);
+    assert_memory_equal(before, after, len0);
+    tmpdir o;
+    tmpdir_file(t, "out", o.path, sizeof o.path);
+    assert_int_equal(tmpdir_count(&o, ".tmp."), 0);
+    assert_int_equal(tmpdir_count(&o, ".domeblend-stage"), 0);
+    free(before);
+    free(after);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_render_pngs_hold_board_memory, tmpdir_setup, tmpdir_teardown),
+        cmocka_unit_test_setup_teardown(test_render_replay_diff_and_span_pixel_agree, tmpdir_setup, tmpdir_teardown),
+        cmocka_unit_test_setup_teardown(test_render_prints_finite_figures_and_writes_views, tmpdir_setup, tmpdir_teardown),
+        cmocka_unit_test_setup_teardown(test_stale_indicators_show_a_worse_seam, tmpdir_setup, tmpdir_teardown),
+        cmocka_unit_test_setup_teardown(test_render_from_old_scene_is_incremental, tmpdir_setup, tmpdir_teardown),
+        cmocka_unit_test_setup_teardown(test_render_errors, tmpdir_setup, tmpdir_teardown),
+        cmocka_unit_test_setup_teardown(test_failed_render_leaves_older_outputs, tmpdir_setup, tmpdir_teardown),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
