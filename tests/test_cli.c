@@ -15,33 +15,9 @@
 #include <sys/stat.h>
 
 #include "sim/png.h"
-#include "tests/support/cli_run.h"
+#include "tests/support/cli_check.h"
 #include "tests/support/tmpdir.h"
 
-/* Runs domeblend with the NULL-terminated arguments; fails the test when it
- * could not run at all (or valgrind found errors). */
-static void run_in(cli_result *r, const char *stdin_path, const char *first, ...)
-{
-    const char *args[CLI_RUN_MAX_ARGS + 1];
-    int n = 0;
-    va_list ap;
-    va_start(ap, first);
-    for (const char *a = first; a && n < CLI_RUN_MAX_ARGS; a = va_arg(ap, const char *))
-        args[n++] = a;
-    va_end(ap);
-    args[n] = NULL;
-    if (cli_run_stdin(args, stdin_path, r) != 0)
-        fail_msg("%s", r->err ? r->err : "cli_run failed");
-    if (r->status == CLI_RUN_VALGRIND_STATUS)
-        fail_msg("valgrind: %s", r->err);
-}
-#define run(r, ...) run_in(r, NULL, __VA_ARGS__, (const char *)NULL)
-
-static void assert_contains(const char *hay, const char *needle)
-{
-    if (!strstr(hay, needle))
-        fail_msg("'%s' not in:\n%s", needle, hay);
-}
 
 /* An indexed PNG whose index is f(x, y); returns its path in buf. */
 static const char *make_png(const tmpdir *t, const char *name, int w, int h,
@@ -91,12 +67,12 @@ static void test_help_prints_the_synopsis_on_stdout(void **state)
 {
     (void)state;
     cli_result r;
-    run(&r, "--help");
+    CLI_RUN(&r, "--help");
     assert_int_equal(r.status, 0);
-    assert_contains(r.out, "domeblend render SCENE [-o DIR]");
-    assert_contains(r.out, "domeblend replay TRACE [-o DIR]");
-    assert_contains(r.out, "domeblend diff A.png B.png [-o DIFF.png]");
-    assert_contains(r.out, "domeblend bench");
+    cli_check_contains(r.out, "domeblend render SCENE [-o DIR]");
+    cli_check_contains(r.out, "domeblend replay TRACE [-o DIR]");
+    cli_check_contains(r.out, "domeblend diff A.png B.png [-o DIFF.png]");
+    cli_check_contains(r.out, "domeblend bench");
     assert_int_equal(r.errlen, 0);
     cli_result_free(&r);
 }
@@ -105,7 +81,7 @@ static void test_version_prints_name_and_version(void **state)
 {
     (void)state;
     cli_result r;
-    run(&r, "--version");
+    CLI_RUN(&r, "--version");
     assert_int_equal(r.status, 0);
 #ifdef DOMEBLEND_VERSION
     assert_string_equal(r.out, "domeblend " DOMEBLEND_VERSION "\n");
@@ -123,7 +99,7 @@ static void test_no_command_prints_usage_on_stderr_and_exits_2(void **state)
     assert_int_equal(cli_run(none, &r), 0);
     assert_int_equal(r.status, 2);
     assert_int_equal(r.outlen, 0);
-    assert_contains(r.err, "usage: domeblend");
+    cli_check_contains(r.err, "usage: domeblend");
     cli_result_free(&r);
 }
 
@@ -131,15 +107,15 @@ static void test_unknown_command_exits_2_with_message(void **state)
 {
     (void)state;
     cli_result r;
-    run(&r, "frobnicate", "x");
+    CLI_RUN(&r, "frobnicate", "x");
     assert_int_equal(r.status, 2);
-    assert_contains(r.err, "domeblend: unknown command 'frobnicate'");
-    assert_contains(r.err, "usage: domeblend");
+    cli_check_contains(r.err, "domeblend: unknown command 'frobnicate'");
+    cli_check_contains(r.err, "usage: domeblend");
     assert_int_equal(r.outlen, 0);
     cli_result_free(&r);
-    run(&r, "--frobnicate");
+    CLI_RUN(&r, "--frobnicate");
     assert_int_equal(r.status, 2);
-    assert_contains(r.err, "domeblend: unknown option '--frobnicate'");
+    cli_check_contains(r.err, "domeblend: unknown option '--frobnicate'");
     cli_result_free(&r);
 }
 
@@ -151,10 +127,10 @@ static void test_command_help_goes_to_the_command(void **state)
         char want[64];
         snprintf(want, sizeof want, "usage: domeblend %s", cmds[i]);
         cli_result r, h;
-        run(&r, cmds[i], "--help");
+        CLI_RUN(&r, cmds[i], "--help");
         assert_int_equal(r.status, 0);
-        assert_contains(r.out, want);
-        run(&h, "help", cmds[i]);
+        cli_check_contains(r.out, want);
+        CLI_RUN(&h, "help", cmds[i]);
         assert_int_equal(h.status, 0);
         assert_string_equal(h.out, r.out);
         cli_result_free(&r);
@@ -169,7 +145,7 @@ static void test_output_that_cannot_be_written_exits_3(void **state)
     const char *args[] = {"--help", NULL};
     assert_int_equal(cli_run_redirected(args, NULL, "/dev/full", &r), 0);
     assert_int_equal(r.status, 3);
-    assert_contains(r.err, "domeblend: stdout: ");
+    cli_check_contains(r.err, "domeblend: stdout: ");
     cli_result_free(&r);
 }
 
@@ -182,7 +158,7 @@ static void test_diff_of_identical_images_exits_0(void **state)
     make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
     make_png(t, "b.png", 8, 4, ramp, NULL, b, sizeof b);
     cli_result r;
-    run(&r, "diff", a, b);
+    CLI_RUN(&r, "diff", a, b);
     assert_int_equal(r.status, 0);
     assert_string_equal(r.out, "differ=0 total=32\n");
     assert_int_equal(r.errlen, 0);
@@ -196,7 +172,7 @@ static void test_diff_counts_and_lists_the_first_ten_in_row_order(void **state)
     make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
     make_png(t, "b.png", 8, 4, ramp_changed, NULL, b, sizeof b);
     cli_result r;
-    run(&r, "diff", a, b);
+    CLI_RUN(&r, "diff", a, b);
     assert_int_equal(r.status, 1);
     assert_string_equal(r.out,
                         "differ=12 total=32\n"
@@ -225,7 +201,7 @@ static void test_diff_reports_a_palette_difference_but_indices_decide(void **sta
     make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
     make_png(t, "b.png", 8, 4, ramp, pal, b, sizeof b);
     cli_result r;
-    run(&r, "diff", a, b);
+    CLI_RUN(&r, "diff", a, b);
     assert_int_equal(r.status, 0);
     assert_string_equal(r.out, "differ=0 total=32\npalette differs at 2 entries (first: index 7)\n");
     cli_result_free(&r);
@@ -238,7 +214,7 @@ static void test_diff_size_mismatch_exits_2_naming_both(void **state)
     make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
     make_png(t, "b.png", 4, 4, ramp, NULL, b, sizeof b);
     cli_result r;
-    run(&r, "diff", a, b);
+    CLI_RUN(&r, "diff", a, b);
     assert_int_equal(r.status, 2);
     char want[2200];
     snprintf(want, sizeof want, "domeblend: %s: 8x4 but %s: 4x4\n", a, b);
@@ -256,11 +232,11 @@ static void test_diff_refuses_an_rgb_png(void **state)
     tmpdir_file(t, "rgb.png", b, sizeof b);
     assert_int_equal(png_write_rgb(b, 2, 2, rgb, err, sizeof err), 0);
     cli_result r;
-    run(&r, "diff", a, b);
+    CLI_RUN(&r, "diff", a, b);
     assert_int_equal(r.status, 2);
     char want[1100];
     snprintf(want, sizeof want, "domeblend: %s: not an indexed PNG", b);
-    assert_contains(r.err, want);
+    cli_check_contains(r.err, want);
     cli_result_free(&r);
 }
 
@@ -271,10 +247,10 @@ static void test_diff_missing_file_exits_2_with_message(void **state)
     make_png(t, "a.png", 2, 2, ramp, NULL, a, sizeof a);
     tmpdir_file(t, "missing.png", b, sizeof b);
     cli_result r;
-    run(&r, "diff", a, b);
+    CLI_RUN(&r, "diff", a, b);
     assert_int_equal(r.status, 2);
-    assert_contains(r.err, "domeblend: ");
-    assert_contains(r.err, "missing.png: No such file or directory");
+    cli_check_contains(r.err, "domeblend: ");
+    cli_check_contains(r.err, "missing.png: No such file or directory");
     cli_result_free(&r);
 }
 
@@ -284,17 +260,17 @@ static void test_diff_usage_errors_exit_2(void **state)
     char a[1024];
     make_png(t, "a.png", 2, 2, ramp, NULL, a, sizeof a);
     cli_result r;
-    run(&r, "diff", a);
+    CLI_RUN(&r, "diff", a);
     assert_int_equal(r.status, 2);
-    assert_contains(r.err, "domeblend: diff: ");
+    cli_check_contains(r.err, "domeblend: diff: ");
     cli_result_free(&r);
-    run(&r, "diff", a, a, "--colour");
+    CLI_RUN(&r, "diff", a, a, "--colour");
     assert_int_equal(r.status, 2);
-    assert_contains(r.err, "unknown option '--colour'");
+    cli_check_contains(r.err, "unknown option '--colour'");
     cli_result_free(&r);
-    run(&r, "diff", a, a, "-o");
+    CLI_RUN(&r, "diff", a, a, "-o");
     assert_int_equal(r.status, 2);
-    assert_contains(r.err, "-o needs a file name");
+    cli_check_contains(r.err, "-o needs a file name");
     cli_result_free(&r);
 }
 
@@ -306,7 +282,7 @@ static void test_diff_writes_the_difference_image(void **state)
     make_png(t, "b.png", 8, 4, ramp_changed, NULL, b, sizeof b);
     tmpdir_file(t, "d.png", d, sizeof d);
     cli_result r;
-    run(&r, "diff", a, b, "-o", d);
+    CLI_RUN(&r, "diff", a, b, "-o", d);
     assert_int_equal(r.status, 1);
     cli_result_free(&r);
 
@@ -335,9 +311,9 @@ static void test_diff_that_cannot_write_its_image_exits_3(void **state)
     make_png(t, "a.png", 2, 2, ramp, NULL, a, sizeof a);
     tmpdir_file(t, "no/such/d.png", d, sizeof d);
     cli_result r;
-    run(&r, "diff", a, a, "-o", d);
+    CLI_RUN(&r, "diff", a, a, "-o", d);
     assert_int_equal(r.status, 3);
-    assert_contains(r.err, "no/such/d.png");
+    cli_check_contains(r.err, "no/such/d.png");
     cli_result_free(&r);
 }
 
@@ -387,7 +363,7 @@ static void test_replay_writes_each_boards_video_memory_and_palette(void **state
     char trace[1024], dir[1024], png[1100];
     put_trace(t, "good.trace", good_trace, trace, dir);
     cli_result r;
-    run(&r, "replay", trace, "-o", dir);
+    CLI_RUN(&r, "replay", trace, "-o", dir);
     assert_int_equal(r.status, 0);
     assert_string_equal(r.out,
                         "board=A port=0x300 raster=8x4 accesses=16 read_mismatches=0 errors=0\n"
@@ -425,9 +401,9 @@ static void test_replay_reads_a_trace_from_stdin(void **state)
     char trace[1024], dir[1024], png[1100];
     put_trace(t, "in.trace", good_trace, trace, dir);
     cli_result r;
-    run_in(&r, trace, "replay", "-", "-o", dir, (const char *)NULL);
+    cli_check_run(&r, trace, "replay", "-", "-o", dir, (const char *)NULL);
     assert_int_equal(r.status, 0);
-    assert_contains(r.out, "board=A port=0x300");
+    cli_check_contains(r.out, "board=A port=0x300");
     cli_result_free(&r);
     struct stat st;
     snprintf(png, sizeof png, "%s/B.png", dir);
@@ -445,11 +421,11 @@ static void test_replay_read_mismatch_warns_and_exits_0(void **state)
     char trace[1024], dir[1024];
     put_trace(t, "mm.trace", text, trace, dir);
     cli_result r;
-    run(&r, "replay", trace, "-o", dir);
+    CLI_RUN(&r, "replay", trace, "-o", dir);
     assert_int_equal(r.status, 0);
-    assert_contains(r.out, "accesses=2 read_mismatches=1 ");
-    assert_contains(r.err, "domeblend: warning: ");
-    assert_contains(r.err, "first at line 4");
+    cli_check_contains(r.out, "accesses=2 read_mismatches=1 ");
+    cli_check_contains(r.err, "domeblend: warning: ");
+    cli_check_contains(r.err, "first at line 4");
     cli_result_free(&r);
 }
 
@@ -464,10 +440,10 @@ static void test_replay_of_a_bad_trace_exits_2_naming_file_and_line(void **state
     char trace[1024], dir[1024], want[1100];
     put_trace(t, "bad.trace", text, trace, dir);
     cli_result r;
-    run(&r, "replay", trace, "-o", dir);
+    CLI_RUN(&r, "replay", trace, "-o", dir);
     assert_int_equal(r.status, 2);
     snprintf(want, sizeof want, "domeblend: %s:4: ", trace);
-    assert_contains(r.err, want);
+    cli_check_contains(r.err, want);
     assert_int_equal(r.outlen, 0);
     cli_result_free(&r);
     /* Nothing was written for a trace that did not replay. */
@@ -481,9 +457,9 @@ static void test_replay_of_a_missing_trace_exits_2(void **state)
     char trace[1024];
     tmpdir_file(t, "none.trace", trace, sizeof trace);
     cli_result r;
-    run(&r, "replay", trace, "-o", t->path);
+    CLI_RUN(&r, "replay", trace, "-o", t->path);
     assert_int_equal(r.status, 2);
-    assert_contains(r.err, "none.trace: No such file or directory");
+    cli_check_contains(r.err, "none.trace: No such file or directory");
     cli_result_free(&r);
 }
 
@@ -494,9 +470,9 @@ static void test_replay_into_an_unusable_folder_exits_3(void **state)
     put_trace(t, "good.trace", good_trace, trace, dir);
     assert_int_equal(tmpdir_put(t, "out", "x", 1), 0);  /* a file where the folder goes */
     cli_result r;
-    run(&r, "replay", trace, "-o", dir);
+    CLI_RUN(&r, "replay", trace, "-o", dir);
     assert_int_equal(r.status, 3);
-    assert_contains(r.err, "not a directory");
+    cli_check_contains(r.err, "not a directory");
     cli_result_free(&r);
 }
 

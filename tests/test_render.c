@@ -22,26 +22,9 @@
 #include "sim/cmd.h"
 #include "sim/png.h"
 #include "sim/render.h"
-#include "tests/support/cli_run.h"
+#include "tests/support/cli_check.h"
 #include "tests/support/tmpdir.h"
 
-#define run(r, ...) cli_run_args(r, __VA_ARGS__, (const char *)NULL)
-
-static void cli_run_args(cli_result *r, const char *first, ...)
-{
-    const char *args[CLI_RUN_MAX_ARGS + 1];
-    int n = 0;
-    va_list ap;
-    va_start(ap, first);
-    for (const char *a = first; a && n < CLI_RUN_MAX_ARGS; a = va_arg(ap, const char *))
-        args[n++] = a;
-    va_end(ap);
-    args[n] = NULL;
-    if (cli_run(args, r) != 0)
-        fail_msg("%s", r->err ? r->err : "cli_run failed");
-    if (r->status == CLI_RUN_VALGRIND_STATUS)
-        fail_msg("valgrind: %s", r->err);
-}
 
 #define expect_status(r, status) expect_status_at(r, status, __LINE__)
 static void expect_status_at(const cli_result *r, int status, int line)
@@ -51,11 +34,6 @@ static void expect_status_at(const cli_result *r, int status, int line)
                  r->out, r->err);
 }
 
-static void expect_in(const char *hay, const char *needle)
-{
-    if (!strstr(hay, needle))
-        fail_msg("'%s' not in:\n%s", needle, hay);
-}
 
 /* The number after "key=" in text (its first occurrence after from). */
 static double figure(const char *text, const char *key)
@@ -75,11 +53,11 @@ static void gen_at(const tmpdir *t, const char *raster, const char *name, char *
     tmpdir_file(t, name, path, cap);
     cli_result r;
     if (opt2)
-        run(&r, "gen", "--raster", raster, opt1, val1, opt2, "-o", path);
+        CLI_RUN(&r, "gen", "--raster", raster, opt1, val1, opt2, "-o", path);
     else if (opt1)
-        run(&r, "gen", "--raster", raster, opt1, val1, "-o", path);
+        CLI_RUN(&r, "gen", "--raster", raster, opt1, val1, "-o", path);
     else
-        run(&r, "gen", "--raster", raster, "-o", path);
+        CLI_RUN(&r, "gen", "--raster", raster, "-o", path);
     expect_status(&r, 0);
     cli_result_free(&r);
 }
@@ -98,7 +76,7 @@ static void test_render_pngs_hold_board_memory(void **state)
     gen(t, "s.scene", scene_path, sizeof scene_path, NULL, NULL, NULL);
     tmpdir_file(t, "out", out, sizeof out);
     cli_result r;
-    run(&r, "render", scene_path, "-o", out, "--gain", "palette");
+    CLI_RUN(&r, "render", scene_path, "-o", out, "--gain", "palette");
     expect_status(&r, 0);
     cli_result_free(&r);
     scene s;
@@ -136,33 +114,33 @@ static void test_render_replay_diff_and_span_pixel_agree(void **state)
     tmpdir_file(t, "replay", o3, sizeof o3);
     tmpdir_file(t, "bus.trace", trace, sizeof trace);
     cli_result r;
-    run(&r, "render", scene_path, "-o", o1, "--trace", trace);
+    CLI_RUN(&r, "render", scene_path, "-o", o1, "--trace", trace);
     expect_status(&r, 0);
     cli_result_free(&r);
-    run(&r, "render", scene_path, "-o", o2, "--poke", "pixel", "--method", "octant");
+    CLI_RUN(&r, "render", scene_path, "-o", o2, "--poke", "pixel", "--method", "octant");
     expect_status(&r, 0);
     cli_result_free(&r);
-    run(&r, "replay", trace, "-o", o3);
+    CLI_RUN(&r, "replay", trace, "-o", o3);
     expect_status(&r, 0);
-    expect_in(r.out, "board=A");
-    expect_in(r.out, "board=B");
+    cli_check_contains(r.out, "board=A");
+    cli_check_contains(r.out, "board=B");
     cli_result_free(&r);
     const char *names[] = {"A", "B"};
     for (int c = 0; c < 2; c++) {
         snprintf(a, sizeof a, "%s/%s.png", o1, names[c]);
         snprintf(b, sizeof b, "%s/%s.png", o3, names[c]);
-        run(&r, "diff", a, b);
+        CLI_RUN(&r, "diff", a, b);
         expect_status(&r, 0);
         cli_result_free(&r);
     }
     /* span/quadrant vs pixel/octant differ (other method); same method: */
-    run(&r, "render", scene_path, "-o", o2, "--poke", "pixel");
+    CLI_RUN(&r, "render", scene_path, "-o", o2, "--poke", "pixel");
     expect_status(&r, 0);
     cli_result_free(&r);
     for (int c = 0; c < 2; c++) {
         snprintf(a, sizeof a, "%s/%s.png", o1, names[c]);
         snprintf(b, sizeof b, "%s/%s.png", o2, names[c]);
-        run(&r, "diff", a, b);
+        CLI_RUN(&r, "diff", a, b);
         expect_status(&r, 0);
         cli_result_free(&r);
     }
@@ -175,7 +153,7 @@ static void test_render_prints_finite_figures_and_writes_views(void **state)
     gen(t, "s.scene", scene_path, sizeof scene_path, NULL, NULL, NULL);
     tmpdir_file(t, "out", out, sizeof out);
     cli_result r;
-    run(&r, "render", scene_path, "-o", out, "--input", "pattern", "--method", "normal");
+    CLI_RUN(&r, "render", scene_path, "-o", out, "--input", "pattern", "--method", "normal");
     expect_status(&r, 0);
     static const char *const keys[] = {"band_px", "eval_px", "runs", "bus_writes", "isa_ms", "plan_us",
                                        "fill_us", "max_err", "rms_err", "over1_pct", "seam_dev_pct"};
@@ -184,9 +162,9 @@ static void test_render_prints_finite_figures_and_writes_views(void **state)
         assert_true(isfinite(v));
         assert_true(v >= 0);
     }
-    expect_in(r.out, "channel=A ");
-    expect_in(r.out, "channel=B ");
-    expect_in(r.out, "\ndome seam_dev_pct=");
+    cli_check_contains(r.out, "channel=A ");
+    cli_check_contains(r.out, "channel=B ");
+    cli_check_contains(r.out, "\ndome seam_dev_pct=");
     /* eval_px is the band, not the raster. */
     assert_true(figure(r.out, "eval_px") < 128.0 * 128.0 / 4);
     cli_result_free(&r);
@@ -197,10 +175,10 @@ static void test_render_prints_finite_figures_and_writes_views(void **state)
         assert_int_equal(stat(f, &st), 0);
         assert_true(st.st_size > 0);
     }
-    run(&r, "render", scene_path, "-o", out, "--json");
+    CLI_RUN(&r, "render", scene_path, "-o", out, "--json");
     expect_status(&r, 0);
-    expect_in(r.out, "{\"channels\":[{\"channel\":\"A\"");
-    expect_in(r.out, "\"dome\":{\"seam_dev_pct\":");
+    cli_check_contains(r.out, "{\"channels\":[{\"channel\":\"A\"");
+    cli_check_contains(r.out, "\"dome\":{\"seam_dev_pct\":");
     cli_result_free(&r);
 }
 
@@ -214,9 +192,9 @@ static void test_stale_indicators_show_a_worse_seam(void **state)
     gen_at(t, "512", "stale.scene", stale, sizeof stale, "--drift", "4,-3,1", "--stale");
     tmpdir_file(t, "out", out, sizeof out);
     cli_result r1, r2;
-    run(&r1, "render", fresh, "-o", out, "--method", "normal");
+    CLI_RUN(&r1, "render", fresh, "-o", out, "--method", "normal");
     expect_status(&r1, 0);
-    run(&r2, "render", stale, "-o", out, "--method", "normal");
+    CLI_RUN(&r2, "render", stale, "-o", out, "--method", "normal");
     expect_status(&r2, 0);
     double d1 = figure(r1.out, "seam_dev_pct"), d2 = figure(r2.out, "seam_dev_pct");
     print_message("seam deviation: re-measured %.2f %%, stale %.2f %%\n", d1, d2);
@@ -233,12 +211,12 @@ static void test_render_from_old_scene_is_incremental(void **state)
     gen(t, "b.scene", b, sizeof b, "--drift", "1,0,0", NULL);
     tmpdir_file(t, "out", out, sizeof out);
     cli_result r;
-    run(&r, "render", b, "--from", a, "-o", out);
+    CLI_RUN(&r, "render", b, "--from", a, "-o", out);
     expect_status(&r, 0);
     assert_true(figure(r.out, "runs_skipped") > 0);
     cli_result_free(&r);
     /* Same scene: nothing to write. */
-    run(&r, "render", a, "--from", a, "-o", out);
+    CLI_RUN(&r, "render", a, "--from", a, "-o", out);
     expect_status(&r, 0);
     assert_true(figure(r.out, "bus_writes") == 0);
     cli_result_free(&r);
@@ -252,64 +230,64 @@ static void test_render_errors(void **state)
     tmpdir_file(t, "out", out, sizeof out);
     tmpdir_file(t, "no/such/dir", missing, sizeof missing);
     cli_result r;
-    run(&r, "render", "/nonexistent.scene");
+    CLI_RUN(&r, "render", "/nonexistent.scene");
     expect_status(&r, 2);
-    expect_in(r.err, "domeblend: /nonexistent.scene: No such file or directory");
+    cli_check_contains(r.err, "domeblend: /nonexistent.scene: No such file or directory");
     cli_result_free(&r);
-    run(&r, "render", "fixtures/bad/raster-too-big.scene", "-o", out);
+    CLI_RUN(&r, "render", "fixtures/bad/raster-too-big.scene", "-o", out);
     expect_status(&r, 2);
-    expect_in(r.err, "domeblend: fixtures/bad/raster-too-big.scene:");
+    cli_check_contains(r.err, "domeblend: fixtures/bad/raster-too-big.scene:");
     cli_result_free(&r);
-    run(&r, "render", s, "--poke", "fast");
+    CLI_RUN(&r, "render", s, "--poke", "fast");
     expect_status(&r, 2);
-    expect_in(r.err, "--poke: 'fast' is not span, pixel or auto");
+    cli_check_contains(r.err, "--poke: 'fast' is not span, pixel or auto");
     cli_result_free(&r);
-    run(&r, "render", s, "--method", "hexant");
+    CLI_RUN(&r, "render", s, "--method", "hexant");
     expect_status(&r, 2);
-    expect_in(r.err, "'hexant' is not quadrant, octant or normal");
+    cli_check_contains(r.err, "'hexant' is not quadrant, octant or normal");
     cli_result_free(&r);
-    run(&r, "render", s, "--bogus");
+    CLI_RUN(&r, "render", s, "--bogus");
     expect_status(&r, 2);
-    expect_in(r.err, "unknown option '--bogus'");
+    cli_check_contains(r.err, "unknown option '--bogus'");
     cli_result_free(&r);
-    run(&r, "render");
+    CLI_RUN(&r, "render");
     expect_status(&r, 2);
     cli_result_free(&r);
-    run(&r, "render", s, "-o", missing);
+    CLI_RUN(&r, "render", s, "-o", missing);
     expect_status(&r, 3);
-    expect_in(r.err, "domeblend: ");
+    cli_check_contains(r.err, "domeblend: ");
     cli_result_free(&r);
     /* --from with another raster */
     tmpdir_file(t, "other.scene", other, sizeof other);
-    run(&r, "gen", "--raster", "64", "-o", other);
+    CLI_RUN(&r, "gen", "--raster", "64", "-o", other);
     expect_status(&r, 0);
     cli_result_free(&r);
-    run(&r, "render", s, "--from", other, "-o", out);
+    CLI_RUN(&r, "render", s, "--from", other, "-o", out);
     expect_status(&r, 2);
-    expect_in(r.err, "the scenes must have the same raster and channels");
+    cli_check_contains(r.err, "the scenes must have the same raster and channels");
     cli_result_free(&r);
     /* --input of another size: refused before any output is written */
     char out64[600];
     tmpdir_file(t, "out64", out64, sizeof out64);
-    run(&r, "render", other, "-o", out64);
+    CLI_RUN(&r, "render", other, "-o", out64);
     expect_status(&r, 0);
     cli_result_free(&r);
     snprintf(png, sizeof png, "%s/A.png", out64);
-    run(&r, "render", s, "-o", out, "--input", png);
+    CLI_RUN(&r, "render", s, "-o", out, "--input", png);
     expect_status(&r, 2);
-    expect_in(r.err, "64x64, but the scene's raster is 128x128");
+    cli_check_contains(r.err, "64x64, but the scene's raster is 128x128");
     cli_result_free(&r);
     tmpdir o;
     tmpdir_file(t, "out", o.path, sizeof o.path);
     assert_int_equal(tmpdir_count(&o, ""), 0);
     /* The trace may not replace a device. */
-    run(&r, "render", s, "-o", out, "--trace", "/dev/full");
+    CLI_RUN(&r, "render", s, "-o", out, "--trace", "/dev/full");
     expect_status(&r, 3);
-    expect_in(r.err, "domeblend: /dev/full: not a regular file");
+    cli_check_contains(r.err, "domeblend: /dev/full: not a regular file");
     cli_result_free(&r);
-    run(&r, "render", "--help");
+    CLI_RUN(&r, "render", "--help");
     expect_status(&r, 0);
-    expect_in(r.out, "usage: domeblend render SCENE");
+    cli_check_contains(r.out, "usage: domeblend render SCENE");
     cli_result_free(&r);
 }
 
@@ -323,7 +301,7 @@ static void test_failed_render_leaves_older_outputs(void **state)
     gen(t, "s.scene", s, sizeof s, NULL, NULL, NULL);
     tmpdir_file(t, "out", out, sizeof out);
     cli_result r;
-    run(&r, "render", s, "-o", out);
+    CLI_RUN(&r, "render", s, "-o", out);
     expect_status(&r, 0);
     cli_result_free(&r);
     snprintf(a_png, sizeof a_png, "%s/A.png", out);
@@ -332,10 +310,10 @@ static void test_failed_render_leaves_older_outputs(void **state)
     assert_non_null(before);
     tmpdir_fsize l;
     assert_int_equal(tmpdir_fsize_limit(&l, 2000), 0);
-    run(&r, "render", s, "-o", out, "--method", "normal", "--input", "pattern");
+    CLI_RUN(&r, "render", s, "-o", out, "--method", "normal", "--input", "pattern");
     tmpdir_fsize_restore(&l);
     expect_status(&r, 3);
-    expect_in(r.err, "domeblend: ");
+    cli_check_contains(r.err, "domeblend: ");
     cli_result_free(&r);
     size_t len1;
     char *after = tmpdir_slurp(a_png, &len1);
