@@ -92,6 +92,14 @@ blend_circle blend_circle_average(const blend_circle *a, const blend_circle *b);
  * approach. A line circle gives its crossing; 1 if horizontal. */
 int blend_circle_left_x(const blend_circle *c, double y, double *x);
 
+/* The separating segment O*I* of two blending elements (thesis "Crossing
+ * Blending Regions", eq. (2), Figure 18) against the raster line y = yj.
+ * Returns 2 (case 2: Y*_O > yj > Y*_I), 3 (case 3: Y*_O < yj < Y*_I) with
+ * *xmid where the line crosses the segment (a vertical segment gives X*_O);
+ * 0 when the line does not cross it strictly (a horizontal segment never
+ * does), *xmid then untouched. */
+int blend_xmid(blend_pt o, blend_pt i, double yj, double *xmid);
+
 /* ---- standard space (thesis Figures 11, 12) */
 
 /* A region of raster space mapped to standard space: a quadrant, or with
@@ -119,6 +127,31 @@ static inline void blend_region_to_raster(const blend_region *g, int32_t xs,
     *j = g->oy + g->sy * ys;
 }
 
+/* The inverse of blend_region_to_raster (exact: sx, sy are +-1). */
+static inline void blend_raster_to_region(const blend_region *g, int32_t i,
+                                          int32_t j, int32_t *xs, int32_t *ys)
+{
+    int32_t a = g->sx * (i - g->ox), b = g->sy * (j - g->oy);
+    if (g->transposed) { *xs = b; *ys = a; } else { *xs = a; *ys = b; }
+}
+
+/* The regions of a w x h raster about the centre (cx, cy): the quadrants
+ * present (zero-sized ones omitted), or with BLEND_OCTANT each quadrant
+ * split at the diagonals through the centre. Fills g (BLEND_MAX_REGIONS)
+ * with line0 = 0 and returns the count. docs/algorithm.md gives the map. */
+int blend_regions(int w, int h, double cx, double cy, blend_method m,
+                  blend_region *g);
+
+/* Pixels of line ys of region g: xs = 0 .. end-1 (the whole width for a
+ * quadrant; up to the diagonal for an octant of BLEND_OCTANT). Same m, w,
+ * h, cx, cy as blend_regions. */
+int32_t blend_region_line_end(const blend_region *g, blend_method m, int w,
+                              int h, double cx, double cy, int32_t ys);
+
+/* A continuous raster point in g's standard space (left: Xs = X, right:
+ * Xs = W - X; top: Ys = Y, bottom: Ys = H - Y; then swapped if transposed). */
+blend_pt blend_to_standard(const blend_region *g, int w, int h, blend_pt p);
+
 typedef enum { BLEND_RUN_CONST = 0, BLEND_RUN_RAMP = 1 } blend_run_kind;
 
 /* A run on one standard-space line: xs = x0 .. x1 inclusive. */
@@ -138,6 +171,7 @@ typedef struct {
     uint64_t lines_display; /* lines wholly displayed */
     uint64_t xmid_lines;    /* lines of case 2 or 3 (X_mid computed) */
     uint64_t missed_regions;/* regions the band misses */
+    uint64_t loops_swapped; /* 1: inner and outer were given swapped */
 } blend_stats;
 
 /* A plan: per line of each region, its runs. The runs of global line L are

@@ -1,0 +1,176 @@
+/*
+ * blend/boundary.c — one closed boundary loop against standard-space lines:
+ * which edge (arc) a raster line crosses (a scanline sweep, amortised O(1)
+ * per line since the lines go up monotonically), the local circle of that
+ * arc (thesis Figures 16A/16B, 17) and the crossing on it.
+ */
+#include <math.h>
+#include <stdlib.h>
+
+#include "blend/internal.h"
+
+static int same_pt(blend_pt a, blend_pt b)
+{
+    return a.x == b.x && a.y == b.y;
+}
+
+static int edge_by_ylo(const void *a, const void *b)
+{
+    const blend_edge *u = a, *v = b;
+    return u->ylo < v->ylo ? -1 : u->ylo > v->ylo ? 1 : u->k - v->k;
+}
+
+void blend_sweep_init(blend_sweep *s, const blend_pt *p, int n,
+                      blend_edge *ebuf, int *abuf)
+{
+    s->p = p;
+    s->n = n;
+    s->e = ebuf;
+    s->act = abuf;
+    s->ne = s->next = s->nact = 0;
+    for (int k = 0; k < n; k++) {
+        double ya = p[k].y, yb = p[(k + 1) % n].y;
+        if (ya == yb)
+            continue;   /* horizontal (or duplicate): never crossed */
+        s->e[s->ne++] = (blend_edge){fmin(ya, yb), fmax(ya, yb), k};
+    }
+    qsort(s->e, (size_t)s->ne, sizeof *s->e, edge_by_ylo);
+}
+
+/* Linear crossing of edge e with y = yj, always from its lower end so that
+ * the same edge gives the same bits whichever way the loop runs. */
+static double edge_x(const blend_sweep *s, const blend_edge *e, double yj)
+{
+    blend_pt a = s->p[e->k], b = s->p[(e->k + 1) % s->n];
+    if (a.y > b.y) { blend_pt t = a; a = b; b = t; }
+    return a.x + (yj - a.y) * (b.x - a.x) / (b.y - a.y);
+}
+
+int blend_sweep_line(blend_sweep *s, double yj, double reach, double xr,
+                     int *k, double *x, int *inside)
+{
+    /* Half-open rule ylo <= yj < yhi: a vertex on the line counts once. */
+    while (s->next < s->ne && s->e[s->next].ylo <= yj) {
+        if (s->e[s->next].yhi > yj)
+            s->act[s->nact++] = s->next;
+        s->next++;
+    }
+    int found = 0, right = 0;
+    for (int a = 0; a < s->nact;) {
+        const blend_edge *e = &s->e[s->act[a]];
+        if (e->yhi <= yj) {
+            s->act[a] = s->act[--s->nact];
+            continue;
+        }
+        double xe = edge_x(s, e, yj);
+        if (xe > xr)
+            right++;
+        if (xe <= reach && (!found || xe < *x || (xe == *x && e->k < *k))) {
+            found = 1;
+            *x = xe;
+            *k = e->k;
+        }
+        a++;
+    }
+    *inside = right & 1;
+    return found;
+}
+
+/* The point of the loop before index k (or after, step +1) that differs
+ * from both ends of the edge: duplicates are skipped, never used. */
+static blend_pt neighbour(const blend_pt *p, int n, int k, int step,
+                          blend_pt a, blend_pt b)
+{
+    int j = k;
+    for (int t = 0; t < n; t++) {
+        j = ((j + step) % n + n) % n;
+        if (!same_pt(p[j], a) && !same_pt(p[j], b))
+            return p[j];
+    }
+    return a;           /* cannot happen: loops have 3 distinct points */
+}
+
+static double cross2(blend_pt o, blend_pt a, double bx, double by)
+{
+    return (a.x - o.x) * (by - o.y) - (a.y - o.y) * (bx - o.x);
+}
+
+void blend_local_circle(const blend_pt *p, int n, int k, blend_circle *c)
+{
+    blend_pt a = p[k], b = p[(k + 1) % n];
+    blend_pt pv = neighbour(p, n, k, -1, a, b);
+    blend_pt nx = neighbour(p, n, (k + 1) % n, +1, a, b);
+    blend_circle c1, c2;
+    /* A closed loop always has a neighbour on each side of the arc, so the
+     * thesis' Figure 16B (average circle) is the rule; 16A (one circle)
+     * only when both neighbours are the same point (a 3-point loop). */
+    if (blend_circle3(pv, a, b, &c1) < 0 || same_pt(pv, nx)) {
+        *c = c1;
+        return;
+    }
+    if (blend_circle3(a, b, nx, &c2) < 0) {
+        *c = c1;
+        return;
+    }
+    if (!c1.is_line && !c2.is_line &&
+        cross2(a, b, c1.xc, c1.yc) * cross2(a, b, c2.xc, c2.yc) < 0.0) {
+        /* The two circles bend opposite ways (an inflection): their average
+         * would lie nowhere near the arc; the arc is locally straight, so
+         * use its chord, oriented canonically. */
+        if (b.x < a.x || (b.x == a.x && b.y < a.y)) { blend_pt t = a; a = b; b = t; }
+        *c = (blend_circle){1, 0, 0, 0, a, {b.x - a.x, b.y - a.y}};
+        return;
+    }
+    *c = blend_circle_average(&c1, &c2);
+}
+
+double blend_arc_cross(const blend_pt *p, int n, int k, const blend_circle *c,
+                       int axis, double v, double hint)
+{
+    blend_pt a = p[k], b = p[(k + 1) % n];
+    double out;
+    blend_circle_cross(c, axis, v, hint, &out);
+    /* The arc between two points lies within one chord length of the
+     * chord: anything farther is a rounding casualty, not geometry. */
+    if (!isfinite(out) || fabs(out - hint) > hypot(b.x - a.x, b.y - a.y))
+        out = hint;
+    return out;
+}
+
+double blend_edge_cross(const blend_pt *p, int n, int k, int axis, double v,
+                        double hint, blend_circle *c)
+{
+    blend_local_circle(p, n, k, c);
+    return blend_arc_cross(p, n, k, c, axis, v, hint);
+}
+
+int blend_loop_bottom(const blend_pt *p, int n, double xv, int *k, double *y)
+{
+    int found = 0;
+    for (int j = 0; j < n; j++) {
+        blend_pt a = p[j], b = p[(j + 1) % n];
+        if ((a.x <= xv) == (b.x <= xv))
+            continue;
+        if (a.x > b.x) { blend_pt t = a; a = b; b = t; }
+        double yc = a.y + (xv - a.x) * (b.y - a.y) / (b.x - a.x);
+        if (!found || yc < *y) {
+            found = 1;
+            *y = yc;
+            *k = j;
+        }
+    }
+    return found;
+}
+
+double blend_loop_low(const blend_pt *p, int n, double reach)
+{
+    double low = INFINITY;
+    for (int j = 0; j < n; j++) {
+        blend_pt a = p[j], b = p[(j + 1) % n];
+        if (a.x <= reach)
+            low = fmin(low, a.y);
+        if ((a.x <= reach) != (b.x <= reach))
+            low = fmin(low, a.y + (reach - a.x) * (b.y - a.y) / (b.x - a.x));
+    }
+    return low;
+}

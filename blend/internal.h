@@ -1,0 +1,78 @@
+/*
+ * blend/internal.h — shared between the files of blend/ only (not
+ * installed, not included outside blend/ and its tests).
+ */
+#ifndef DOMEBLEND_BLEND_INTERNAL_H
+#define DOMEBLEND_BLEND_INTERNAL_H
+
+#include "blend/blend.h"
+
+/* Sets err (line 0) and returns -1. */
+int blend_fail(blend_error *err, const char *field, const char *msg);
+
+/* Checks the ramp parameters against kmax: 0, or -1 with err. */
+int blend_ramp_check(const blend_ramp *r, int kmax, blend_error *err);
+
+/* Where the axis-parallel line (axis 0: y = v, axis 1: x = v) crosses c,
+ * the root nearest hint. Returns 0; 1 when the line misses c (the nearest
+ * approach then) or a line circle runs parallel to it (hint then). */
+int blend_circle_cross(const blend_circle *c, int axis, double v,
+                       double hint, double *out);
+
+/* Signed distance of p from c, positive on the side that a walk from q
+ * (a point of c) in direction d enters: for the normal method's D_O, D_I. */
+double blend_circle_side(const blend_circle *c, blend_pt p, blend_pt q,
+                         blend_pt d);
+
+/* ---- a closed loop against standard lines (blend/boundary.c) */
+
+typedef struct {
+    double ylo, yhi;        /* the edge spans y in [ylo, yhi) */
+    int k;                  /* from p[k] to p[k+1 mod n] */
+} blend_edge;
+
+/* Scanline sweep over one loop: lines visited with non-decreasing y. */
+typedef struct {
+    const blend_pt *p;
+    int n;
+    blend_edge *e;          /* non-horizontal edges, by ylo */
+    int ne, next;           /* next edge to activate */
+    int *act;               /* active edges (indices into e) */
+    int nact;
+} blend_sweep;
+
+/* ebuf and abuf hold n entries each; they are the sweep's storage. */
+void blend_sweep_init(blend_sweep *s, const blend_pt *p, int n,
+                      blend_edge *ebuf, int *abuf);
+
+/* Advances the sweep to y = yj. Returns 1 with *k (edge) and *x (its
+ * linear crossing) for the leftmost crossing with x <= reach, 0 if none;
+ * *inside says whether the point (xr, yj) lies inside the loop. */
+int blend_sweep_line(blend_sweep *s, double yj, double reach, double xr,
+                     int *k, double *x, int *inside);
+
+/* The local circle of edge k (thesis Figures 16, 17; docs/algorithm.md). */
+void blend_local_circle(const blend_pt *p, int n, int k, blend_circle *c);
+
+/* Where the line (axis 0: y = v; axis 1: x = v) crosses the local circle
+ * of edge k, the root nearest hint (the linear crossing); the linear
+ * crossing itself when the circle answer is not finite or strays beyond
+ * the edge's length from it. The circle goes to *c. */
+double blend_edge_cross(const blend_pt *p, int n, int k, int axis, double v,
+                        double hint, blend_circle *c);
+
+/* The same on a local circle c of edge k already at hand. */
+double blend_arc_cross(const blend_pt *p, int n, int k, const blend_circle *c,
+                       int axis, double v, double hint);
+
+/* The lowest linear crossing of the loop with the vertical x = xv:
+ * returns 1 with *k and *y; 0 when the loop does not reach x = xv. */
+int blend_loop_bottom(const blend_pt *p, int n, double xv, int *k, double *y);
+
+/* The lowest y of the loop clipped to x <= reach (+inf if none). */
+double blend_loop_low(const blend_pt *p, int n, double reach);
+
+/* Twice the signed area of a closed polygon (shoelace). */
+double blend_loop_area2(const blend_pt *p, int n);
+
+#endif

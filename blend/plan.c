@@ -1,0 +1,690 @@
+/*
+ * blend/plan.c — the per-line algorithm (thesis "Raster Line and Blending
+ * Region Relationship" to "Raster Line Filling") and the plan it builds:
+ * per region, per standard line (bottom to top), X_O and X_I from the local
+ * circles, the case 1/2/3 knots, then runs of CONST 0, RAMP, CONST Kmax.
+ * docs/algorithm.md walks through every decision taken here.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "blend/internal.h"
+
+#define COORD_LIMIT 1e7     /* |coordinate| bound: squares stay exact-ish */
+#define MAX_KNOTS   8       /* X_mid knots kept per line (cases 2/3) */
+#define MAX_SEGS    (2 * MAX_KNOTS) /* separating segments examined */
+
+/* One region being planned, everything in its standard space. */
+typedef struct {
+    const blend_region *g;
+    const blend_pt *out, *in;
+    int n;
+    blend_sweep so, si;
+    double reach;           /* crossings at x <= reach belong to this arc */
+    double xr;              /* the line's right end (x = width) */
+    double xcol;            /* the last pixel column's centre (Xmax + 0.5) */
+    double cxs;             /* the channel centre's x */
+    double ymin;            /* lines with Yj <= ymin are wholly masked */
+    double ylow;            /* lowest outer point within reach */
+    int has_ocol, has_icol; /* loops cross x = xcol ... */
+    double yocol, yicol;    /* ... at these y (thesis Ymin for the outer) */
+    blend_circle ocol, icol;/* ... on these circles */
+    int ko_last, ki_last;   /* edges whose local circle is cached: */
+    blend_circle co_last, ci_last;  /* consecutive lines share an arc */
+} region_ctx;
+
+/* A boundary crossed on a line: its circle, a point of it and the walk
+ * direction there (for the normal method's signed distances). */
+typedef struct {
+    int ok;
+    blend_circle c;
+    blend_pt q, d;
+} bound;
+
+enum { LINE_MASKED, LINE_DISPLAY, LINE_BAND };
+
+typedef struct {
+    int kind;
+    double xo, xi;          /* X_O, X_I */
+    int nk;                 /* knots strictly inside, sorted by x */
+    double kx[MAX_KNOTS], kt[MAX_KNOTS];
+    bound bo, bi;
+    int to_end;             /* normal method: evaluate to the line's end */
+} line_eval;
+
+/* ---- input checks */
+
+static int coord_ok(double v)
+{
+    return isfinite(v) && fabs(v) <= COORD_LIMIT;
+}
+
+static int loop_check(const blend_pt *p, int n, const char *field,
+                      blend_error *err)
+{
+    int b = -1, c = -1;
+    for (int k = 0; k < n; k++) {
+        if (!coord_ok(p[k].x) || !coord_ok(p[k].y))
+            return blend_fail(err, field, "boundary point not finite or beyond 1e7");
+        if (b < 0 && (p[k].x != p[0].x || p[k].y != p[0].y))
+            b = k;
+        else if (b >= 0 && c < 0 && (p[k].x != p[0].x || p[k].y != p[0].y) &&
+                 (p[k].x != p[b].x || p[k].y != p[b].y))
+            c = k;
+    }
+    if (c < 0)
+        return blend_fail(err, field, "loop collapses: fewer than 3 distinct points");
+    if (blend_loop_area2(p, n) == 0.0)
+        return blend_fail(err, field, "loop encloses no area");
+    return 0;
+}
+
+static int channel_check(const blend_channel *ch, blend_error *err)
+{
+    if (ch->w < 2 || ch->w > BLEND_MAX_DIM || ch->h < 2 || ch->h > BLEND_MAX_DIM)
+        return blend_fail(err, "raster", "raster must be 2..16384 each way");
+    if (ch->kmax < 1 || ch->kmax > 255)
+        return blend_fail(err, "kmax", "kmax must be 1..255");
+    if (ch->n < 4 || ch->n > (1 << 20) || !ch->inner || !ch->outer)
+        return blend_fail(err, "boundary", "a channel needs 4 or more boundary points");
+    if (!coord_ok(ch->cx) || !coord_ok(ch->cy))
+        return blend_fail(err, "center", "centre not finite or beyond 1e7");
+    if (ch->method != BLEND_QUADRANT && ch->method != BLEND_OCTANT &&
+        ch->method != BLEND_NORMAL)
+        return blend_fail(err, "method", "unknown method");
+    if (blend_ramp_check(&ch->ramp, ch->kmax, err) < 0)
+        return -1;
+    if (loop_check(ch->inner, ch->n, "inner", err) < 0 ||
+        loop_check(ch->outer, ch->n, "outer", err) < 0)
+        return -1;
+    return 0;
+}
+
+/* ---- buffers */
+
+static int grow(void **buf, size_t *cap, size_t need, size_t elem)
+{
+    if (need <= *cap)
+        return 0;
+    size_t nc = *cap ? *cap : 64;
+    while (nc < need)
+        nc *= 2;
+    void *nb = realloc(*buf, nc * elem);
+    if (!nb)
+        return -1;
+    *buf = nb;
+    *cap = nc;
+    return 0;
+}
+
+void blend_plan_init(blend_plan *p)
+{
+    memset(p, 0, sizeof *p);
+}
+
+void blend_plan_free(blend_plan *p)
+{
+    free(p->line_start);
+    free(p->runs);
+    free(p->vals);
+    blend_plan_init(p);
+}
+
+/* ---- levels */
+
+/* thr[L] is the least t with blend_ramp_level(t) >= L (L = 1..kmax), by
+ * bisection down to adjacent doubles: a band pixel's level is then a walk
+ * up this table (t only grows along a line), with no ramp evaluation per
+ * pixel, and equal to blend_ramp_level for every t. */
+typedef struct {
+    int kmax;
+    double thr[257];
+} level_table;
+
+static void level_table_init(level_table *lt, const blend_ramp *r, int kmax)
+{
+    lt->kmax = kmax;
+    lt->thr[0] = -INFINITY;
+    lt->thr[kmax + 1] = INFINITY;   /* sentinel: the walk stops at kmax */
+    for (int L = 1; L <= kmax; L++) {
+        double lo = L > 1 ? lt->thr[L - 1] : 0.0, hi = 1.0;
+        if (blend_ramp_level(r, kmax, lo) >= L)
+            hi = lo;
+        for (;;) {
+            double mid = lo + (hi - lo) / 2.0;
+            if (!(mid > lo && mid < hi))
+                break;
+            if (blend_ramp_level(r, kmax, mid) >= L)
+                hi = mid;
+            else
+                lo = mid;
+        }
+        lt->thr[L] = hi;
+    }
+}
+
+/* The level of t, knowing it is at least lv: galloping up the thresholds
+ * from lv (steps 1, 2, 4, ...) then bisecting, so the cost is the log of
+ * the jump: one compare along a wide band, a few across a narrow one. */
+static int level_at(const level_table *lt, int lv, double t)
+{
+    if (t < lt->thr[lv + 1])
+        return lv;
+    int lo = lv + 1, step = 1, hi;      /* t >= thr[lo] */
+    for (;;) {
+        hi = lo + step;
+        if (hi > lt->kmax) {
+            hi = lt->kmax;
+            break;
+        }
+        if (t < lt->thr[hi]) {
+            hi--;
+            break;
+        }
+        lo = hi;
+        step *= 2;
+    }
+    while (lo < hi) {                   /* answer in [lo, hi] */
+        int mid = (lo + hi + 1) / 2;
+        if (t >= lt->thr[mid])
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    return lo;
+}
+
+/* The level of t: for the linear ramp the formula of blend_ramp_level
+ * itself (the thesis default, and the fastest); else the table. */
+static int level_of(const level_table *lt, int linear, int lv, double t)
+{
+    if (linear) {
+        /* t >= 0 here, so truncation is the floor of blend_ramp_level */
+        return (int)(lt->kmax * (t < 1.0 ? t : 1.0) + 0.5);
+    }
+    return level_at(lt, lv, t);
+}
+
+/* ---- one region */
+
+static void region_prepare(region_ctx *r, const blend_region *g,
+                           const blend_channel *ch, blend_pt *out,
+                           blend_pt *in, blend_edge *eb, int *ab)
+{
+    int n = ch->n, k;
+    double y;
+    for (int j = 0; j < n; j++) {
+        out[j] = blend_to_standard(g, ch->w, ch->h, ch->outer[j]);
+        in[j] = blend_to_standard(g, ch->w, ch->h, ch->inner[j]);
+    }
+    r->g = g;
+    r->out = out;
+    r->in = in;
+    r->n = n;
+    blend_sweep_init(&r->so, out, n, eb, ab);
+    blend_sweep_init(&r->si, in, n, eb + n, ab + n);
+    r->cxs = blend_to_standard(g, ch->w, ch->h, (blend_pt){ch->cx, ch->cy}).x;
+    r->xr = g->width;
+    r->reach = fmax(r->xr, r->cxs);
+    r->xcol = g->width - 0.5;
+    /* Thesis "First Raster Line Evaluation", eq. (1): the outer boundary
+     * against the vertical through the last column, on the local circle of
+     * the lowest edge crossing it (docs: which three points). */
+    r->has_ocol = blend_loop_bottom(out, n, r->xcol, &k, &y);
+    if (r->has_ocol)
+        r->yocol = blend_edge_cross(out, n, k, 1, r->xcol, y, &r->ocol);
+    r->has_icol = blend_loop_bottom(in, n, r->xcol, &k, &y);
+    if (r->has_icol)
+        r->yicol = blend_edge_cross(in, n, k, 1, r->xcol, y, &r->icol);
+    /* Ymin only skips work, so it must never hide a crossed line: below
+     * the lowest outer point within reach no line can cross. */
+    r->ylow = blend_loop_low(out, n, r->reach);
+    r->ko_last = r->ki_last = -1;
+    r->ymin = fmin(r->has_ocol ? r->yocol : INFINITY, r->ylow);
+}
+
+/* Does the segment a-b meet the box [0, w] x [0, h]? (Liang-Barsky.) */
+static int segment_hits_box(blend_pt a, blend_pt b, double w, double h)
+{
+    double t0 = 0.0, t1 = 1.0, dx = b.x - a.x, dy = b.y - a.y;
+    double pq[4][2] = {{-dx, a.x}, {dx, w - a.x}, {-dy, a.y}, {dy, h - a.y}};
+    for (int k = 0; k < 4; k++) {
+        double pk = pq[k][0], qk = pq[k][1];
+        if (pk == 0.0) {
+            if (qk < 0.0)
+                return 0;
+            continue;
+        }
+        double t = qk / pk;
+        if (pk < 0.0)
+            t0 = fmax(t0, t);
+        else
+            t1 = fmin(t1, t);
+        if (t0 > t1)
+            return 0;
+    }
+    return 1;
+}
+
+/* Does any edge of the loop reach into the region's box? */
+static int loop_touches(const blend_pt *p, int n, double w, double h)
+{
+    for (int j = 0; j < n; j++)
+        if (segment_hits_box(p[j], p[(j + 1) % n], w, h))
+            return 1;
+    return 0;
+}
+
+static int point_inside(const blend_pt *p, int n, blend_pt q)
+{
+    int in = 0;
+    for (int j = 0; j < n; j++) {
+        blend_pt a = p[j], b = p[(j + 1) % n];
+        if ((a.y <= q.y) != (b.y <= q.y) &&
+            a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y) > q.x)
+            in ^= 1;
+    }
+    return in;
+}
+
+/* A region the band misses (design 3, "a band that misses a quadrant"):
+ * LINE_MASKED or LINE_DISPLAY for all of it, or LINE_BAND: plan per line. */
+static int region_missed(const region_ctx *r)
+{
+    double w = r->g->width, h = r->g->nlines;
+    if (loop_touches(r->out, r->n, w, h) || loop_touches(r->in, r->n, w, h))
+        return LINE_BAND;
+    blend_pt mid = {w / 2.0, h / 2.0};
+    if (!point_inside(r->out, r->n, mid))
+        return LINE_MASKED;
+    if (point_inside(r->in, r->n, mid))
+        return LINE_DISPLAY;
+    return LINE_BAND;       /* the whole region lies inside the band */
+}
+
+static void set_bound(bound *b, const blend_circle *c, double qx, double qy,
+                      double dx, double dy)
+{
+    b->ok = 1;
+    b->c = *c;
+    b->q = (blend_pt){qx, qy};
+    b->d = (blend_pt){dx, dy};
+}
+
+/* Cases 2 and 3 (thesis "Crossing Blending Regions", Figure 15B): the
+ * separating segments O*_m I*_m between the outer edge ko and the inner
+ * edge ki; each one the line crosses adds a knot (X_mid, K_mid / Kmax). */
+static void line_knots(const region_ctx *r, int ko, int ki, double yj,
+                       line_eval *le)
+{
+    int n = r->n, df = ((ki - ko) % n + n) % n, first, cnt;
+    if (df == 0)
+        return;             /* case 1: one blending element */
+    if (df <= n - df) { first = ko + 1; cnt = df; }
+    else { first = ki + 1; cnt = n - df; }
+    if (cnt > MAX_SEGS)
+        cnt = MAX_SEGS;
+    double span = le->xi - le->xo;
+    for (int c = 0; c < cnt && le->nk < MAX_KNOTS; c++) {
+        int m = (first + c) % n;
+        double xm;
+        if (!blend_xmid(r->out[m], r->in[m], yj, &xm))
+            continue;
+        if (!(xm > le->xo && xm < le->xi))
+            continue;       /* at or past an end: adds nothing */
+        /* K_mid = Kmax (X_mid - X_O) / (X_I - X_O) (thesis). */
+        int at = le->nk++;
+        while (at > 0 && le->kx[at - 1] > xm) {
+            le->kx[at] = le->kx[at - 1];
+            le->kt[at] = le->kt[at - 1];
+            at--;
+        }
+        le->kx[at] = xm;
+        le->kt[at] = (xm - le->xo) / span;
+    }
+}
+
+/* X_I for a line that crosses the outer boundary but not the inner one
+ * (the band runs nearly parallel to the line): the ramp goes through t* at
+ * the last column, t* the line's place between the two boundaries on that
+ * column (docs: "outer but not inner"). */
+static void line_virtual_inner(const region_ctx *r, double yj, blend_method m,
+                               line_eval *le)
+{
+    double xo = le->xo;
+    if (r->has_ocol && r->has_icol && r->yicol > r->yocol) {
+        double ts = (yj - r->yocol) / (r->yicol - r->yocol);
+        ts = ts < 1e-6 ? 1e-6 : ts > 1.0 ? 1.0 : ts;
+        le->xi = r->xcol > xo ? xo + (r->xcol - xo) / ts : xo;
+        if (m == BLEND_NORMAL) {
+            set_bound(&le->bi, &r->icol, r->xcol, r->yicol, 0.0, 1.0);
+            le->to_end = 1;
+        }
+    } else {
+        le->xi = 2.0 * r->cxs - xo;     /* symmetric about the centre */
+    }
+    if (!(le->xi >= xo))
+        le->xi = xo;
+}
+
+/* blend_edge_cross for a line, reusing the local circle of the edge the
+ * previous line crossed (*klast, *c) when it is the same edge. */
+static double arc_cross(const blend_pt *p, int n, int k, double yj,
+                        double hint, int *klast, blend_circle *c)
+{
+    if (k != *klast) {
+        blend_local_circle(p, n, k, c);
+        *klast = k;
+    }
+    return blend_arc_cross(p, n, k, c, 0, yj, hint);
+}
+
+static void line_evaluate(region_ctx *r, blend_method m, double yj,
+                          line_eval *le)
+{
+    int ko, ki, ino, ini, n = r->n;
+    double xlo, xli;
+    int fo = blend_sweep_line(&r->so, yj, r->reach, r->xr, &ko, &xlo, &ino);
+    int fi = blend_sweep_line(&r->si, yj, r->reach, r->xr, &ki, &xli, &ini);
+    le->nk = 0;
+    le->to_end = 0;
+    le->bo.ok = le->bi.ok = 0;
+    le->kind = LINE_BAND;
+    if (fo) {
+        /* X_O on the average circle of the crossed arc (Figures 16, 17). */
+        le->xo = arc_cross(r->out, n, ko, yj, xlo, &r->ko_last, &r->co_last);
+        set_bound(&le->bo, &r->co_last, le->xo, yj, 1.0, 0.0);
+    } else if (r->has_ocol && yj > r->yocol && yj < r->ylow &&
+               blend_circle_cross(&r->ocol, 0, yj, r->xcol, &le->xo) == 0) {
+        /* Between the circle's bottom and the lowest chord: the circle
+         * (which gave Ymin) is crossed, the polygon is not. */
+        set_bound(&le->bo, &r->ocol, le->xo, yj, 1.0, 0.0);
+    } else if (ino) {
+        le->xo = -1.0;      /* line starts inside the outer loop */
+    } else {
+        le->kind = LINE_MASKED;
+        return;
+    }
+    if (fi) {
+        le->xi = arc_cross(r->in, n, ki, yj, xli, &r->ki_last, &r->ci_last);
+        set_bound(&le->bi, &r->ci_last, le->xi, yj, 1.0, 0.0);
+        if (!(le->xi >= le->xo))
+            le->xi = le->xo;    /* loops cross each other: a step */
+        else if (fo)
+            line_knots(r, ko, ki, yj, le);
+    } else if (ini) {
+        le->xi = le->xo;
+    } else {
+        line_virtual_inner(r, yj, m, le);
+    }
+}
+
+/* BLEND_NORMAL: D = D_O / (D_O + D_I) with the distances to the local
+ * circles, each clipped at 0 on the wrong side. */
+static double t_normal(const line_eval *le, blend_pt p, double fallback)
+{
+    double so = blend_circle_side(&le->bo.c, p, le->bo.q, le->bo.d);
+    double si = blend_circle_side(&le->bi.c, p, le->bi.q, le->bi.d);
+    double dO = so > 0.0 ? so : 0.0, dI = si < 0.0 ? -si : 0.0;
+    double t = dO / (dO + dI);
+    return isfinite(t) ? t : fallback;
+}
+
+/* Count of pixels xs in [0, e) whose centre xs + 0.5 is <= x. */
+static int32_t centres_upto(double x, int32_t e)
+{
+    double c = floor(x - 0.5) + 1.0;
+    return !(c > 0.0) ? 0 : c >= e ? e : (int32_t)c;
+}
+
+static void push_run(blend_plan *p, int32_t x0, int32_t x1, int kind,
+                     uint8_t value, size_t vals)
+{
+    if (x1 < x0)
+        return;
+    p->runs[p->nruns++] = (blend_run){x0, x1, (uint8_t)kind, value, vals};
+}
+
+/* Positions t of the band pixels a..b-1 into t[]: the linear ramp through
+ * the knots, or (BLEND_NORMAL) the distance ratio. */
+static void line_positions(const line_eval *le, blend_method m, double yj,
+                           int32_t a, int32_t b, double *t)
+{
+    int seg = 0;
+    double x0 = le->xo, t0 = 0.0, x1, t1, slope = 0.0;
+    x1 = le->nk ? le->kx[0] : le->xi;
+    t1 = le->nk ? le->kt[0] : 1.0;
+    slope = x1 > x0 ? (t1 - t0) / (x1 - x0) : 0.0;
+    int normal = m == BLEND_NORMAL && le->bo.ok && le->bi.ok;
+    for (int32_t xs = a; xs < b; xs++) {
+        double x = xs + 0.5;
+        while (seg < le->nk && x > x1) {
+            /* next piece of the continuous case 2/3 ramp */
+            seg++;
+            x0 = x1;
+            t0 = t1;
+            x1 = seg < le->nk ? le->kx[seg] : le->xi;
+            t1 = seg < le->nk ? le->kt[seg] : 1.0;
+            slope = x1 > x0 ? (t1 - t0) / (x1 - x0) : 0.0;
+        }
+        double v = x1 > x0 ? t0 + (x - x0) * slope : t1;
+        t[xs - a] = normal ? t_normal(le, (blend_pt){x, yj}, v) : v;
+    }
+}
+
+/* Emits the runs of one evaluated line of e pixels (Figure 19). */
+static int line_emit(blend_plan *p, const blend_channel *ch,
+                     const level_table *lt, const line_eval *le, double yj,
+                     int32_t e, double *tbuf)
+{
+    uint8_t km = (uint8_t)ch->kmax;
+    size_t first = p->nruns;
+    if (le->kind != LINE_BAND) {
+        push_run(p, 0, e - 1, BLEND_RUN_CONST, le->kind == LINE_MASKED ? 0 : km, 0);
+    } else {
+        int32_t a = centres_upto(le->xo, e), b = e;
+        /* Centres >= X_I are display: the first is ceil(X_I - 0.5). */
+        if (!le->to_end) {
+            double c = ceil(le->xi - 0.5);
+            b = !(c > a) ? a : c >= e ? e : (int32_t)c;
+        }
+        size_t len = (size_t)(b - a);
+        if (grow((void **)&p->vals, &p->cap_vals, p->nvals + len + 1, 1) < 0)
+            return -1;
+        uint8_t *v = p->vals + p->nvals;
+        line_positions(le, ch->method, yj, a, b, tbuf);
+        int lv = 0, linear = ch->ramp.kind == BLEND_RAMP_LINEAR;
+        double tmax = 0.0;
+        for (size_t k = 0; k < len; k++) {
+            /* Monotone along the line whatever the geometry (and NaN-proof:
+             * a NaN never passes the comparison). */
+            tmax = tbuf[k] > tmax ? tbuf[k] : tmax;
+            lv = level_of(lt, linear, lv, tmax);
+            v[k] = (uint8_t)lv;
+        }
+        p->stats.eval_px += len;
+        /* Fold leading 0 and trailing Kmax levels into the CONST runs:
+         * fewer runs, fewer bus writes, the same pixels. */
+        size_t z = 0, q = 0;
+        while (z < len && v[z] == 0)
+            z++;
+        while (q < len - z && v[len - 1 - q] == km)
+            q++;
+        if (z)
+            memmove(v, v + z, len - z - q);
+        push_run(p, 0, a + (int32_t)z - 1, BLEND_RUN_CONST, 0, 0);
+        push_run(p, a + (int32_t)z, b - (int32_t)q - 1, BLEND_RUN_RAMP, 0, p->nvals);
+        push_run(p, b - (int32_t)q, e - 1, BLEND_RUN_CONST, km, 0);
+        p->nvals += len - z - q;
+        if (le->nk)
+            p->stats.xmid_lines++;
+    }
+    if (p->nruns - first == 1 && p->runs[first].kind == BLEND_RUN_CONST)
+        p->runs[first].value ? p->stats.lines_display++ : p->stats.lines_masked++;
+    return 0;
+}
+
+static int region_plan(blend_plan *p, const blend_channel *ch, region_ctx *r,
+                       const level_table *lt, double *tbuf, size_t *line)
+{
+    const blend_region *g = r->g;
+    int missed = region_missed(r);
+    if (missed != LINE_BAND)
+        p->stats.missed_regions++;
+    line_eval le;
+    for (int32_t ys = 0; ys < g->nlines; ys++) {
+        int32_t e = blend_region_line_end(g, ch->method, ch->w, ch->h, ch->cx, ch->cy, ys);
+        double yj = ys + 0.5;
+        p->line_start[(*line)++] = p->nruns;
+        p->stats.lines++;
+        if (e <= 0)
+            continue;       /* an octant line with no pixel */
+        if (missed != LINE_BAND)
+            le.kind = missed;
+        else if (yj <= r->ymin)
+            le.kind = LINE_MASKED;  /* below Ymin: no evaluation */
+        else
+            line_evaluate(r, ch->method, yj, &le);
+        if (line_emit(p, ch, lt, &le, yj, e, tbuf) < 0)
+            return -1;
+    }
+    return 0;
+}
+
+int blend_plan_build(const blend_channel *ch, blend_plan *p, blend_error *err)
+{
+    if (!ch || !p)
+        return blend_fail(err, "channel", "no channel or plan");
+    if (channel_check(ch, err) < 0)
+        return -1;
+    blend_channel c = *ch;
+    /* Inner must be the display side, inside the outer loop: the larger
+     * loop is the outer one; swapped input is swapped back and counted. */
+    int swapped = fabs(blend_loop_area2(ch->inner, ch->n)) >
+                  fabs(blend_loop_area2(ch->outer, ch->n));
+    if (swapped) {
+        c.inner = ch->outer;
+        c.outer = ch->inner;
+    }
+    p->w = c.w;
+    p->h = c.h;
+    p->kmax = c.kmax;
+    p->nregions = blend_regions(c.w, c.h, c.cx, c.cy,
+                                c.method == BLEND_OCTANT ? BLEND_OCTANT : BLEND_QUADRANT,
+                                p->region);
+    p->nlines = 0;
+    for (int k = 0; k < p->nregions; k++) {
+        p->region[k].line0 = p->nlines;
+        p->nlines += (size_t)p->region[k].nlines;
+    }
+    p->nruns = p->nvals = 0;
+    memset(&p->stats, 0, sizeof p->stats);
+    p->stats.loops_swapped = (uint64_t)swapped;
+    size_t n = (size_t)c.n;
+    size_t longest = (size_t)(c.w > c.h ? c.w : c.h);
+    void *scratch = malloc(n * (2 * sizeof(blend_pt) + 2 * sizeof(blend_edge) + 2 * sizeof(int)) +
+                           longest * sizeof(double));
+    if (!scratch ||
+        grow((void **)&p->line_start, &p->cap_lines, p->nlines + 1, sizeof(size_t)) < 0 ||
+        grow((void **)&p->runs, &p->cap_runs, 3 * p->nlines + 1, sizeof(blend_run)) < 0) {
+        free(scratch);
+        p->nlines = 0;
+        p->nregions = 0;
+        return blend_fail(err, "plan", "out of memory");
+    }
+    blend_pt *out = scratch, *in = out + n;
+    blend_edge *eb = (blend_edge *)(in + n);
+    double *tbuf = (double *)(eb + 2 * n);
+    int *ab = (int *)(tbuf + longest);
+    level_table lt;
+    level_table_init(&lt, &c.ramp, c.kmax);
+    size_t line = 0;
+    int rc = 0;
+    for (int k = 0; k < p->nregions && rc == 0; k++) {
+        region_ctx r;
+        region_prepare(&r, &p->region[k], &c, out, in, eb, ab);
+        rc = region_plan(p, &c, &r, &lt, tbuf, &line);
+    }
+    free(scratch);
+    if (rc < 0) {
+        p->nlines = 0;
+        p->nregions = 0;
+        p->nruns = p->nvals = 0;
+        return blend_fail(err, "plan", "out of memory");
+    }
+    p->line_start[line] = p->nruns;
+    p->stats.runs = p->nruns;
+    return 0;
+}
+
+/* ---- the direct fill */
+
+/* A run of a row region on its raster row: memset or (reversed) copy. */
+static void write_row_run(const blend_plan *p, const blend_region *g,
+                          int32_t ys, const blend_run *r, uint8_t *vmem)
+{
+    int32_t i0, j0;
+    size_t len = (size_t)(r->x1 - r->x0 + 1);
+    const uint8_t *src = p->vals + r->vals;
+    blend_region_to_raster(g, r->x0, ys, &i0, &j0);
+    uint8_t *row = vmem + (size_t)j0 * (size_t)p->w;
+    if (r->kind == BLEND_RUN_CONST)
+        memset(row + (g->sx > 0 ? (size_t)i0 : (size_t)i0 - (len - 1)), r->value, len);
+    else if (g->sx > 0)
+        memcpy(row + i0, src, len);
+    else
+        for (size_t k = 0; k < len; k++)
+            row[i0 - (int32_t)k] = src[k];
+}
+
+/* A transposed region's lines are raster columns. Writing them one by one
+ * strides a whole row per pixel; instead a block of adjacent lines walks
+ * down together, so each raster row receives a contiguous piece. */
+#define COLUMN_BLOCK 64
+static void write_columns(const blend_plan *p, const blend_region *g,
+                          uint8_t *vmem)
+{
+    size_t q[COLUMN_BLOCK], qend[COLUMN_BLOCK], w = (size_t)p->w;
+    for (int32_t l0 = 0; l0 < g->nlines; l0 += COLUMN_BLOCK) {
+        int nb = g->nlines - l0 < COLUMN_BLOCK ? g->nlines - l0 : COLUMN_BLOCK;
+        int32_t end = 0;
+        for (int b = 0; b < nb; b++) {
+            size_t L = g->line0 + (size_t)(l0 + b);
+            q[b] = p->line_start[L];
+            qend[b] = p->line_start[L + 1];
+            if (qend[b] > q[b] && p->runs[qend[b] - 1].x1 + 1 > end)
+                end = p->runs[qend[b] - 1].x1 + 1;
+        }
+        for (int32_t xs = 0; xs < end; xs++) {
+            uint8_t *row = vmem + (size_t)(g->oy + g->sy * xs) * w;
+            for (int b = 0; b < nb; b++) {
+                if (q[b] == qend[b])
+                    continue;
+                const blend_run *r = &p->runs[q[b]];
+                if (xs < r->x0)
+                    continue;
+                row[g->ox + g->sx * (l0 + b)] = r->kind == BLEND_RUN_CONST
+                    ? r->value : p->vals[r->vals + (size_t)(xs - r->x0)];
+                if (xs == r->x1)
+                    q[b]++;
+            }
+        }
+    }
+}
+
+void blend_plan_rasterize(const blend_plan *p, uint8_t *vmem)
+{
+    for (int k = 0; k < p->nregions; k++) {
+        const blend_region *g = &p->region[k];
+        if (g->transposed) {
+            write_columns(p, g, vmem);
+            continue;
+        }
+        for (int32_t ys = 0; ys < g->nlines; ys++) {
+            size_t L = g->line0 + (size_t)ys;
+            for (size_t q = p->line_start[L]; q < p->line_start[L + 1]; q++)
+                write_row_run(p, g, ys, &p->runs[q], vmem);
+        }
+    }
+}

@@ -1,0 +1,357 @@
+/* tests/test_plan.c — the plan (blend/plan.c): exact concentric circles
+ * against their exact intersections, mirror symmetry, the three methods,
+ * the figures in blend_stats, buffer reuse and the direct fill. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <stdio.h>
+
+#include "tests/blend_test.h"
+
+#define N 36
+#define W 512
+#define RO 200.0
+#define RI 190.0
+
+typedef struct {
+    blend_pt in[N], out[N];
+    blend_channel ch;
+} circles;
+
+static void make_circles(circles *c, blend_method m)
+{
+    bt_circle(c->in, N, 256, 256, RI);
+    bt_circle(c->out, N, 256, 256, RO);
+    c->ch = bt_channel(W, W, 256, 256, N, c->in, c->out);
+    c->ch.method = m;
+}
+
+/* The circles planned with method m into p (initialised here). */
+static void plan_circles(circles *c, blend_method m, blend_plan *p)
+{
+    make_circles(c, m);
+    blend_plan_init(p);
+    assert_int_equal(blend_plan_build(&c->ch, p, NULL), 0);
+    assert_int_equal(bt_plan_check(p), 0);
+}
+
+/* The same, rasterized: the caller frees the buffer. */
+static uint8_t *render_circles(circles *c, blend_method m, blend_plan *p)
+{
+    plan_circles(c, m, p);
+    uint8_t *vm = malloc(W * W);
+    assert_non_null(vm);
+    blend_plan_rasterize(p, vm);
+    return vm;
+}
+
+/* Radial position of a pixel centre in the band: 0 outer, 1 inner. */
+static double radial_t(int i, int j)
+{
+    double d = hypot(i + 0.5 - 256, j + 0.5 - 256), t = (RO - d) / (RO - RI);
+    return t < 0 ? 0 : t > 1 ? 1 : t;
+}
+
+static void test_concentric_circles_match_exact_intersections(void **state)
+{
+    (void)state;
+    circles c;
+    blend_plan p;
+    uint8_t *vm = render_circles(&c, BLEND_QUADRANT, &p);
+    /* Every standard line crossing both circles inside its quadrant
+     * (|Yj - 256| < RI), every pixel: K within 1 level of 255 D_O/(D_O+D_I)
+     * from the exact crossings X = 256 -+ sqrt(r^2 - dy^2). No lines need
+     * excluding: on exact circles the average circle (Figure 17) is the
+     * circle itself, so even the near-parallel lines by the centre column
+     * stay within 1 level (0.51 measured, from the 1/1024 px quantisation
+     * of the points). */
+    int checked = 0;
+    for (int k = 0; k < p.nregions; k++) {
+        const blend_region *g = &p.region[k];
+        for (int32_t ys = 0; ys < g->nlines; ys++) {
+            double dy = 256 - (ys + 0.5);
+            if (!(dy < RI))
+                continue;
+            double xo = 256 - sqrt(RO * RO - dy * dy), xi = 256 - sqrt(RI * RI - dy * dy);
+            for (int32_t xs = 0; xs < g->width; xs++) {
+                int32_t i, j;
+                blend_region_to_raster(g, xs, ys, &i, &j);
+                double t = (xs + 0.5 - xo) / (xi - xo);
+                t = t < 0 ? 0 : t > 1 ? 1 : t;
+                assert_true(fabs(vm[j * W + i] - 255 * t) <= 1.0);
+                checked++;
+            }
+        }
+    }
+    assert_true(checked > 4 * 180 * 200);
+    assert_int_equal(bt_plan_check(&p), 0);
+    free(vm);
+    blend_plan_free(&p);
+}
+
+static void check_symmetric_and_bounded(blend_method m, double max_radial_err)
+{
+    circles c;
+    blend_plan p;
+    uint8_t *vm = render_circles(&c, m, &p);
+    assert_int_equal(bt_plan_check(&p), 0);
+    double worst = 0;
+    for (int j = 0; j < W; j++)
+        for (int i = 0; i < W; i++) {
+            uint8_t v = vm[j * W + i];
+            /* exact 4-fold mirror symmetry: centre on a pixel corner */
+            assert_int_equal(v, vm[j * W + (W - 1 - i)]);
+            assert_int_equal(v, vm[(W - 1 - j) * W + i]);
+            double d = hypot(i + 0.5 - 256, j + 0.5 - 256);
+            if (d > RO + 0.5)
+                assert_int_equal(v, 0);
+            if (d < RI - 0.5)
+                assert_int_equal(v, 255);
+            worst = fmax(worst, fabs(v - 255 * radial_t(i, j)));
+        }
+    assert_true(worst <= max_radial_err);
+    free(vm);
+    blend_plan_free(&p);
+}
+
+static void test_quadrant_method_is_mirror_symmetric_and_bounded(void **state)
+{
+    (void)state;
+    /* The thesis' quadrant method is poor where the band runs along the
+     * lines (by the centre column): radial error only bounded by Kmax. */
+    check_symmetric_and_bounded(BLEND_QUADRANT, 255);
+}
+
+static void test_octant_method_stays_within_two_levels_of_radial(void **state)
+{
+    (void)state;
+    check_symmetric_and_bounded(BLEND_OCTANT, 2.0);
+}
+
+static void test_normal_method_stays_within_one_level_of_radial(void **state)
+{
+    (void)state;
+    check_symmetric_and_bounded(BLEND_NORMAL, 1.0);
+}
+
+static void test_stats_eval_px_counts_the_band_only(void **state)
+{
+    (void)state;
+    circles c;
+    blend_plan p;
+    uint8_t *vm = render_circles(&c, BLEND_QUADRANT, &p);
+    uint64_t inside = 0, wide = 0;
+    for (int j = 0; j < W; j++)
+        for (int i = 0; i < W; i++) {
+            double d = hypot(i + 0.5 - 256, j + 0.5 - 256);
+            inside += vm[j * W + i] > 0 && vm[j * W + i] < 255;
+            wide += d > RI - 12 && d < RO + 1;
+        }
+    /* at least the pixels that show a ramp level, at most the band
+     * widened (the quadrant method ramps to the centre column in the
+     * near-parallel lines), and far below the raster */
+    assert_true(p.stats.eval_px >= inside);
+    assert_true(p.stats.eval_px <= wide);
+    assert_true(p.stats.eval_px < (uint64_t)W * W / 10);
+    assert_int_equal(p.stats.lines, 2 * W);
+    assert_int_equal(p.stats.runs, p.nruns);
+    assert_int_equal(p.stats.missed_regions, 0);
+    assert_int_equal(p.stats.loops_swapped, 0);
+    assert_true(p.stats.xmid_lines > 0);
+    free(vm);
+    blend_plan_free(&p);
+}
+
+static void test_masked_lines_cost_one_run(void **state)
+{
+    (void)state;
+    circles c;
+    blend_plan p;
+    plan_circles(&c, BLEND_QUADRANT, &p);
+    /* lines with Yj <= 256 - 200 = 56 (ys 0..55) lie below Ymin */
+    for (int k = 0; k < p.nregions; k++)
+        for (int32_t ys = 0; ys < 55; ys++) {
+            size_t L = p.region[k].line0 + (size_t)ys;
+            assert_int_equal(p.line_start[L + 1] - p.line_start[L], 1);
+            const blend_run *r = &p.runs[p.line_start[L]];
+            assert_int_equal(r->kind, BLEND_RUN_CONST);
+            assert_int_equal(r->value, 0);
+            assert_int_equal(r->x0, 0);
+            assert_int_equal(r->x1, p.region[k].width - 1);
+        }
+    assert_true(p.stats.lines_masked >= 4 * 55);
+    /* a band line has at most 3 runs: 0, ramp, Kmax */
+    for (size_t L = 0; L < p.nlines; L++)
+        assert_true(p.line_start[L + 1] - p.line_start[L] <= 3);
+    blend_plan_free(&p);
+}
+
+static void test_missed_quadrant_costs_one_run_per_line(void **state)
+{
+    (void)state;
+    /* A display in the top half only (circle about (256, 110)): the two
+     * bottom quadrants see no boundary: one CONST 0 run per line. */
+    blend_pt in[N], out[N];
+    bt_circle(in, N, 256, 110, 70);
+    bt_circle(out, N, 256, 110, 80);
+    blend_channel ch = bt_channel(W, W, 256, 256, N, in, out);
+    blend_plan p;
+    blend_plan_init(&p);
+    assert_int_equal(blend_plan_build(&ch, &p, NULL), 0);
+    assert_int_equal(bt_plan_check(&p), 0);
+    assert_int_equal(p.stats.missed_regions, 2);
+    for (int k = 2; k < 4; k++) {
+        assert_true(p.region[k].sy < 0);
+        for (int32_t ys = 0; ys < p.region[k].nlines; ys++) {
+            size_t L = p.region[k].line0 + (size_t)ys;
+            assert_int_equal(p.line_start[L + 1] - p.line_start[L], 1);
+            assert_int_equal(p.runs[p.line_start[L]].value, 0);
+        }
+    }
+    /* a display covering the raster: every region missed, all Kmax */
+    bt_circle(in, N, 256, 256, 380);
+    bt_circle(out, N, 256, 256, 400);
+    assert_int_equal(blend_plan_build(&ch, &p, NULL), 0);
+    assert_int_equal(p.stats.missed_regions, 4);
+    assert_int_equal(p.stats.lines_display, 2 * W);
+    assert_int_equal(p.nruns, 2 * W);
+    assert_int_equal(p.stats.eval_px, 0);
+    blend_plan_free(&p);
+}
+
+static void test_plan_reuse_gives_identical_plans(void **state)
+{
+    (void)state;
+    circles c;
+    make_circles(&c, BLEND_OCTANT);
+    blend_plan p, q;
+    blend_plan_init(&p);
+    blend_plan_init(&q);
+    assert_int_equal(blend_plan_build(&c.ch, &q, NULL), 0);
+    c.ch.method = BLEND_QUADRANT;
+    assert_int_equal(blend_plan_build(&c.ch, &p, NULL), 0);
+    c.ch.method = BLEND_OCTANT;
+    size_t cap = p.cap_runs;
+    assert_int_equal(blend_plan_build(&c.ch, &p, NULL), 0);
+    assert_true(p.cap_runs >= cap);
+    assert_int_equal(p.nruns, q.nruns);
+    assert_int_equal(p.nvals, q.nvals);
+    assert_int_equal(p.nregions, q.nregions);
+    for (size_t k = 0; k < q.nruns; k++) {
+        assert_int_equal(p.runs[k].x0, q.runs[k].x0);
+        assert_int_equal(p.runs[k].x1, q.runs[k].x1);
+        assert_int_equal(p.runs[k].kind, q.runs[k].kind);
+        assert_int_equal(p.runs[k].value, q.runs[k].value);
+        assert_int_equal(p.runs[k].vals, q.runs[k].vals);
+    }
+    assert_memory_equal(p.vals, q.vals, q.nvals);
+    assert_memory_equal(p.line_start, q.line_start, (q.nlines + 1) * sizeof(size_t));
+    blend_plan_free(&p);
+    blend_plan_free(&q);
+}
+
+static void test_octant_regions_run_along_columns_by_the_centre_column(void **state)
+{
+    (void)state;
+    circles c;
+    blend_plan p;
+    plan_circles(&c, BLEND_OCTANT, &p);
+    assert_int_equal(p.nregions, 8);
+    int transposed = 0;
+    for (int k = 0; k < p.nregions; k++)
+        transposed += p.region[k].transposed;
+    assert_int_equal(transposed, 4);
+    assert_int_equal(bt_plan_check(&p), 0);
+    blend_plan_free(&p);
+}
+
+static void test_offset_ramp_reaches_k0_mid_band(void **state)
+{
+    (void)state;
+    circles c;
+    make_circles(&c, BLEND_NORMAL);
+    c.ch.ramp = (blend_ramp){BLEND_RAMP_OFFSET, 160, 1, 1, 0.5};
+    blend_plan p;
+    blend_plan_init(&p);
+    uint8_t *vm = bt_render(&c.ch, &p);
+    assert_non_null(vm);
+    /* row 256 (Yj = 256.5), x = 256 - 195 = 61 is mid band: pixel 60
+     * (centre 60.5, t = 0.45) and 61 (t = 0.55) straddle 160 */
+    assert_true(vm[256 * W + 60] < 160 && vm[256 * W + 61] > 160);
+    assert_true(fabs(vm[256 * W + 60] - 0.9 * 160) <= 1.5);
+    free(vm);
+    blend_plan_free(&p);
+}
+
+static void test_nonlinear_ramp_levels_follow_the_ramp(void **state)
+{
+    (void)state;
+    /* The plan reads levels from a threshold table; on the normal method
+     * (t = radial position) each pixel must be the ramp of its radial t. */
+    circles c;
+    blend_ramp rs[] = {{BLEND_RAMP_POWER, 0, 2.0, 2.2, 0.5},
+                       {BLEND_RAMP_SMOOTH, 0, 1, 1.8, 0.5},
+                       {BLEND_RAMP_OFFSET, 160, 1, 1, 0.5}};
+    for (int k = 0; k < 3; k++) {
+        make_circles(&c, BLEND_NORMAL);
+        c.ch.ramp = rs[k];
+        blend_plan p;
+        blend_plan_init(&p);
+        uint8_t *vm = bt_render(&c.ch, &p);
+        assert_non_null(vm);
+        assert_int_equal(bt_plan_check(&p), 0);
+        for (int j = 0; j < W; j++)
+            for (int i = 0; i < W; i++) {
+                double t = radial_t(i, j), e = blend_ramp_eval(&rs[k], 255, t);
+                /* 1 level, plus the ramp's slope times the 1e-3 px error
+                 * of the points */
+                double slope = fabs(blend_ramp_eval(&rs[k], 255, t + 1e-3) - e) +
+                               fabs(blend_ramp_eval(&rs[k], 255, t - 1e-3) - e);
+                assert_true(fabs(vm[j * W + i] - e) <= 1.0 + slope);
+            }
+        free(vm);
+        blend_plan_free(&p);
+    }
+}
+
+static void test_rasterize_writes_every_pixel(void **state)
+{
+    (void)state;
+    circles c;
+    for (int m = 0; m < 3; m++) {
+        make_circles(&c, (blend_method)m);
+        blend_plan p;
+        blend_plan_init(&p);
+        assert_int_equal(blend_plan_build(&c.ch, &p, NULL), 0);
+        uint8_t *a = malloc(W * W), *b = malloc(W * W);
+        memset(a, 0x5a, W * W);
+        memset(b, 0xa5, W * W);
+        blend_plan_rasterize(&p, a);
+        blend_plan_rasterize(&p, b);
+        assert_memory_equal(a, b, W * W);
+        free(a);
+        free(b);
+        blend_plan_free(&p);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_concentric_circles_match_exact_intersections),
+        cmocka_unit_test(test_quadrant_method_is_mirror_symmetric_and_bounded),
+        cmocka_unit_test(test_octant_method_stays_within_two_levels_of_radial),
+        cmocka_unit_test(test_normal_method_stays_within_one_level_of_radial),
+        cmocka_unit_test(test_stats_eval_px_counts_the_band_only),
+        cmocka_unit_test(test_masked_lines_cost_one_run),
+        cmocka_unit_test(test_missed_quadrant_costs_one_run_per_line),
+        cmocka_unit_test(test_plan_reuse_gives_identical_plans),
+        cmocka_unit_test(test_octant_regions_run_along_columns_by_the_centre_column),
+        cmocka_unit_test(test_offset_ramp_reaches_k0_mid_band),
+        cmocka_unit_test(test_nonlinear_ramp_levels_follow_the_ramp),
+        cmocka_unit_test(test_rasterize_writes_every_pixel),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
