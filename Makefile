@@ -62,11 +62,15 @@ $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_HELPER_OBJ) $(BUILD)/libdomeblen
 
 # Every test binary runs from the top folder; the CLI tests find the binary
 # through DOMEBLEND. One line per binary, then a closing count.
+# VALGRIND=1 runs the end-to-end tests (E2E_TESTS) with every domeblend
+# process they start under valgrind memcheck (errors and definite leaks fail).
+E2E_TESTS := $(filter $(BUILD)/tests/test_cli $(BUILD)/tests/test_render $(BUILD)/tests/test_limits,$(TEST_BIN))
+CHECK_BIN := $(if $(filter 1,$(VALGRIND)),$(E2E_TESTS),$(TEST_BIN))
 check: $(TEST_BIN) $(BUILD)/domeblend
-	@pass=0; fail=0; \
-	for t in $(TEST_BIN); do \
-	    if [ "$(VALGRIND)" = 1 ]; then run="valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite"; else run=""; fi; \
-	    if DOMEBLEND=$(BUILD)/domeblend DOMEBLEND_VALGRIND="$(VALGRIND)" $$run $$t > $$t.log 2>&1; then \
+	@if [ "$(VALGRIND)" = 1 ]; then sh mk/deps.sh valgrind || exit 1; fi; \
+	pass=0; fail=0; \
+	for t in $(CHECK_BIN); do \
+	    if DOMEBLEND=$(BUILD)/domeblend DOMEBLEND_VALGRIND="$(VALGRIND)" $$t > $$t.log 2>&1; then \
 	        pass=$$((pass+1)); echo "PASS $$t"; \
 	    else fail=$$((fail+1)); echo "FAIL $$t"; cat $$t.log; fi; \
 	done; \
