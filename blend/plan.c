@@ -133,77 +133,26 @@ void blend_plan_free(blend_plan *p)
 
 /* ---- levels */
 
-/* thr[L] is the least t with blend_ramp_level(t) >= L (L = 1..kmax), by
- * bisection down to adjacent doubles: a band pixel's level is then a walk
- * up this table (t only grows along a line), with no ramp evaluation per
- * pixel, and equal to blend_ramp_level for every t. */
+/* The position t is quantised to 8 bits, q = round(255 t), before the
+ * ramp: level = lut[q], lut[q] = blend_ramp_level(ramp, kmax, q / 255).
+ * Video memory of the 2E6 holds palette indices, and this makes a plan
+ * with any ramp equal, pixel for pixel, to the linear plan (which stores q
+ * itself) read through a ramp palette (driver "gain in palette"). It costs
+ * one rounding and one load per band pixel, whatever the ramp. */
 typedef struct {
-    int kmax;
-    double thr[257];
+    uint8_t lut[256];
 } level_table;
 
 static void level_table_init(level_table *lt, const blend_ramp *r, int kmax)
 {
-    lt->kmax = kmax;
-    lt->thr[0] = -INFINITY;
-    lt->thr[kmax + 1] = INFINITY;   /* sentinel: the walk stops at kmax */
-    for (int L = 1; L <= kmax; L++) {
-        double lo = L > 1 ? lt->thr[L - 1] : 0.0, hi = 1.0;
-        if (blend_ramp_level(r, kmax, lo) >= L)
-            hi = lo;
-        for (;;) {
-            double mid = lo + (hi - lo) / 2.0;
-            if (!(mid > lo && mid < hi))
-                break;
-            if (blend_ramp_level(r, kmax, mid) >= L)
-                hi = mid;
-            else
-                lo = mid;
-        }
-        lt->thr[L] = hi;
-    }
+    for (int q = 0; q < 256; q++)
+        lt->lut[q] = blend_ramp_level(r, kmax, q / 255.0);
 }
 
-/* The level of t, knowing it is at least lv: galloping up the thresholds
- * from lv (steps 1, 2, 4, ...) then bisecting, so the cost is the log of
- * the jump: one compare along a wide band, a few across a narrow one. */
-static int level_at(const level_table *lt, int lv, double t)
+/* t in [0, 1] here (callers clamp). */
+static uint8_t level_of(const level_table *lt, double t)
 {
-    if (t < lt->thr[lv + 1])
-        return lv;
-    int lo = lv + 1, step = 1, hi;      /* t >= thr[lo] */
-    for (;;) {
-        hi = lo + step;
-        if (hi > lt->kmax) {
-            hi = lt->kmax;
-            break;
-        }
-        if (t < lt->thr[hi]) {
-            hi--;
-            break;
-        }
-        lo = hi;
-        step *= 2;
-    }
-    while (lo < hi) {                   /* answer in [lo, hi] */
-        int mid = (lo + hi + 1) / 2;
-        if (t >= lt->thr[mid])
-            lo = mid;
-        else
-            hi = mid - 1;
-    }
-    return lo;
-}
-
-/* The level of t: for the linear ramp the formula of blend_ramp_level
- * itself (the thesis default, and the fastest); else the table. */
-static int level_of(const level_table *lt, int linear, int lv, double t)
-{
-    if (linear) {
-        /* t >= 0 here, so truncation is the floor of blend_ramp_level */
-        return (int)(lt->kmax * (t < 1.0 ? t : 1.0) + 0.5);
-    }
-    return level_at(lt, lv, t);
+    return lt->lut[(int)(255.0 * t + 0.5)];
 }
 
 /* ---- one region */
@@ -494,14 +443,13 @@ static int line_emit(blend_plan *p, const blend_channel *ch,
             return -1;
         uint8_t *v = p->vals + p->nvals;
         line_positions(le, ch->method, yj, a, b, tbuf);
-        int lv = 0, linear = ch->ramp.kind == BLEND_RAMP_LINEAR;
         double tmax = 0.0;
         for (size_t k = 0; k < len; k++) {
             /* Monotone along the line whatever the geometry (and NaN-proof:
              * a NaN never passes the comparison). */
             tmax = tbuf[k] > tmax ? tbuf[k] : tmax;
-            lv = level_of(lt, linear, lv, tmax);
-            v[k] = (uint8_t)lv;
+            tmax = tmax < 1.0 ? tmax : 1.0;
+            v[k] = level_of(lt, tmax);
         }
         p->stats.eval_px += len;
         /* Fold leading 0 and trailing Kmax levels into the CONST runs:

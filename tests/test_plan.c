@@ -288,8 +288,8 @@ static void test_offset_ramp_reaches_k0_mid_band(void **state)
 static void test_nonlinear_ramp_levels_follow_the_ramp(void **state)
 {
     (void)state;
-    /* The plan reads levels from a threshold table; on the normal method
-     * (t = radial position) each pixel must be the ramp of its radial t. */
+    /* On the normal method (t = radial position) each pixel must be the
+     * ramp of its radial t, once t is quantised to 8 bits (docs: Levels). */
     circles c;
     blend_ramp rs[] = {{BLEND_RAMP_POWER, 0, 2.0, 2.2, 0.5},
                        {BLEND_RAMP_SMOOTH, 0, 1, 1.8, 0.5},
@@ -305,13 +305,40 @@ static void test_nonlinear_ramp_levels_follow_the_ramp(void **state)
         for (int j = 0; j < W; j++)
             for (int i = 0; i < W; i++) {
                 double t = radial_t(i, j), e = blend_ramp_eval(&rs[k], 255, t);
-                /* 1 level, plus the ramp's slope times the 1e-3 px error
-                 * of the points */
-                double slope = fabs(blend_ramp_eval(&rs[k], 255, t + 1e-3) - e) +
-                               fabs(blend_ramp_eval(&rs[k], 255, t - 1e-3) - e);
+                /* 1 level, plus the ramp's rise over the half step 1/510
+                 * of the quantised position and the 1e-3 px error of the
+                 * points */
+                double h = 1.0 / 510 + 1e-3;
+                double slope = fmax(fabs(blend_ramp_eval(&rs[k], 255, t + h) - e),
+                                    fabs(blend_ramp_eval(&rs[k], 255, t - h) - e));
                 assert_true(fabs(vm[j * W + i] - e) <= 1.0 + slope);
             }
         free(vm);
+        blend_plan_free(&p);
+    }
+}
+
+static void test_any_ramp_equals_linear_plan_through_ramp_palette(void **state)
+{
+    (void)state;
+    /* memory holds q = round(255 t) with the linear ramp at kmax 255; a
+     * plan with ramp R must hold level(R, q / 255) at every pixel */
+    blend_ramp rs[] = {{BLEND_RAMP_POWER, 0, 3.0, 2.2, 0.4},
+                       {BLEND_RAMP_OFFSET, 160, 1, 1, 0.5}};
+    for (int m = 0; m < 3; m++) {
+        circles c;
+        blend_plan p;
+        uint8_t *lin = render_circles(&c, (blend_method)m, &p);
+        for (int k = 0; k < 2; k++) {
+            c.ch.ramp = rs[k];
+            c.ch.kmax = 200;
+            uint8_t *vm = bt_render(&c.ch, &p);
+            assert_non_null(vm);
+            for (int px = 0; px < W * W; px++)
+                assert_int_equal(vm[px], blend_ramp_level(&rs[k], 200, lin[px] / 255.0));
+            free(vm);
+        }
+        free(lin);
         blend_plan_free(&p);
     }
 }
@@ -351,6 +378,7 @@ int main(void)
         cmocka_unit_test(test_octant_regions_run_along_columns_by_the_centre_column),
         cmocka_unit_test(test_offset_ramp_reaches_k0_mid_band),
         cmocka_unit_test(test_nonlinear_ramp_levels_follow_the_ramp),
+        cmocka_unit_test(test_any_ramp_equals_linear_plan_through_ramp_palette),
         cmocka_unit_test(test_rasterize_writes_every_pixel),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
