@@ -306,6 +306,61 @@ static void test_bad_input_is_refused_with_its_field(void **state)
     blend_plan_free(&p);
 }
 
+/* A small deterministic generator (no global state, same every run). */
+static double rnd(uint64_t *s)
+{
+    *s = *s * 6364136223846793005ull + 1442695040888963407ull;
+    return (double)(*s >> 11) / 9007199254740992.0;
+}
+
+static void test_random_geometry_is_planned_or_refused(void **state)
+{
+    (void)state;
+    /* Noisy loops, wild loops, crossing loops, loops with duplicates,
+     * centres anywhere: every plan bounded and monotone, every refusal
+     * with a field. */
+    uint64_t seed = 12345;
+    blend_pt in[40], out[40];
+    int planned = 0;
+    for (int it = 0; it < 400; it++) {
+        int w = 2 + (int)(rnd(&seed) * 150), h = 2 + (int)(rnd(&seed) * 150);
+        int n = 4 + (int)(rnd(&seed) * 36), kind = it % 4;
+        double cx = w * (rnd(&seed) * 1.6 - 0.3), cy = h * (rnd(&seed) * 1.6 - 0.3);
+        double ro = (w + h) * (0.1 + rnd(&seed) * 0.6), ri = ro * rnd(&seed);
+        for (int k = 0; k < n; k++) {
+            double a = 2 * M_PI * k / n, no = 1, ni = 1;
+            if (kind >= 1) {
+                no = 1 + 0.3 * (rnd(&seed) - 0.5);
+                ni = 1 + 0.3 * (rnd(&seed) - 0.5);
+            }
+            out[k] = (blend_pt){cx + ro * no * cos(a), cy + ro * no * sin(a)};
+            in[k] = (blend_pt){cx + ri * ni * cos(a), cy + ri * ni * sin(a)};
+            if (kind == 2) {    /* anything at all */
+                out[k] = (blend_pt){rnd(&seed) * w * 1.4 - 0.2 * w, rnd(&seed) * h * 1.4 - 0.2 * h};
+                in[k] = (blend_pt){rnd(&seed) * w, rnd(&seed) * h};
+            }
+            if (kind == 3 && k > 0 && rnd(&seed) < 0.3)
+                out[k] = out[k - 1];
+        }
+        blend_channel ch = bt_channel(w, h, cx, cy, n, in, out);
+        ch.method = (blend_method)(it % 3);
+        ch.kmax = 1 + (int)(rnd(&seed) * 255);
+        if (it % 5 == 0)
+            ch.ramp = (blend_ramp){BLEND_RAMP_POWER, 0, 0.5 + 3 * rnd(&seed), 0.5 + 2 * rnd(&seed), 0.5};
+        blend_plan p;
+        blend_error err = {0};
+        blend_plan_init(&p);
+        if (blend_plan_build(&ch, &p, &err) == 0) {
+            assert_int_equal(bt_plan_check(&p), 0);
+            planned++;
+        } else {
+            assert_true(err.field[0] != 0 && err.msg[0] != 0);
+        }
+        blend_plan_free(&p);
+    }
+    assert_true(planned > 350);
+}
+
 static void test_largest_raster_plans_cheaply(void **state)
 {
     (void)state;
@@ -370,6 +425,7 @@ int main(void)
         cmocka_unit_test(test_two_by_two_raster),
         cmocka_unit_test(test_odd_raster_sizes),
         cmocka_unit_test(test_bad_input_is_refused_with_its_field),
+        cmocka_unit_test(test_random_geometry_is_planned_or_refused),
         cmocka_unit_test(test_largest_raster_plans_cheaply),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
