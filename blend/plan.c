@@ -395,29 +395,32 @@ static void push_run(blend_plan *p, int32_t x0, int32_t x1, int kind,
     p->runs[p->nruns++] = (blend_run){x0, x1, (uint8_t)kind, value, vals};
 }
 
+/* Piece seg of the ramp through (X_O, 0), the knots, (X_I, 1): its left
+ * end (x0, t0) and its slope; its right end is returned. */
+static double ramp_piece(const line_eval *le, int seg, double *x0, double *t0,
+                         double *slope)
+{
+    *x0 = seg ? le->kx[seg - 1] : le->xo;
+    *t0 = seg ? le->kt[seg - 1] : 0.0;
+    double x1 = seg < le->nk ? le->kx[seg] : le->xi;
+    double t1 = seg < le->nk ? le->kt[seg] : 1.0;
+    *slope = x1 > *x0 ? (t1 - *t0) / (x1 - *x0) : 0.0;
+    return x1;
+}
+
 /* Positions t of the band pixels a..b-1 into t[]: the linear ramp through
- * the knots, or (BLEND_NORMAL) the distance ratio. */
+ * the knots (the continuous case 2/3 reading), or (BLEND_NORMAL) the
+ * distance ratio. */
 static void line_positions(const line_eval *le, blend_method m, double yj,
                            int32_t a, int32_t b, double *t)
 {
-    int seg = 0;
-    double x0 = le->xo, t0 = 0.0, x1, t1, slope = 0.0;
-    x1 = le->nk ? le->kx[0] : le->xi;
-    t1 = le->nk ? le->kt[0] : 1.0;
-    slope = x1 > x0 ? (t1 - t0) / (x1 - x0) : 0.0;
-    int normal = m == BLEND_NORMAL && le->bo.ok && le->bi.ok;
+    int seg = 0, normal = m == BLEND_NORMAL && le->bo.ok && le->bi.ok;
+    double x0, t0, slope, x1 = ramp_piece(le, 0, &x0, &t0, &slope);
     for (int32_t xs = a; xs < b; xs++) {
         double x = xs + 0.5;
-        while (seg < le->nk && x > x1) {
-            /* next piece of the continuous case 2/3 ramp */
-            seg++;
-            x0 = x1;
-            t0 = t1;
-            x1 = seg < le->nk ? le->kx[seg] : le->xi;
-            t1 = seg < le->nk ? le->kt[seg] : 1.0;
-            slope = x1 > x0 ? (t1 - t0) / (x1 - x0) : 0.0;
-        }
-        double v = x1 > x0 ? t0 + (x - x0) * slope : t1;
+        while (seg < le->nk && x > x1)
+            x1 = ramp_piece(le, ++seg, &x0, &t0, &slope);
+        double v = t0 + (x - x0) * slope;  /* slope 0 on a null piece */
         t[xs - a] = normal ? t_normal(le, (blend_pt){x, yj}, v) : v;
     }
 }
@@ -500,10 +503,42 @@ static int region_plan(blend_plan *p, const blend_channel *ch, region_ctx *r,
     return 0;
 }
 
+/* Empties p (keeping its buffers for the next build). */
+static void plan_clear(blend_plan *p)
+{
+    p->nregions = 0;
+    p->nlines = p->nruns = p->nvals = 0;
+}
+
+static int plan_out_of_memory(blend_plan *p, blend_error *err)
+{
+    plan_clear(p);      /* never a half plan; still freeable */
+    return blend_fail(err, "plan", "out of memory");
+}
+
+/* Regions and line numbering of the plan for channel c. */
+static void plan_layout(blend_plan *p, const blend_channel *c)
+{
+    p->w = c->w;
+    p->h = c->h;
+    p->kmax = c->kmax;
+    p->nregions = blend_regions(c->w, c->h, c->cx, c->cy,
+                                c->method == BLEND_OCTANT ? BLEND_OCTANT : BLEND_QUADRANT,
+                                p->region);
+    p->nlines = 0;
+    for (int k = 0; k < p->nregions; k++) {
+        p->region[k].line0 = p->nlines;
+        p->nlines += (size_t)p->region[k].nlines;
+    }
+    p->nruns = p->nvals = 0;
+    memset(&p->stats, 0, sizeof p->stats);
+}
+
 int blend_plan_build(const blend_channel *ch, blend_plan *p, blend_error *err)
 {
     if (!ch || !p)
         return blend_fail(err, "channel", "no channel or plan");
+    plan_clear(p);      /* until it succeeds: never a stale earlier plan */
     if (channel_check(ch, err) < 0)
         return -1;
     blend_channel c = *ch;
@@ -515,31 +550,18 @@ int blend_plan_build(const blend_channel *ch, blend_plan *p, blend_error *err)
         c.inner = ch->outer;
         c.outer = ch->inner;
     }
-    p->w = c.w;
-    p->h = c.h;
-    p->kmax = c.kmax;
-    p->nregions = blend_regions(c.w, c.h, c.cx, c.cy,
-                                c.method == BLEND_OCTANT ? BLEND_OCTANT : BLEND_QUADRANT,
-                                p->region);
-    p->nlines = 0;
-    for (int k = 0; k < p->nregions; k++) {
-        p->region[k].line0 = p->nlines;
-        p->nlines += (size_t)p->region[k].nlines;
-    }
-    p->nruns = p->nvals = 0;
-    memset(&p->stats, 0, sizeof p->stats);
+    plan_layout(p, &c);
     p->stats.loops_swapped = (uint64_t)swapped;
-    size_t n = (size_t)c.n;
-    size_t longest = (size_t)(c.w > c.h ? c.w : c.h);
+    /* Scratch for one build: both loops in standard space, their edges and
+     * active lists, the positions of one line. */
+    size_t n = (size_t)c.n, longest = (size_t)(c.w > c.h ? c.w : c.h);
     void *scratch = malloc(n * (2 * sizeof(blend_pt) + 2 * sizeof(blend_edge) + 2 * sizeof(int)) +
                            longest * sizeof(double));
     if (!scratch ||
         grow((void **)&p->line_start, &p->cap_lines, p->nlines + 1, sizeof(size_t)) < 0 ||
         grow((void **)&p->runs, &p->cap_runs, 3 * p->nlines + 1, sizeof(blend_run)) < 0) {
         free(scratch);
-        p->nlines = 0;
-        p->nregions = 0;
-        return blend_fail(err, "plan", "out of memory");
+        return plan_out_of_memory(p, err);
     }
     blend_pt *out = scratch, *in = out + n;
     blend_edge *eb = (blend_edge *)(in + n);
@@ -555,12 +577,8 @@ int blend_plan_build(const blend_channel *ch, blend_plan *p, blend_error *err)
         rc = region_plan(p, &c, &r, &lt, tbuf, &line);
     }
     free(scratch);
-    if (rc < 0) {
-        p->nlines = 0;
-        p->nregions = 0;
-        p->nruns = p->nvals = 0;
-        return blend_fail(err, "plan", "out of memory");
-    }
+    if (rc < 0)
+        return plan_out_of_memory(p, err);
     p->line_start[line] = p->nruns;
     p->stats.runs = p->nruns;
     return 0;

@@ -292,7 +292,12 @@ static void test_bad_input_is_refused_with_its_field(void **state)
     blend_plan_init(&p);
     for (int k = 0; k < 9; k++) {
         blend_error err = {0};
+        blend_channel good = bt_channel(512, 512, 256, 256, N, in, out);
+        assert_int_equal(blend_plan_build(&good, &p, &err), 0);
         assert_int_equal(blend_plan_build(&cases[k].ch, &p, &err), -1);
+        /* a refused build leaves an empty plan, not the previous one */
+        assert_int_equal(p.nregions, 0);
+        assert_int_equal(p.nruns, 0);
         assert_string_equal(err.field, cases[k].field);
         assert_true(err.msg[0] != 0);
     }
