@@ -623,14 +623,16 @@ static void write_columns(const blend_plan *p, const blend_region *g,
                 end = p->runs[qend[b] - 1].x1 + 1;
         }
         for (int32_t xs = 0; xs < end; xs++) {
-            uint8_t *row = vmem + (size_t)(g->oy + g->sy * xs) * w;
+            int32_t i0, j;
+            blend_region_to_raster(g, xs, l0, &i0, &j);
+            uint8_t *row = vmem + (size_t)j * w;   /* line l0 + b: i0 + sx b */
             for (int b = 0; b < nb; b++) {
                 if (q[b] == qend[b])
                     continue;
                 const blend_run *r = &p->runs[q[b]];
                 if (xs < r->x0)
                     continue;
-                row[g->ox + g->sx * (l0 + b)] = r->kind == BLEND_RUN_CONST
+                row[i0 + g->sx * b] = r->kind == BLEND_RUN_CONST
                     ? r->value : p->vals[r->vals + (size_t)(xs - r->x0)];
                 if (xs == r->x1)
                     q[b]++;

@@ -343,7 +343,7 @@ static void test_any_ramp_equals_linear_plan_through_ramp_palette(void **state)
     }
 }
 
-static void test_rasterize_writes_every_pixel(void **state)
+static void test_rasterize_writes_every_pixel_as_the_runs_say(void **state)
 {
     (void)state;
     circles c;
@@ -357,6 +357,20 @@ static void test_rasterize_writes_every_pixel(void **state)
         memset(b, 0xa5, W * W);
         blend_plan_rasterize(&p, a);
         blend_plan_rasterize(&p, b);
+        assert_memory_equal(a, b, W * W);
+        /* and equals the plan walked pixel by pixel (the oracle the fast
+         * memset / copy / column-block paths must reproduce) */
+        for (int k = 0; k < p.nregions; k++) {
+            const blend_region *g = &p.region[k];
+            for (int32_t ys = 0; ys < g->nlines; ys++)
+                for (size_t q = p.line_start[g->line0 + ys]; q < p.line_start[g->line0 + ys + 1]; q++)
+                    for (int32_t xs = p.runs[q].x0; xs <= p.runs[q].x1; xs++) {
+                        int32_t i, j;
+                        blend_region_to_raster(g, xs, ys, &i, &j);
+                        b[j * W + i] = p.runs[q].kind == BLEND_RUN_CONST
+                            ? p.runs[q].value : p.vals[p.runs[q].vals + (size_t)(xs - p.runs[q].x0)];
+                    }
+        }
         assert_memory_equal(a, b, W * W);
         free(a);
         free(b);
@@ -379,7 +393,7 @@ int main(void)
         cmocka_unit_test(test_offset_ramp_reaches_k0_mid_band),
         cmocka_unit_test(test_nonlinear_ramp_levels_follow_the_ramp),
         cmocka_unit_test(test_any_ramp_equals_linear_plan_through_ramp_palette),
-        cmocka_unit_test(test_rasterize_writes_every_pixel),
+        cmocka_unit_test(test_rasterize_writes_every_pixel_as_the_runs_say),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
