@@ -132,7 +132,8 @@ double blend_arc_cross(const blend_pt *p, int n, int k, const blend_circle *c,
     blend_circle_cross(c, axis, v, hint, &out);
     /* The arc between two points lies within one chord length of the
      * chord: anything farther is a rounding casualty, not geometry. */
-    if (!isfinite(out) || fabs(out - hint) > hypot(b.x - a.x, b.y - a.y))
+    double dx = b.x - a.x, dy = b.y - a.y, off = out - hint;
+    if (!isfinite(out) || off * off > dx * dx + dy * dy)
         out = hint;
     return out;
 }

@@ -149,10 +149,11 @@ static void level_table_init(level_table *lt, const blend_ramp *r, int kmax)
         lt->lut[q] = blend_ramp_level(r, kmax, q / 255.0);
 }
 
-/* t in [0, 1] here (callers clamp). */
-static uint8_t level_of(const level_table *lt, double t)
+/* q = round(255 t), t clamped to [0, 1] (NaN to 0: it fails t > 0). */
+static int quantise(double t)
 {
-    return lt->lut[(int)(255.0 * t + 0.5)];
+    t = t > 0.0 ? (t < 1.0 ? t : 1.0) : 0.0;
+    return (int)(255.0 * t + 0.5);
 }
 
 /* ---- one region */
@@ -446,13 +447,13 @@ static int line_emit(blend_plan *p, const blend_channel *ch,
             return -1;
         uint8_t *v = p->vals + p->nvals;
         line_positions(le, ch->method, yj, a, b, tbuf);
-        double tmax = 0.0;
+        int qmax = 0;
         for (size_t k = 0; k < len; k++) {
-            /* Monotone along the line whatever the geometry (and NaN-proof:
-             * a NaN never passes the comparison). */
-            tmax = tbuf[k] > tmax ? tbuf[k] : tmax;
-            tmax = tmax < 1.0 ? tmax : 1.0;
-            v[k] = level_of(lt, tmax);
+            /* Monotone along the line whatever the geometry: the running
+             * maximum of the quantised position. */
+            int q = quantise(tbuf[k]);
+            qmax = q > qmax ? q : qmax;
+            v[k] = lt->lut[qmax];
         }
         p->stats.eval_px += len;
         /* Fold leading 0 and trailing Kmax levels into the CONST runs:
