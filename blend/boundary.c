@@ -163,15 +163,24 @@ int blend_loop_bottom(const blend_pt *p, int n, double xv, int *k, double *y)
     return found;
 }
 
-double blend_loop_low(const blend_pt *p, int n, double reach)
+double blend_loop_low(const blend_pt *p, int n, double reach, double *xlow)
 {
-    double low = INFINITY;
+    double low = INFINITY, xl = reach;
     for (int j = 0; j < n; j++) {
         blend_pt a = p[j], b = p[(j + 1) % n];
-        if (a.x <= reach)
-            low = fmin(low, a.y);
-        if ((a.x <= reach) != (b.x <= reach))
-            low = fmin(low, a.y + (reach - a.x) * (b.y - a.y) / (b.x - a.x));
+        if (a.x <= reach && a.y < low) {
+            low = a.y;
+            xl = a.x;
+        }
+        if ((a.x <= reach) != (b.x <= reach)) {
+            double y = a.y + (reach - a.x) * (b.y - a.y) / (b.x - a.x);
+            if (y < low) {
+                low = y;
+                xl = reach;
+            }
+        }
     }
+    if (xlow)
+        *xlow = xl;
     return low;
 }

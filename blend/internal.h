@@ -69,8 +69,9 @@ double blend_arc_cross(const blend_pt *p, int n, int k, const blend_circle *c,
  * returns 1 with *k and *y; 0 when the loop does not reach x = xv. */
 int blend_loop_bottom(const blend_pt *p, int n, double xv, int *k, double *y);
 
-/* The lowest y of the loop clipped to x <= reach (+inf if none). */
-double blend_loop_low(const blend_pt *p, int n, double reach);
+/* The lowest y of the loop clipped to x <= reach (+inf if none), and in
+ * *xlow (if not NULL) the x where it lies. */
+double blend_loop_low(const blend_pt *p, int n, double reach, double *xlow);
 
 /* Twice the signed area of a closed polygon (shoelace). */
 double blend_loop_area2(const blend_pt *p, int n);

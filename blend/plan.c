@@ -15,6 +15,15 @@
 #define MAX_KNOTS   8       /* X_mid knots kept per line (cases 2/3) */
 #define MAX_SEGS    (2 * MAX_KNOTS) /* separating segments examined */
 
+/* Both loops against one vertical x (thesis eq. (1) at x = Xmax): where
+ * each crosses it lowest, on its local circle. */
+typedef struct {
+    double x;
+    int has_o, has_i;
+    double yo, yi;
+    blend_circle co, ci;
+} probe;
+
 /* One region being planned, everything in its standard space. */
 typedef struct {
     const blend_region *g;
@@ -27,9 +36,8 @@ typedef struct {
     double cxs;             /* the channel centre's x */
     double ymin;            /* lines with Yj <= ymin are wholly masked */
     double ylow;            /* lowest outer point within reach */
-    int has_ocol, has_icol; /* loops cross x = xcol ... */
-    double yocol, yicol;    /* ... at these y (thesis Ymin for the outer) */
-    blend_circle ocol, icol;/* ... on these circles */
+    probe col;              /* at x = xcol: col.yo is the thesis' Ymin */
+    probe low;              /* at the inner loop's lowest point (<= xcol) */
     int ko_last, ki_last;   /* edges whose local circle is cached: */
     blend_circle co_last, ci_last;  /* consecutive lines share an arc */
 } region_ctx;
@@ -158,12 +166,25 @@ static int quantise(double t)
 
 /* ---- one region */
 
+static void probe_at(probe *pr, const blend_pt *out, const blend_pt *in,
+                     int n, double x)
+{
+    int k;
+    double y;
+    pr->x = x;
+    pr->has_o = blend_loop_bottom(out, n, x, &k, &y);
+    if (pr->has_o)
+        pr->yo = blend_edge_cross(out, n, k, 1, x, y, &pr->co);
+    pr->has_i = blend_loop_bottom(in, n, x, &k, &y);
+    if (pr->has_i)
+        pr->yi = blend_edge_cross(in, n, k, 1, x, y, &pr->ci);
+}
+
 static void region_prepare(region_ctx *r, const blend_region *g,
                            const blend_channel *ch, blend_pt *out,
                            blend_pt *in, blend_edge *eb, int *ab)
 {
-    int n = ch->n, k;
-    double y;
+    int n = ch->n;
     for (int j = 0; j < n; j++) {
         out[j] = blend_to_standard(g, ch->w, ch->h, ch->outer[j]);
         in[j] = blend_to_standard(g, ch->w, ch->h, ch->inner[j]);
@@ -181,17 +202,20 @@ static void region_prepare(region_ctx *r, const blend_region *g,
     /* Thesis "First Raster Line Evaluation", eq. (1): the outer boundary
      * against the vertical through the last column, on the local circle of
      * the lowest edge crossing it (docs: which three points). */
-    r->has_ocol = blend_loop_bottom(out, n, r->xcol, &k, &y);
-    if (r->has_ocol)
-        r->yocol = blend_edge_cross(out, n, k, 1, r->xcol, y, &r->ocol);
-    r->has_icol = blend_loop_bottom(in, n, r->xcol, &k, &y);
-    if (r->has_icol)
-        r->yicol = blend_edge_cross(in, n, k, 1, r->xcol, y, &r->icol);
+    probe_at(&r->col, out, in, n, r->xcol);
     /* Ymin only skips work, so it must never hide a crossed line: below
      * the lowest outer point within reach no line can cross. */
-    r->ylow = blend_loop_low(out, n, r->reach);
+    r->ylow = blend_loop_low(out, n, r->reach, NULL);
+    r->ymin = fmin(r->col.has_o ? r->col.yo : INFINITY, r->ylow);
+    /* Where the band is lowest (for lines that cross only the outer
+     * boundary): the inner loop's lowest point, at most the last column. */
+    double xl;
+    blend_loop_low(in, n, r->reach, &xl);
+    if (xl < r->xcol)
+        probe_at(&r->low, out, in, n, xl);
+    else
+        r->low = r->col;
     r->ko_last = r->ki_last = -1;
-    r->ymin = fmin(r->has_ocol ? r->yocol : INFINITY, r->ylow);
 }
 
 /* Does the segment a-b meet the box [0, w] x [0, h]? (Liang-Barsky.) */
@@ -296,19 +320,23 @@ static void line_knots(const region_ctx *r, int ko, int ki, double yj,
 }
 
 /* X_I for a line that crosses the outer boundary but not the inner one
- * (the band runs nearly parallel to the line): the ramp goes through t* at
- * the last column, t* the line's place between the two boundaries on that
- * column (docs: "outer but not inner"). */
+ * (the band runs nearly parallel to the line): the ramp goes through t* on
+ * a vertical x_p where the band is lowest (the inner loop's lowest point,
+ * or the last column), t* the line's place between the two boundaries on
+ * that vertical (docs: "outer but not inner"). */
 static void line_virtual_inner(const region_ctx *r, double yj, blend_method m,
                                line_eval *le)
 {
     double xo = le->xo;
-    if (r->has_ocol && r->has_icol && r->yicol > r->yocol) {
-        double ts = (yj - r->yocol) / (r->yicol - r->yocol);
+    const probe *pr = &r->low;
+    if (!(pr->x > xo))
+        pr = &r->col;   /* the line enters the band right of the low point */
+    if (pr->has_o && pr->has_i && pr->yi > pr->yo) {
+        double ts = (yj - pr->yo) / (pr->yi - pr->yo);
         ts = ts < 1e-6 ? 1e-6 : ts > 1.0 ? 1.0 : ts;
-        le->xi = r->xcol > xo ? xo + (r->xcol - xo) / ts : xo;
+        le->xi = pr->x > xo ? xo + (pr->x - xo) / ts : xo;
         if (m == BLEND_NORMAL) {
-            set_bound(&le->bi, &r->icol, r->xcol, r->yicol, 0.0, 1.0);
+            set_bound(&le->bi, &pr->ci, pr->x, pr->yi, 0.0, 1.0);
             le->to_end = 1;
         }
     } else {
@@ -345,11 +373,11 @@ static void line_evaluate(region_ctx *r, blend_method m, double yj,
         /* X_O on the average circle of the crossed arc (Figures 16, 17). */
         le->xo = arc_cross(r->out, n, ko, yj, xlo, &r->ko_last, &r->co_last);
         set_bound(&le->bo, &r->co_last, le->xo, yj, 1.0, 0.0);
-    } else if (r->has_ocol && yj > r->yocol && yj < r->ylow &&
-               blend_circle_cross(&r->ocol, 0, yj, r->xcol, &le->xo) == 0) {
+    } else if (r->col.has_o && yj > r->col.yo && yj < r->ylow &&
+               blend_circle_cross(&r->col.co, 0, yj, r->xcol, &le->xo) == 0) {
         /* Between the circle's bottom and the lowest chord: the circle
          * (which gave Ymin) is crossed, the polygon is not. */
-        set_bound(&le->bo, &r->ocol, le->xo, yj, 1.0, 0.0);
+        set_bound(&le->bo, &r->col.co, le->xo, yj, 1.0, 0.0);
     } else if (ino) {
         le->xo = -1.0;      /* line starts inside the outer loop */
     } else {

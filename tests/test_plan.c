@@ -221,6 +221,40 @@ static void test_missed_quadrant_costs_one_run_per_line(void **state)
     blend_plan_free(&p);
 }
 
+static void test_band_lowest_off_the_centre_column_is_not_masked(void **state)
+{
+    (void)state;
+    /* Circles about (200, 256), r 200 / 170, quadrant origin (256, 256):
+     * in quadrant 1 the outer boundary is lowest at x = 200 (y = 56), but
+     * meets the last column x = 255.5 only at y = 256 - sqrt(200^2 -
+     * 55.5^2) = 63.9, the thesis' Ymin. Rows 56..63 must not be masked,
+     * and down column 200 the band is crossed vertically: K = 255 (Yj -
+     * 56) / 30 within 1 level (octant, normal; 2 for quadrant): the
+     * outer-but-not-inner lines ramp through the inner loop's lowest
+     * point. */
+    blend_pt in[N], out[N];
+    bt_circle(in, N, 200, 256, 170);
+    bt_circle(out, N, 200, 256, 200);
+    blend_channel ch = bt_channel(W, W, 256, 256, N, in, out);
+    for (int m = 0; m < 3; m++) {
+        ch.method = (blend_method)m;
+        blend_plan p;
+        blend_plan_init(&p);
+        uint8_t *vm = bt_render(&ch, &p);
+        assert_non_null(vm);
+        assert_int_equal(bt_plan_check(&p), 0);
+        for (int j = 40; j < 100; j++) {
+            double t = (j + 0.5 - 56) / 30;
+            t = t < 0 ? 0 : t > 1 ? 1 : t;
+            /* the quadrant method's line-wise D: 2 levels by the inner
+             * boundary's bottom, where the line grazes it */
+            assert_true(fabs(vm[j * W + 200] - 255 * t) <= (m == BLEND_QUADRANT ? 2.0 : 1.0));
+        }
+        free(vm);
+        blend_plan_free(&p);
+    }
+}
+
 static void test_plan_reuse_gives_identical_plans(void **state)
 {
     (void)state;
@@ -388,6 +422,7 @@ int main(void)
         cmocka_unit_test(test_stats_eval_px_counts_the_band_only),
         cmocka_unit_test(test_masked_lines_cost_one_run),
         cmocka_unit_test(test_missed_quadrant_costs_one_run_per_line),
+        cmocka_unit_test(test_band_lowest_off_the_centre_column_is_not_masked),
         cmocka_unit_test(test_plan_reuse_gives_identical_plans),
         cmocka_unit_test(test_octant_regions_run_along_columns_by_the_centre_column),
         cmocka_unit_test(test_offset_ramp_reaches_k0_mid_band),
