@@ -52,16 +52,18 @@ int cli_read_file(const char *path, size_t max, char **buf, size_t *len)
             b = nb;
             cap = ncap;
         }
+        errno = 0;
         size_t got = fread(b + n, 1, cap - n, f);
         n += got;
         if (got == 0)
             break;
     }
-    int bad = ferror(f);
+    /* fread's errno says why (EISDIR for a folder: bad input, not I/O). */
+    int bad = ferror(f), e = errno;
     fclose(f);
     if (bad) {
         free(b);
-        errno = EIO;
+        errno = e ? e : EIO;
         return -1;
     }
     b[n] = '\0';

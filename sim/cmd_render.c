@@ -120,6 +120,18 @@ typedef struct {
     dome_error e;
 } channel_ref;
 
+/* Prints a write error of a file in the staging folder under the name the
+ * user asked for: "out/A.png: ...", not "out/.domeblend-stage.XXXXXX/A.png". */
+static void output_error(const render_args *a, const char *stage, const char *what,
+                         const char *err)
+{
+    size_t n = strlen(stage);
+    if (strncmp(err, stage, n) == 0 && err[n] == '/')
+        cli_error("%s%s%s", what, a->dir, err + n);
+    else
+        cli_error("%s%s", what, err);
+}
+
 /* Writes every output into dir (the staging folder) and measures the
  * reference figures. input: the user image, or NULL for the pattern. */
 static int write_outputs(const render_args *a, const char *dir, const uint8_t *input,
@@ -131,7 +143,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
     for (int c = 0; c < s->nch; c++) {
         snprintf(path, sizeof path, "%s/%s.png", dir, s->ch[c].name);
         if (png_write_indexed(path, s->w, s->h, r->gc[c].vmem, r->gc[c].pal, err, sizeof err) != 0) {
-            cli_error("%s", err);
+            output_error(a, dir, "", err);
             return EXIT_IO;
         }
     }
@@ -149,7 +161,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
             vmb_multiply(&r->gc[c], rgb, rgb);
             snprintf(path, sizeof path, "%s/%s.out.png", dir, s->ch[c].name);
             if (png_write_rgb(path, s->w, s->h, rgb, err, sizeof err) != 0) {
-                cli_error("%s", err);
+                output_error(a, dir, "", err);
                 free(rgb);
                 return EXIT_IO;
             }
@@ -195,7 +207,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
         snprintf(dome_png, sizeof dome_png, "%s/dome.png", dir);
         snprintf(seam_png, sizeof seam_png, "%s/seam.png", dir);
         if (dome_seam(s, in, seam_dev, dome_png, seam_png, err, sizeof err) != 0) {
-            cli_error("dome view: %s", err);
+            output_error(a, dir, "dome view: ", err);
             return EXIT_IO;
         }
         *has_dome = 1;
@@ -294,6 +306,13 @@ static int same_boards(const scene *a, const scene *b)
     return 1;
 }
 
+/* A scene whose geometry gives no plan is bad input; running out of memory
+ * while planning is not the scene's fault (design 5: exit 3). */
+static int blend_exit(int render_blend_rc)
+{
+    return render_blend_rc == RENDER_FAIL_INPUT ? EXIT_BAD_INPUT : EXIT_IO;
+}
+
 static int run(const render_args *a, const scene *s, const scene *old)
 {
     char err[320];
@@ -318,16 +337,16 @@ static int run(const render_args *a, const scene *s, const scene *old)
     render_rig r;
     atomic_dir stage;
     stage.stage[0] = '\0';
-    int rc = EXIT_OK;
+    int rc = EXIT_OK, brc;
     if (render_rig_open(&r, s, &o, err, sizeof err) != 0) {
         cli_error("%s", err);
         rc = EXIT_IO;
-    } else if (old && render_blend(&r, old, &o, 0, err, sizeof err) != 0) {
+    } else if (old && (brc = render_blend(&r, old, &o, 0, err, sizeof err)) != 0) {
         cli_error("%s: %s", a->from, err);
-        rc = EXIT_BAD_INPUT;
-    } else if (render_blend(&r, s, &o, old != NULL, err, sizeof err) != 0) {
+        rc = blend_exit(brc);
+    } else if ((brc = render_blend(&r, s, &o, old != NULL, err, sizeof err)) != 0) {
         cli_error("%s: %s", a->scene, err);
-        rc = EXIT_BAD_INPUT;
+        rc = blend_exit(brc);
     } else if (atomic_dir_open(&stage, a->dir, err, sizeof err) != 0) {
         cli_error("%s", err);
         rc = EXIT_IO;

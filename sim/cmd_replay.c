@@ -16,6 +16,7 @@
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "hw/trace.h"
 #include "sim/args.h"
@@ -38,7 +39,8 @@ static const char replay_usage[] =
     "usage, 3 a PNG could not be written.\n";
 
 /* Replays the trace at path ('-': stdin) into *r. EXIT_OK, or a message and
- * EXIT_BAD_INPUT (missing or bad trace) / EXIT_IO (unreadable). */
+ * EXIT_BAD_INPUT (missing or bad trace) / EXIT_IO (unreadable, out of
+ * memory). */
 static int replay_load(const char *path, trace_replay *r)
 {
     int is_stdin = !strcmp(path, "-");
@@ -47,6 +49,13 @@ static int replay_load(const char *path, trace_replay *r)
         int e = errno;
         cli_error("%s: %s", path, strerror(e));
         return e == ENOENT || e == EISDIR ? EXIT_BAD_INPUT : EXIT_IO;
+    }
+    /* fopen takes a folder; its first read would only say "read error". */
+    struct stat st;
+    if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+        cli_error("%s: %s", path, strerror(EISDIR));
+        fclose(f);
+        return EXIT_BAD_INPUT;
     }
     trace_error err = {0, ""};
     int rc = trace_replay_file(f, r, &err);
@@ -57,7 +66,9 @@ static int replay_load(const char *path, trace_replay *r)
             cli_error("%s:%ld: %s", path, err.line, err.msg);
         else
             cli_error("%s: %s", path, err.msg);
-        return EXIT_BAD_INPUT;
+        /* trace_replay_file has one failure return (hw/trace.h); a board
+         * whose memory cannot be had is not a bad trace (design 5: exit 3). */
+        return strstr(err.msg, "out of memory") ? EXIT_IO : EXIT_BAD_INPUT;
     }
     return EXIT_OK;
 }

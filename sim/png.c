@@ -37,6 +37,11 @@ typedef struct {
 static void png_on_error(png_structp png, png_const_charp msg)
 {
     png_errctx *c = png_get_error_ptr(png);
+    /* libpng says "Out of memory" for its own allocations and passes on
+     * zlib's "insufficient memory" (Z_MEM_ERROR); the user sees one wording
+     * for a failed allocation everywhere (docs/errors.md). */
+    if (!strcmp(msg, "Out of memory") || !strcmp(msg, "insufficient memory"))
+        msg = "out of memory";
     if (c->err && c->errlen)
         snprintf(c->err, c->errlen, "%s: %s", c->path, msg);
     png_longjmp(png, 1);

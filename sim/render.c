@@ -96,6 +96,14 @@ static int channel_input(const scene *s, int c, const render_opts *o, blend_pt *
     return 0;
 }
 
+/* blend_plan_build has one failure return for bad geometry and for a failed
+ * allocation (blend/blend.h); its message tells them apart, and the exit
+ * status must (design 5: 2 bad input, 3 internal failure). */
+static int plan_failure_code(const blend_error *be)
+{
+    return strstr(be->msg, "out of memory") ? RENDER_FAIL_INTERNAL : RENDER_FAIL_INPUT;
+}
+
 int render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
                  char *err, size_t errlen)
 {
@@ -105,8 +113,8 @@ int render_blend(render_rig *r, const scene *s, const render_opts *o, int increm
         blend_channel ch;
         blend_pt *pts;
         if (channel_input(s, c, o, &pts, &ch) != 0) {
-            snprintf(err, errlen, "out of memory");
-            return -1;
+            snprintf(err, errlen, "channel %s: out of memory", s->ch[c].name);
+            return RENDER_FAIL_INTERNAL;
         }
         blend_error be;
         double t0 = render_now_us();
@@ -116,7 +124,7 @@ int render_blend(render_rig *r, const scene *s, const render_opts *o, int increm
         if (rc != 0) {
             snprintf(err, errlen, "channel %s: %s%s%s", s->ch[c].name, be.field,
                      be.field[0] ? ": " : "", be.msg);
-            return -1;
+            return plan_failure_code(&be);
         }
         blend_plan_rasterize(&r->plan, r->direct);
         double t2 = render_now_us();
@@ -124,7 +132,7 @@ int render_blend(render_rig *r, const scene *s, const render_opts *o, int increm
         d->incremental = incremental;
         if (drv_apply_plan(d, &r->plan, o->poke, &f->cost) != 0) {
             snprintf(err, errlen, "channel %s: plan raster differs from the board", s->ch[c].name);
-            return -1;
+            return RENDER_FAIL_INTERNAL;
         }
         double t3 = render_now_us();
         f->plan = r->plan.stats;
@@ -134,7 +142,7 @@ int render_blend(render_rig *r, const scene *s, const render_opts *o, int increm
         if (memcmp(r->gc[c].vmem, r->direct, npx) != 0 || r->gc[c].status != 0) {
             snprintf(err, errlen, "channel %s: internal error: the board differs from the direct fill "
                      "(status 0x%02X)", s->ch[c].name, r->gc[c].status);
-            return -1;
+            return RENDER_FAIL_INTERNAL;
         }
         uint8_t lut[256];
         render_gain_lut(s, o, lut);

@@ -54,10 +54,14 @@ int render_rig_open(render_rig *r, const scene *s, const render_opts *o,
                     char *err, size_t errlen);
 void render_rig_close(render_rig *r);
 
+/* Failure returns of render_blend: callers that only test != 0 see both. */
+#define RENDER_FAIL_INPUT    (-1)   /* a plan the scene's geometry cannot give */
+#define RENDER_FAIL_INTERNAL (-2)   /* out of memory, an internal mismatch */
+
 /* Blends every channel of s into the rig; with incremental set, the driver
  * writes only what differs from what the boards hold. Checks that each
- * board ends byte-identical to the direct fill of its plan. 0, or -1 with
- * err (a plan that cannot be built, an internal mismatch). */
+ * board ends byte-identical to the direct fill of its plan. 0, or
+ * RENDER_FAIL_INPUT / RENDER_FAIL_INTERNAL with err. */
 int render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
                  char *err, size_t errlen);
 
