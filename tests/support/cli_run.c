@@ -4,6 +4,9 @@
  * prints more than a pipe holds can never block on a reader that waits for
  * it to exit).
  */
+/* wait4 (the child's own rusage) is BSD, not POSIX: glibc declares it
+ * under _DEFAULT_SOURCE. */
+#define _DEFAULT_SOURCE
 #include "tests/support/cli_run.h"
 
 #include <errno.h>
@@ -12,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -129,13 +133,17 @@ int cli_run_redirected(const char *const *args, const char *stdin_path, const ch
         rc = cli_run_failed(r, argv[0], e);
     } else {
         int ws = 0;
+        struct rusage ru;
+        memset(&ru, 0, sizeof ru);
         pid_t w;
-        while ((w = waitpid(pid, &ws, 0)) < 0 && errno == EINTR)
+        while ((w = wait4(pid, &ws, 0, &ru)) < 0 && errno == EINTR)
             ;
-        if (w < 0)
-            rc = cli_run_failed(r, "waitpid", errno);
-        else
+        if (w < 0) {
+            rc = cli_run_failed(r, "wait4", errno);
+        } else {
             r->status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+            r->maxrss_kb = ru.ru_maxrss; /* Linux: KiB */
+        }
         if (rc == 0 && (cli_slurp(out, &r->out, &r->outlen) != 0 ||
                         cli_slurp(err, &r->err, &r->errlen) != 0))
             rc = cli_run_failed(r, "reading output", errno ? errno : EIO);

@@ -19,6 +19,7 @@ typedef struct {
     int status;         /* exit status; 128 + N when killed by signal N; -1: not run */
     char *out, *err;    /* captured stdout and stderr, NUL-terminated */
     size_t outlen, errlen;
+    long maxrss_kb;     /* the child's peak resident set (wait4), KiB; 0: unknown */
 } cli_result;
 
 /* Runs the binary with args (NULL-terminated, not counting the program

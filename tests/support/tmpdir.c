@@ -144,3 +144,17 @@ void tmpdir_fsize_restore(tmpdir_fsize *l)
     setrlimit(RLIMIT_FSIZE, &l->old);
     signal(SIGXFSZ, l->sig);
 }
+
+int tmpdir_as_limit(tmpdir_as *l, size_t bytes)
+{
+    if (getrlimit(RLIMIT_AS, &l->old) != 0)
+        return -1;
+    struct rlimit small = l->old;
+    small.rlim_cur = (rlim_t)bytes;
+    return setrlimit(RLIMIT_AS, &small);
+}
+
+void tmpdir_as_restore(tmpdir_as *l)
+{
+    setrlimit(RLIMIT_AS, &l->old);
+}

@@ -43,4 +43,14 @@ typedef struct {
 int tmpdir_fsize_limit(tmpdir_fsize *l, size_t bytes);
 void tmpdir_fsize_restore(tmpdir_fsize *l);
 
+/* An allocation that really fails: RLIMIT_AS (address space) of bytes,
+ * inherited by a child started before tmpdir_as_restore, so its malloc and
+ * mmap return failure once the limit is reached. Set it only around a child
+ * start: this process lives under it too. */
+typedef struct {
+    struct rlimit old;
+} tmpdir_as;
+int tmpdir_as_limit(tmpdir_as *l, size_t bytes);
+void tmpdir_as_restore(tmpdir_as *l);
+
 #endif
