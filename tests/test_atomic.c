@@ -130,21 +130,68 @@ static void test_open_in_a_missing_folder_fails_with_message(void **state)
     assert_int_equal(tmpdir_count(t, ""), 0);
 }
 
-static void test_commit_onto_a_directory_fails_and_removes_the_temp(void **state)
+/* A target that exists but is not a regular file (a folder, a device such
+ * as /dev/full, a pipe) is refused at open: renaming over it would replace
+ * it, and as root even a device node. Nothing is created. */
+static void test_open_refuses_a_target_that_is_not_a_regular_file(void **state)
 {
     tmpdir *t = *state;
     char path[1024], err[256] = "";
     tmpdir_file(t, "adir", path, sizeof path);
     assert_int_equal(mkdir(path, 0777), 0);
     atomic_file a;
-    assert_int_equal(atomic_open(&a, path, err, sizeof err), 0);
-    fputs("data", a.f);
-    assert_int_equal(atomic_commit(&a, err, sizeof err), -1);
-    assert_non_null(strstr(err, "rename"));
+    assert_int_equal(atomic_open(&a, path, err, sizeof err), -1);
+    assert_non_null(strstr(err, "not a regular file"));
     struct stat st;
     assert_int_equal(stat(path, &st), 0);
     assert_true(S_ISDIR(st.st_mode));
     assert_int_equal(tmpdir_count(t, ".tmp."), 0);
+    assert_int_equal(atomic_open(&a, "/dev/full", err, sizeof err), -1);
+    assert_non_null(strstr(err, "/dev/full: not a regular file"));
+    assert_int_equal(stat("/dev/full", &st), 0);
+    assert_true(S_ISCHR(st.st_mode));
+}
+
+/* A staged set: nothing appears in the folder until commit, then all of
+ * it; an abort leaves the older files and removes the stage. */
+static void test_staged_set_appears_together_or_not_at_all(void **state)
+{
+    tmpdir *t = *state;
+    char err[256] = "", path[1024], older[1024];
+    assert_int_equal(tmpdir_put(t, "A.png", "older", 5), 0);
+    tmpdir_file(t, "A.png", older, sizeof older);
+    atomic_dir d;
+    assert_int_equal(atomic_dir_open(&d, t->path, err, sizeof err), 0);
+    snprintf(path, sizeof path, "%s/A.png", atomic_dir_stage(&d));
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    fputs("newer", f);
+    fclose(f);
+    snprintf(path, sizeof path, "%s/B.png", atomic_dir_stage(&d));
+    f = fopen(path, "wb");
+    assert_non_null(f);
+    fclose(f);
+    size_t n;
+    char *data = tmpdir_slurp(older, &n);
+    assert_string_equal(data, "older");
+    free(data);
+    assert_int_equal(tmpdir_count(t, "B.png"), 0);
+    atomic_dir_abort(&d);
+    assert_int_equal(tmpdir_count(t, ".domeblend-stage"), 0);
+    data = tmpdir_slurp(older, &n);
+    assert_string_equal(data, "older");
+    free(data);
+    assert_int_equal(atomic_dir_open(&d, t->path, err, sizeof err), 0);
+    snprintf(path, sizeof path, "%s/A.png", atomic_dir_stage(&d));
+    f = fopen(path, "wb");
+    assert_non_null(f);
+    fputs("newer", f);
+    fclose(f);
+    assert_int_equal(atomic_dir_commit(&d, err, sizeof err), 0);
+    data = tmpdir_slurp(older, &n);
+    assert_string_equal(data, "newer");
+    free(data);
+    assert_int_equal(tmpdir_count(t, ".domeblend-stage"), 0);
 }
 
 /* A write error (EFBIG from a file size limit, standing in for ENOSPC)
@@ -214,7 +261,8 @@ int main(void)
         T(test_abort_keeps_the_older_file),
         T(test_commit_replaces_the_older_file),
         T(test_open_in_a_missing_folder_fails_with_message),
-        T(test_commit_onto_a_directory_fails_and_removes_the_temp),
+        T(test_open_refuses_a_target_that_is_not_a_regular_file),
+        T(test_staged_set_appears_together_or_not_at_all),
         T(test_commit_reports_a_late_write_error),
         T(test_file_mode_follows_the_umask),
         T(test_open_refuses_a_path_too_long_for_the_temp_name),
