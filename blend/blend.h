@@ -172,6 +172,8 @@ typedef struct {
     uint64_t xmid_lines;    /* lines of case 2 or 3 (X_mid computed) */
     uint64_t missed_regions;/* regions the band misses */
     uint64_t loops_swapped; /* 1: inner and outer were given swapped */
+    uint64_t origin_moved;  /* 1: (cx, cy) lay outside the inner loop; the
+                             * quadrants are about its centroid instead */
 } blend_stats;
 
 /* A plan: per line of each region, its runs. The runs of global line L are
@@ -189,6 +191,9 @@ typedef struct {
     size_t nvals;
     blend_stats stats;
     size_t cap_lines, cap_runs, cap_vals;   /* buffers kept between builds */
+    double cx, cy;              /* the quadrant origin the regions are about
+                                 * (the channel's, unless stats.origin_moved):
+                                 * pass these to blend_region_line_end */
 } blend_plan;
 
 /* An empty plan (no buffers). */

@@ -9,6 +9,8 @@
 
 #include "blend/internal.h"
 
+#define LOW_TIE 1e-3    /* px: lowest points this close count as tied */
+
 static int same_pt(blend_pt a, blend_pt b)
 {
     return a.x == b.x && a.y == b.y;
@@ -145,6 +147,14 @@ double blend_edge_cross(const blend_pt *p, int n, int k, int axis, double v,
     return blend_arc_cross(p, n, k, c, axis, v, hint);
 }
 
+/* The edge a-b at x (a.x != b.x), from its left end: the same bits
+ * whichever way the loop runs. */
+static double edge_y_at(blend_pt a, blend_pt b, double x)
+{
+    if (a.x > b.x) { blend_pt t = a; a = b; b = t; }
+    return a.y + (x - a.x) * (b.y - a.y) / (b.x - a.x);
+}
+
 int blend_loop_bottom(const blend_pt *p, int n, double xv, int *k, double *y)
 {
     int found = 0;
@@ -152,8 +162,7 @@ int blend_loop_bottom(const blend_pt *p, int n, double xv, int *k, double *y)
         blend_pt a = p[j], b = p[(j + 1) % n];
         if ((a.x <= xv) == (b.x <= xv))
             continue;
-        if (a.x > b.x) { blend_pt t = a; a = b; b = t; }
-        double yc = a.y + (xv - a.x) * (b.y - a.y) / (b.x - a.x);
+        double yc = edge_y_at(a, b, xv);
         if (!found || yc < *y) {
             found = 1;
             *y = yc;
@@ -163,24 +172,64 @@ int blend_loop_bottom(const blend_pt *p, int n, double xv, int *k, double *y)
     return found;
 }
 
-double blend_loop_low(const blend_pt *p, int n, double reach, double *xlow)
+void blend_loop_profile(const blend_pt *p, int n, int32_t w, double *y,
+                        int *kbuf)
 {
-    double low = INFINITY, xl = reach;
+    /* kbuf[xs]: the edge, or -1 */
+    for (int32_t xs = 0; xs < w; xs++) {
+        y[xs] = INFINITY;
+        kbuf[xs] = -1;
+    }
+    /* Each edge visits the columns whose centre it spans (half-open, as
+     * blend_loop_bottom): O(n + the loop's length in columns). */
     for (int j = 0; j < n; j++) {
         blend_pt a = p[j], b = p[(j + 1) % n];
-        if (a.x <= reach && a.y < low) {
-            low = a.y;
-            xl = a.x;
-        }
-        if ((a.x <= reach) != (b.x <= reach)) {
-            double y = a.y + (reach - a.x) * (b.y - a.y) / (b.x - a.x);
-            if (y < low) {
-                low = y;
-                xl = reach;
+        double lo = fmin(a.x, b.x), hi = fmax(a.x, b.x);
+        if (lo == hi || hi <= 0.0 || lo >= w)
+            continue;
+        int32_t x0 = lo < 0.0 ? 0 : (int32_t)ceil(lo - 0.5);
+        int32_t x1 = hi > w ? w : (int32_t)ceil(hi - 0.5);
+        for (int32_t xs = x0; xs < x1; xs++) {
+            double yc = edge_y_at(a, b, xs + 0.5);
+            if (yc < y[xs]) {
+                y[xs] = yc;
+                kbuf[xs] = j;
             }
         }
     }
-    if (xlow)
+    /* Then on the local circles (adjacent columns share an arc). */
+    int last = -1;
+    blend_circle c;
+    for (int32_t xs = 0; xs < w; xs++) {
+        int k = kbuf[xs];
+        if (k < 0)
+            continue;
+        if (k != last) {
+            blend_local_circle(p, n, k, &c);
+            last = k;
+        }
+        y[xs] = blend_arc_cross(p, n, k, &c, 1, xs + 0.5, y[xs]);
+    }
+}
+
+double blend_loop_low(const blend_pt *p, int n, double reach, double *xlow)
+{
+    double low = INFINITY;
+    for (int j = 0; j < n; j++) {
+        blend_pt a = p[j], b = p[(j + 1) % n];
+        if (a.x <= reach)
+            low = fmin(low, a.y);
+        if ((a.x <= reach) != (b.x <= reach))
+            low = fmin(low, edge_y_at(a, b, reach));
+    }
+    if (xlow) {
+        /* the leftmost point within LOW_TIE of the lowest: a flat bottom
+         * moved by a hair keeps its answer */
+        double xl = reach;
+        for (int j = 0; j < n; j++)
+            if (p[j].x <= reach && p[j].y <= low + LOW_TIE && p[j].x < xl)
+                xl = p[j].x;
         *xlow = xl;
+    }
     return low;
 }

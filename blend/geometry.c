@@ -105,22 +105,22 @@ int blend_circle_left_x(const blend_circle *c, double y, double *x)
     return blend_circle_cross(c, 0, y, -INFINITY, x);
 }
 
-double blend_circle_side(const blend_circle *c, blend_pt p, blend_pt q,
-                         blend_pt d)
+double blend_circle_side(const blend_circle *c, blend_pt p, blend_pt at,
+                         blend_pt nrm)
 {
     if (c->is_line) {
         double nx = -c->dir.y, ny = c->dir.x, len = hypot(nx, ny);
         if (!(len > 0.0))
-            return d.x * (p.x - q.x) + d.y * (p.y - q.y);
-        if (nx * d.x + ny * d.y < 0.0) { nx = -nx; ny = -ny; }
+            return nrm.x * (p.x - at.x) + nrm.y * (p.y - at.y);
+        if (nx * nrm.x + ny * nrm.y < 0.0) { nx = -nx; ny = -ny; }
         return (nx * (p.x - c->p0.x) + ny * (p.y - c->p0.y)) / len;
     }
-    /* Walking from q along d enters the disc iff d points at the centre.
-     * sqrt, not hypot: coordinates are bounded (1e7), and this runs per
-     * band pixel. */
+    /* The inside of the circle is the positive side iff its centre lies
+     * the way nrm points from the arc. sqrt, not hypot: coordinates are
+     * bounded (1e7), and this runs per band pixel. */
     double ex = p.x - c->xc, ey = p.y - c->yc;
     double inside = c->r - sqrt(ex * ex + ey * ey);
-    return d.x * (c->xc - q.x) + d.y * (c->yc - q.y) >= 0.0 ? inside : -inside;
+    return nrm.x * (c->xc - at.x) + nrm.y * (c->yc - at.y) >= 0.0 ? inside : -inside;
 }
 
 int blend_xmid(blend_pt o, blend_pt i, double yj, double *xmid)

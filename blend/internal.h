@@ -19,10 +19,11 @@ int blend_ramp_check(const blend_ramp *r, int kmax, blend_error *err);
 int blend_circle_cross(const blend_circle *c, int axis, double v,
                        double hint, double *out);
 
-/* Signed distance of p from c, positive on the side that a walk from q
- * (a point of c) in direction d enters: for the normal method's D_O, D_I. */
-double blend_circle_side(const blend_circle *c, blend_pt p, blend_pt q,
-                         blend_pt d);
+/* Signed distance of p from c, positive on the side that nrm points to
+ * from the point at (a point of the arc that c approximates): for the
+ * normal method's D_O and D_I, nrm pointing into the loop. */
+double blend_circle_side(const blend_circle *c, blend_pt p, blend_pt at,
+                         blend_pt nrm);
 
 /* ---- a closed loop against standard lines (blend/boundary.c) */
 
@@ -69,8 +70,15 @@ double blend_arc_cross(const blend_pt *p, int n, int k, const blend_circle *c,
  * returns 1 with *k and *y; 0 when the loop does not reach x = xv. */
 int blend_loop_bottom(const blend_pt *p, int n, double xv, int *k, double *y);
 
+/* For each pixel column xs in [0, w): y[xs] = the loop's lowest crossing
+ * with the vertical x = xs + 0.5, on the local circle of edge k[xs];
+ * +inf and -1 where it does not cross. */
+void blend_loop_profile(const blend_pt *p, int n, int32_t w, double *y,
+                        int *k);
+
 /* The lowest y of the loop clipped to x <= reach (+inf if none), and in
- * *xlow (if not NULL) the x where it lies. */
+ * *xlow (if not NULL) the x of the leftmost loop point as low (within
+ * 1e-3 px), reach if none. */
 double blend_loop_low(const blend_pt *p, int n, double reach, double *xlow);
 
 /* Twice the signed area of a closed polygon (shoelace). */

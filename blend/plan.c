@@ -21,6 +21,7 @@ typedef struct {
     double x;
     int has_o, has_i;
     double yo, yi;
+    int ko, ki;             /* the edges crossed */
     blend_circle co, ci;
 } probe;
 
@@ -38,16 +39,20 @@ typedef struct {
     double ylow;            /* lowest outer point within reach */
     probe col;              /* at x = xcol: col.yo is the thesis' Ymin */
     probe low;              /* at the inner loop's lowest point (<= xcol) */
+    const int *ko_prof;     /* per column: the outer boundary's lowest edge */
+    const int *ki_prof;     /* ... and the inner's (blend_loop_profile) */
+    double orient_o, orient_i;  /* +-1: the loops' turning sense here */
     int ko_last, ki_last;   /* edges whose local circle is cached: */
     blend_circle co_last, ci_last;  /* consecutive lines share an arc */
 } region_ctx;
 
-/* A boundary crossed on a line: its circle, a point of it and the walk
- * direction there (for the normal method's signed distances). */
+/* A boundary crossed on a line: its local circle, the arc's first point
+ * and the normal into the loop there (for the normal method's signed
+ * distances: positive inside the loop). */
 typedef struct {
     int ok;
     blend_circle c;
-    blend_pt q, d;
+    blend_pt at, nrm;
 } bound;
 
 enum { LINE_MASKED, LINE_DISPLAY, LINE_BAND };
@@ -58,7 +63,9 @@ typedef struct {
     int nk;                 /* knots strictly inside, sorted by x */
     double kx[MAX_KNOTS], kt[MAX_KNOTS];
     bound bo, bi;
-    int to_end;             /* normal method: evaluate to the line's end */
+    int to_end;             /* evaluate to the line's end */
+    const region_ctx *region;   /* normal, outer-but-not-inner: the
+                                 * per-column circles of this region */
 } line_eval;
 
 /* ---- input checks */
@@ -175,14 +182,44 @@ static void probe_at(probe *pr, const blend_pt *out, const blend_pt *in,
     pr->has_o = blend_loop_bottom(out, n, x, &k, &y);
     if (pr->has_o)
         pr->yo = blend_edge_cross(out, n, k, 1, x, y, &pr->co);
+    pr->ko = k;
     pr->has_i = blend_loop_bottom(in, n, x, &k, &y);
     if (pr->has_i)
         pr->yi = blend_edge_cross(in, n, k, 1, x, y, &pr->ci);
+    pr->ki = k;
+}
+
+/* Columns beyond a loop's ends take its end column's edge: where the
+ * band turns a corner its boundary is continued straight, so the columns
+ * just past a loop's end blend like their neighbours. A loop that misses
+ * every column gives each the edge at its lowest point within reach. */
+static void profile_extend(int *k, int32_t w, const blend_pt *p, int n,
+                           double reach)
+{
+    int32_t f = 0, l = w - 1;
+    while (f < w && k[f] < 0)
+        f++;
+    if (f == w) {
+        double xl, y;
+        int kl;
+        blend_loop_low(p, n, reach, &xl);
+        if (blend_loop_bottom(p, n, xl, &kl, &y))
+            for (int32_t xs = 0; xs < w; xs++)
+                k[xs] = kl;
+        return;
+    }
+    while (k[l] < 0)
+        l--;
+    for (int32_t xs = 0; xs < f; xs++)
+        k[xs] = k[f];
+    for (int32_t xs = l + 1; xs < w; xs++)
+        k[xs] = k[l];
 }
 
 static void region_prepare(region_ctx *r, const blend_region *g,
                            const blend_channel *ch, blend_pt *out,
-                           blend_pt *in, blend_edge *eb, int *ab)
+                           blend_pt *in, blend_edge *eb, int *ab,
+                           double *prof, int *kprof)
 {
     int n = ch->n;
     for (int j = 0; j < n; j++) {
@@ -207,14 +244,24 @@ static void region_prepare(region_ctx *r, const blend_region *g,
      * the lowest outer point within reach no line can cross. */
     r->ylow = blend_loop_low(out, n, r->reach, NULL);
     r->ymin = fmin(r->col.has_o ? r->col.yo : INFINITY, r->ylow);
-    /* Where the band is lowest (for lines that cross only the outer
-     * boundary): the inner loop's lowest point, at most the last column. */
+    /* Where the band is lowest: the inner loop's lowest point, at most
+     * the last column (lines that cross only the outer boundary). */
     double xl;
     blend_loop_low(in, n, r->reach, &xl);
     if (xl < r->xcol)
         probe_at(&r->low, out, in, n, xl);
     else
         r->low = r->col;
+    /* Per column, the lowest edge of each loop (the normal method's
+     * circles on those lines), continued past the loops' ends. */
+    blend_loop_profile(out, n, g->width, prof, kprof);
+    blend_loop_profile(in, n, g->width, prof, kprof + g->width);
+    profile_extend(kprof, g->width, out, n, r->reach);
+    profile_extend(kprof + g->width, g->width, in, n, r->reach);
+    r->ko_prof = kprof;
+    r->ki_prof = kprof + g->width;
+    r->orient_o = blend_loop_area2(out, n) > 0.0 ? 1.0 : -1.0;
+    r->orient_i = blend_loop_area2(in, n) > 0.0 ? 1.0 : -1.0;
     r->ko_last = r->ki_last = -1;
 }
 
@@ -277,13 +324,18 @@ static int region_missed(const region_ctx *r)
     return LINE_BAND;       /* the whole region lies inside the band */
 }
 
-static void set_bound(bound *b, const blend_circle *c, double qx, double qy,
-                      double dx, double dy)
+/* b = circle c of edge k of loop p; the normal into the loop is the
+ * edge's left normal for a counter-clockwise loop (orient +1). Taken from
+ * the edge, not the crossing: at a tangent crossing the walk direction
+ * says nothing about which side is inside. */
+static void set_bound(bound *b, const blend_circle *c, const blend_pt *p,
+                      int n, int k, double orient)
 {
+    blend_pt a = p[k], e = p[(k + 1) % n];
     b->ok = 1;
     b->c = *c;
-    b->q = (blend_pt){qx, qy};
-    b->d = (blend_pt){dx, dy};
+    b->at = a;
+    b->nrm = (blend_pt){-(e.y - a.y) * orient, (e.x - a.x) * orient};
 }
 
 /* Cases 2 and 3 (thesis "Crossing Blending Regions", Figure 15B): the
@@ -319,11 +371,16 @@ static void line_knots(const region_ctx *r, int ko, int ki, double yj,
     }
 }
 
-/* X_I for a line that crosses the outer boundary but not the inner one
- * (the band runs nearly parallel to the line): the ramp goes through t* on
- * a vertical x_p where the band is lowest (the inner loop's lowest point,
- * or the last column), t* the line's place between the two boundaries on
- * that vertical (docs: "outer but not inner"). */
+/* A line that crosses the outer boundary but not the inner one: the band
+ * runs along it, by its lowest point (docs: "outer but not inner").
+ * Quadrant and octant: the ramp goes from X_O through t* on the vertical
+ * x_p where the band is lowest (the inner loop's lowest point, or the last
+ * column), t* the line's place between the boundaries there; as the lines
+ * reach the inner boundary, x_p is where they first cross it, so the ramp
+ * runs on into the crossed lines without a step. Normal: evaluated to the
+ * line's end with, per pixel, the circles of the loops' lowest edges on
+ * its own column (the outer crossing X_O may lie far away on another
+ * side). */
 static void line_virtual_inner(const region_ctx *r, double yj, blend_method m,
                                line_eval *le)
 {
@@ -335,15 +392,15 @@ static void line_virtual_inner(const region_ctx *r, double yj, blend_method m,
         double ts = (yj - pr->yo) / (pr->yi - pr->yo);
         ts = ts < 1e-6 ? 1e-6 : ts > 1.0 ? 1.0 : ts;
         le->xi = pr->x > xo ? xo + (pr->x - xo) / ts : xo;
-        if (m == BLEND_NORMAL) {
-            set_bound(&le->bi, &pr->ci, pr->x, pr->yi, 0.0, 1.0);
-            le->to_end = 1;
-        }
     } else {
         le->xi = 2.0 * r->cxs - xo;     /* symmetric about the centre */
     }
     if (!(le->xi >= xo))
         le->xi = xo;
+    if (m == BLEND_NORMAL && r->ki_prof[0] >= 0 && r->ko_prof[0] >= 0) {
+        le->region = r;
+        le->to_end = 1;
+    }
 }
 
 /* blend_edge_cross for a line, reusing the local circle of the edge the
@@ -367,17 +424,18 @@ static void line_evaluate(region_ctx *r, blend_method m, double yj,
     int fi = blend_sweep_line(&r->si, yj, r->reach, r->xr, &ki, &xli, &ini);
     le->nk = 0;
     le->to_end = 0;
+    le->region = NULL;
     le->bo.ok = le->bi.ok = 0;
     le->kind = LINE_BAND;
     if (fo) {
         /* X_O on the average circle of the crossed arc (Figures 16, 17). */
         le->xo = arc_cross(r->out, n, ko, yj, xlo, &r->ko_last, &r->co_last);
-        set_bound(&le->bo, &r->co_last, le->xo, yj, 1.0, 0.0);
+        set_bound(&le->bo, &r->co_last, r->out, n, ko, r->orient_o);
     } else if (r->col.has_o && yj > r->col.yo && yj < r->ylow &&
                blend_circle_cross(&r->col.co, 0, yj, r->xcol, &le->xo) == 0) {
         /* Between the circle's bottom and the lowest chord: the circle
          * (which gave Ymin) is crossed, the polygon is not. */
-        set_bound(&le->bo, &r->col.co, le->xo, yj, 1.0, 0.0);
+        set_bound(&le->bo, &r->col.co, r->out, n, r->col.ko, r->orient_o);
     } else if (ino) {
         le->xo = -1.0;      /* line starts inside the outer loop */
     } else {
@@ -386,7 +444,7 @@ static void line_evaluate(region_ctx *r, blend_method m, double yj,
     }
     if (fi) {
         le->xi = arc_cross(r->in, n, ki, yj, xli, &r->ki_last, &r->ci_last);
-        set_bound(&le->bi, &r->ci_last, le->xi, yj, 1.0, 0.0);
+        set_bound(&le->bi, &r->ci_last, r->in, n, ki, r->orient_i);
         if (!(le->xi >= le->xo))
             le->xi = le->xo;    /* loops cross each other: a step */
         else if (fo)
@@ -398,15 +456,32 @@ static void line_evaluate(region_ctx *r, blend_method m, double yj,
     }
 }
 
-/* BLEND_NORMAL: D = D_O / (D_O + D_I) with the distances to the local
- * circles, each clipped at 0 on the wrong side. */
-static double t_normal(const line_eval *le, blend_pt p, double fallback)
+/* BLEND_NORMAL: D = D_O / (D_O + D_I) with the signed distances to the
+ * outer and inner local circles (positive inside their loops), clipped at
+ * 0; D_O the nearer of two outer arcs when bo2 is given. */
+static double t_normal(const bound *bo, const bound *bo2, const bound *bi,
+                       blend_pt p, double fallback)
 {
-    double so = blend_circle_side(&le->bo.c, p, le->bo.q, le->bo.d);
-    double si = blend_circle_side(&le->bi.c, p, le->bi.q, le->bi.d);
+    double so = blend_circle_side(&bo->c, p, bo->at, bo->nrm);
+    if (bo2)
+        so = fmin(so, blend_circle_side(&bo2->c, p, bo2->at, bo2->nrm));
+    double si = blend_circle_side(&bi->c, p, bi->at, bi->nrm);
     double dO = so > 0.0 ? so : 0.0, dI = si < 0.0 ? -si : 0.0;
     double t = dO / (dO + dI);
     return isfinite(t) ? t : fallback;
+}
+
+/* The local circle of edge k of a loop as a bound, unless *kb is k
+ * already (consecutive pixels share their columns' edges). */
+static void column_bound(bound *b, int *kb, const blend_pt *p, int n, int k,
+                         double orient)
+{
+    if (k == *kb)
+        return;
+    blend_circle c;
+    blend_local_circle(p, n, k, &c);
+    set_bound(b, &c, p, n, k, orient);
+    *kb = k;
 }
 
 /* Count of pixels xs in [0, e) whose centre xs + 0.5 is <= x. */
@@ -443,14 +518,24 @@ static double ramp_piece(const line_eval *le, int seg, double *x0, double *t0,
 static void line_positions(const line_eval *le, blend_method m, double yj,
                            int32_t a, int32_t b, double *t)
 {
-    int seg = 0, normal = m == BLEND_NORMAL && le->bo.ok && le->bi.ok;
+    const region_ctx *r = le->region;
+    int seg = 0, kco = -1, kci = -1;
+    int normal = m == BLEND_NORMAL && le->bo.ok && (le->bi.ok || r);
+    bound co, ci;
     double x0, t0, slope, x1 = ramp_piece(le, 0, &x0, &t0, &slope);
     for (int32_t xs = a; xs < b; xs++) {
         double x = xs + 0.5;
         while (seg < le->nk && x > x1)
             x1 = ramp_piece(le, ++seg, &x0, &t0, &slope);
         double v = t0 + (x - x0) * slope;  /* slope 0 on a null piece */
-        t[xs - a] = normal ? t_normal(le, (blend_pt){x, yj}, v) : v;
+        if (normal && r) {
+            column_bound(&co, &kco, r->out, r->n, r->ko_prof[xs], r->orient_o);
+            column_bound(&ci, &kci, r->in, r->n, r->ki_prof[xs], r->orient_i);
+            v = t_normal(&le->bo, &co, &ci, (blend_pt){x, yj}, v);
+        } else if (normal) {
+            v = t_normal(&le->bo, NULL, &le->bi, (blend_pt){x, yj}, v);
+        }
+        t[xs - a] = v;
     }
 }
 
@@ -532,6 +617,24 @@ static int region_plan(blend_plan *p, const blend_channel *ch, region_ctx *r,
     return 0;
 }
 
+/* The area centroid of a closed loop (relative to its first point, for
+ * precision); its first point if the loop has no area. */
+static blend_pt loop_centroid(const blend_pt *p, int n)
+{
+    double a = 0.0, gx = 0.0, gy = 0.0;
+    for (int k = 0; k < n; k++) {
+        double ux = p[k].x - p[0].x, uy = p[k].y - p[0].y;
+        double vx = p[(k + 1) % n].x - p[0].x, vy = p[(k + 1) % n].y - p[0].y;
+        double cr = ux * vy - vx * uy;
+        a += cr;
+        gx += (ux + vx) * cr;
+        gy += (uy + vy) * cr;
+    }
+    if (a == 0.0)
+        return p[0];
+    return (blend_pt){p[0].x + gx / (3.0 * a), p[0].y + gy / (3.0 * a)};
+}
+
 /* Empties p (keeping its buffers for the next build). */
 static void plan_clear(blend_plan *p)
 {
@@ -551,6 +654,8 @@ static void plan_layout(blend_plan *p, const blend_channel *c)
     p->w = c->w;
     p->h = c->h;
     p->kmax = c->kmax;
+    p->cx = c->cx;
+    p->cy = c->cy;
     p->nregions = blend_regions(c->w, c->h, c->cx, c->cy,
                                 c->method == BLEND_OCTANT ? BLEND_OCTANT : BLEND_QUADRANT,
                                 p->region);
@@ -579,13 +684,28 @@ int blend_plan_build(const blend_channel *ch, blend_plan *p, blend_error *err)
         c.inner = ch->outer;
         c.outer = ch->inner;
     }
+    /* Standard space runs every line from the raster edge toward the
+     * origin: masked, band, display. A loop beside its origin would be
+     * crossed twice by a line, which no such line fills right: the origin
+     * moves to the inner loop's centroid (counted), or the plan is refused
+     * when even that lies outside (a loop bent round it). */
+    int moved = !point_inside(c.inner, c.n, (blend_pt){c.cx, c.cy});
+    if (moved) {
+        blend_pt g = loop_centroid(c.inner, c.n);
+        if (!point_inside(c.inner, c.n, g))
+            return blend_fail(err, "center",
+                              "the quadrant origin (center) must lie inside the inner boundary loop");
+        c.cx = g.x;
+        c.cy = g.y;
+    }
     plan_layout(p, &c);
+    p->stats.origin_moved = (uint64_t)moved;
     p->stats.loops_swapped = (uint64_t)swapped;
     /* Scratch for one build: both loops in standard space, their edges and
      * active lists, the positions of one line. */
     size_t n = (size_t)c.n, longest = (size_t)(c.w > c.h ? c.w : c.h);
     void *scratch = malloc(n * (2 * sizeof(blend_pt) + 2 * sizeof(blend_edge) + 2 * sizeof(int)) +
-                           longest * sizeof(double));
+                           longest * (2 * sizeof(double) + 2 * sizeof(int)));
     if (!scratch ||
         grow((void **)&p->line_start, &p->cap_lines, p->nlines + 1, sizeof(size_t)) < 0 ||
         grow((void **)&p->runs, &p->cap_runs, 3 * p->nlines + 1, sizeof(blend_run)) < 0) {
@@ -594,15 +714,15 @@ int blend_plan_build(const blend_channel *ch, blend_plan *p, blend_error *err)
     }
     blend_pt *out = scratch, *in = out + n;
     blend_edge *eb = (blend_edge *)(in + n);
-    double *tbuf = (double *)(eb + 2 * n);
-    int *ab = (int *)(tbuf + longest);
+    double *tbuf = (double *)(eb + 2 * n), *prof = tbuf + longest;
+    int *ab = (int *)(prof + longest), *kprof = ab + 2 * n;
     level_table lt;
     level_table_init(&lt, &c.ramp, c.kmax);
     size_t line = 0;
     int rc = 0;
     for (int k = 0; k < p->nregions && rc == 0; k++) {
         region_ctx r;
-        region_prepare(&r, &p->region[k], &c, out, in, eb, ab);
+        region_prepare(&r, &p->region[k], &c, out, in, eb, ab, prof, kprof);
         rc = region_plan(p, &c, &r, &lt, tbuf, &line);
     }
     free(scratch);

@@ -191,19 +191,21 @@ static void test_masked_lines_cost_one_run(void **state)
 static void test_missed_quadrant_costs_one_run_per_line(void **state)
 {
     (void)state;
-    /* A display in the top half only (circle about (256, 110)): the two
-     * bottom quadrants see no boundary: one CONST 0 run per line. */
+    /* A display disc beside the raster (lens centre (-100, 256), r 80 /
+     * 90): the raster is the two right quadrants, neither sees a boundary:
+     * one CONST 0 run per line. */
     blend_pt in[N], out[N];
-    bt_circle(in, N, 256, 110, 70);
-    bt_circle(out, N, 256, 110, 80);
-    blend_channel ch = bt_channel(W, W, 256, 256, N, in, out);
+    bt_circle(in, N, -100, 256, 80);
+    bt_circle(out, N, -100, 256, 90);
+    blend_channel ch = bt_channel(W, W, -100, 256, N, in, out);
     blend_plan p;
     blend_plan_init(&p);
     assert_int_equal(blend_plan_build(&ch, &p, NULL), 0);
     assert_int_equal(bt_plan_check(&p), 0);
+    assert_int_equal(p.nregions, 2);
     assert_int_equal(p.stats.missed_regions, 2);
-    for (int k = 2; k < 4; k++) {
-        assert_true(p.region[k].sy < 0);
+    assert_int_equal(p.stats.lines_masked, 2 * 256);
+    for (int k = 0; k < 2; k++) {
         for (int32_t ys = 0; ys < p.region[k].nlines; ys++) {
             size_t L = p.region[k].line0 + (size_t)ys;
             assert_int_equal(p.line_start[L + 1] - p.line_start[L], 1);
@@ -213,6 +215,7 @@ static void test_missed_quadrant_costs_one_run_per_line(void **state)
     /* a display covering the raster: every region missed, all Kmax */
     bt_circle(in, N, 256, 256, 380);
     bt_circle(out, N, 256, 256, 400);
+    ch.cx = 256;
     assert_int_equal(blend_plan_build(&ch, &p, NULL), 0);
     assert_int_equal(p.stats.missed_regions, 4);
     assert_int_equal(p.stats.lines_display, 2 * W);

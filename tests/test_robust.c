@@ -212,10 +212,50 @@ static void test_points_outside_the_raster(void **state)
 static void test_band_missing_a_quadrant(void **state)
 {
     (void)state;
+    /* circles r 330 / 350 about (200, 200), origin (256, 256): the
+     * top-left quadrant lies wholly inside the inner circle (its farthest
+     * corner is 283 px away) */
+    blend_pt in[N], out[N];
+    circle_pair(in, out, N, 200, 200, 330, 350);
+    blend_stats st = check_all_methods(bt_channel(512, 512, 256, 256, N, in, out));
+    assert_int_equal(st.missed_regions, 1);
+}
+
+static void test_loop_beside_its_origin_moves_the_origin(void **state)
+{
+    (void)state;
+    /* circles r 60 / 70 about (100, 100), origin (256, 256): every line of
+     * the top-left quadrant would cross the band twice; the quadrants go
+     * about the inner loop's centroid instead, and the fill is right */
     blend_pt in[N], out[N];
     circle_pair(in, out, N, 100, 100, 60, 70);
     blend_stats st = check_all_methods(bt_channel(512, 512, 256, 256, N, in, out));
-    assert_int_equal(st.missed_regions, 3);
+    assert_int_equal(st.origin_moved, 1);
+    blend_channel ch = bt_channel(512, 512, 256, 256, N, in, out);
+    ch.method = BLEND_NORMAL;
+    blend_plan p;
+    blend_plan_init(&p);
+    uint8_t *vm = bt_render(&ch, &p);
+    assert_non_null(vm);
+    /* the plan says which origin it used: the circles' centre */
+    assert_true(fabs(p.cx - 100) < 1e-9 && fabs(p.cy - 100) < 1e-9);
+    assert_int_equal(vm[100 * 512 + 100], 255);
+    assert_int_equal(vm[256 * 512 + 256], 0);
+    for (int j = 0; j < 512; j++)
+        for (int i = 0; i < 512; i++) {
+            double d = hypot(i + 0.5 - 100, j + 0.5 - 100), t = (70 - d) / 10;
+            t = t < 0 ? 0 : t > 1 ? 1 : t;
+            assert_true(fabs(vm[j * 512 + i] - 255 * t) <= 1.0);
+        }
+    free(vm);
+    /* a loop bent round the origin, its centroid outside it: refused */
+    blend_pt ci[8] = {{10, 10}, {100, 10}, {100, 100}, {90, 100}, {90, 20}, {20, 20}, {20, 100}, {10, 100}};
+    blend_pt co[8] = {{5, 5}, {105, 5}, {105, 105}, {85, 105}, {85, 25}, {25, 25}, {25, 105}, {5, 105}};
+    blend_channel u = bt_channel(128, 128, 55, 60, 8, ci, co);
+    blend_error err = {0};
+    assert_int_equal(blend_plan_build(&u, &p, &err), -1);
+    assert_string_equal(err.field, "center");
+    blend_plan_free(&p);
 }
 
 static void test_centre_off_the_raster(void **state)
@@ -363,7 +403,7 @@ static void test_random_geometry_is_planned_or_refused(void **state)
         }
         blend_plan_free(&p);
     }
-    assert_true(planned > 350);
+    assert_true(planned > 300);
 }
 
 static void test_largest_raster_plans_cheaply(void **state)
@@ -425,6 +465,7 @@ int main(void)
         cmocka_unit_test(test_band_wider_than_a_quadrant),
         cmocka_unit_test(test_points_outside_the_raster),
         cmocka_unit_test(test_band_missing_a_quadrant),
+        cmocka_unit_test(test_loop_beside_its_origin_moves_the_origin),
         cmocka_unit_test(test_centre_off_the_raster),
         cmocka_unit_test(test_swapped_loops_plan_as_unswapped),
         cmocka_unit_test(test_two_by_two_raster),
