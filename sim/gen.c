@@ -125,11 +125,58 @@ static void dome_point(double lat_deg, double az_deg, double v[3])
     v[2] = sin(lat_deg * DOME_DEG);
 }
 
+/* Angle of dome point v from the lens axis of p, degrees. */
+static double off_axis_deg(const dome_projector *p, const double v[3])
+{
+    double d[3], n = 0, dot = 0;
+    for (int k = 0; k < 3; k++) {
+        d[k] = v[k] - p->pos[k];
+        n += d[k] * d[k];
+    }
+    n = sqrt(n);
+    for (int k = 0; k < 3; k++)
+        dot += d[k] / n * p->a[k];
+    return acos(dot < -1 ? -1 : dot > 1 ? 1 : dot) / DOME_DEG;
+}
+
+/* Every band edge must lie in both lens fields: a band the lens does not
+ * show cannot be blended. 0, or -1 with err naming the fov it needs. */
+static int gen_fov_check(const dome_gen_opts *o, char *err, size_t errlen)
+{
+    for (int side = 1; side >= -1; side -= 2) {
+        scene_projector sp;
+        dome_projector p;
+        gen_projector(o, side, &sp);
+        (void)dome_projector_init(&p, &sp);
+        double need = 0;
+        for (int k = 0; k < gen_rows(o); k++)
+            for (int e = -1; e <= 1; e += 2) {
+                double v[3];
+                dome_point(0.5 * e * o->band, k * o->step, v);
+                need = fmax(need, 2 * off_axis_deg(&p, v));
+            }
+        if (need > o->fov + 1e-9) {
+            snprintf(err, errlen, "channel %s: the band leaves the %.6g deg lens field "
+                     "(--fov must be at least %.2f)", side > 0 ? "A" : "B", o->fov,
+                     ceil(need * 100) / 100);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* All of gen's checks: each value, then how they fit together. */
+static int gen_validate(const dome_gen_opts *o, char *err, size_t errlen)
+{
+    return gen_check(o, err, errlen) != 0 ? -1 : gen_fov_check(o, err, errlen);
+}
+
 /* One channel block. The indicators are the perceived raster positions of
  * the dome marks (thesis Figure 7): through the drifted model, or with
  * o->stale through the model before the drift while the projector line
- * keeps it. Returns the count of marks the lens field misses. */
-static int gen_channel(const dome_gen_opts *o, FILE *f, const char *name, int port, int side)
+ * keeps it. 0, or -1 with err (out of memory). */
+static int gen_channel(const dome_gen_opts *o, FILE *f, const char *name, int port, int side,
+                       char *err, size_t errlen)
 {
     scene_projector sp, seen;
     dome_projector meas;
@@ -139,14 +186,31 @@ static int gen_channel(const dome_gen_opts *o, FILE *f, const char *name, int po
         seen.drift[0] = seen.drift[1] = seen.drift[2] = 0.0;
     /* gen_check has made the lens valid. */
     (void)dome_projector_init(&meas, &seen);
-
-    /* The quadrant origin: where the lens axis lands, as measured. */
-    double axis[3], ccx, ccy;
-    for (int k = 0; k < 3; k++)
-        axis[k] = meas.pos[k] + meas.a[k];
-    (void)dome_dome_to_raster(&meas, axis, &ccx, &ccy);
+    int n = gen_rows(o);
+    double (*pt)[4] = malloc((size_t)n * sizeof *pt);
+    if (!pt) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+    for (int k = 0; k < n; k++) {
+        double az = k * o->step, lat = (k % 2 == 0 ? 0.5 : -0.5) * o->band;
+        double vc[3], va[3];
+        dome_point(0.0, az, vc);
+        dome_point(lat, az, va);
+        (void)dome_dome_to_raster(&meas, vc, &pt[k][0], &pt[k][1]);
+        (void)dome_dome_to_raster(&meas, va, &pt[k][2], &pt[k][3]);
+        for (int q = 0; q < 2; q++) {
+            lo[q] = fmin(lo[q], pt[k][q]);
+            hi[q] = fmax(hi[q], pt[k][q]);
+        }
+    }
+    /* The quadrant origin: the centre of the perceived seam's bounding box,
+     * where its extreme rows and columns meet, so that each quadrant holds
+     * one monotone arc of the band (thesis Figure 10). For a centred lens it
+     * is the lens centre. */
     fprintf(f, "\nchannel %s port 0x%03X\n", name, port);
-    fprintf(f, "center %.6f %.6f\n", ccx, ccy);
+    fprintf(f, "center %.6f %.6f\n", 0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]));
     fputs("projector", f);
     put_key(f, "fov", &sp.fov_deg, 1, ' ');
     put_key(f, "radius", &sp.radius_px, 1, ' ');
@@ -157,24 +221,20 @@ static int gen_channel(const dome_gen_opts *o, FILE *f, const char *name, int po
     put_key(f, "drift", sp.drift, 3, ' ');
     put_key(f, "band", &sp.band_deg, 1, ' ');
     fprintf(f, " side %+d\n", sp.side);
-    int n = gen_rows(o), missed = 0;
     for (int k = 0; k < n; k++) {
         double az = k * o->step, lat = (k % 2 == 0 ? 0.5 : -0.5) * o->band;
-        double vc[3], va[3], xc, yc, xa, ya;
-        dome_point(0.0, az, vc);
-        dome_point(lat, az, va);
-        missed += dome_dome_to_raster(&meas, vc, &xc, &yc) != 0;
-        missed += dome_dome_to_raster(&meas, va, &xa, &ya) != 0;
         fputs("indicator ", f);
         put_num(f, az);
-        fprintf(f, " %.6f %.6f %.6f %.6f %s\n", xc, yc, xa, ya, side * lat > 0.0 ? "inner" : "outer");
+        fprintf(f, " %.6f %.6f %.6f %.6f %s\n", pt[k][0], pt[k][1], pt[k][2], pt[k][3],
+                side * lat > 0.0 ? "inner" : "outer");
     }
-    return missed;
+    free(pt);
+    return 0;
 }
 
 int dome_gen_write(const dome_gen_opts *o, FILE *f, char *err, size_t errlen)
 {
-    if (gen_check(o, err, errlen) != 0)
+    if (gen_validate(o, err, errlen) != 0)
         return -1;
     double radius = gen_radius(o);
     fprintf(f, "domeblend-scene 1\n# domeblend gen --raster %d", o->raster);
@@ -191,11 +251,9 @@ int dome_gen_write(const dome_gen_opts *o, FILE *f, char *err, size_t errlen)
         fprintf(f, "# stale: channel A's indicators were measured before its drift.\n");
     fprintf(f, "raster %d %d\nkmax 255\nramp linear\nmethod quadrant\nresponse gamma 1 black 0\n",
             o->raster, o->raster);
-    int missed = gen_channel(o, f, "A", 0x300, +1);
-    missed += gen_channel(o, f, "B", 0x310, -1);
-    if (missed)
-        fprintf(f, "# note: %d indicator(s) lie outside their lens field "
-                   "(extrapolated f-theta positions)\n", missed);
+    if (gen_channel(o, f, "A", 0x300, +1, err, errlen) != 0
+        || gen_channel(o, f, "B", 0x310, -1, err, errlen) != 0)
+        return -1;
     if (fflush(f) != 0 || ferror(f)) {
         snprintf(err, errlen, "write error");
         return -1;
@@ -323,7 +381,7 @@ int cmd_gen(int argc, char **argv)
     }
     /* Option values that pass one by one may still fail together (|offset|,
      * the drift rotation): a usage error, before any file is touched. */
-    if (gen_check(&o, err, sizeof err) != 0) {
+    if (gen_validate(&o, err, sizeof err) != 0) {
         cli_error("gen: %s", err);
         return EXIT_BAD_INPUT;
     }

@@ -506,6 +506,7 @@ static void gen_indicators_lie_on_the_band_edges(void **state)
     dome_gen_defaults(&o);
     o.offset[0] = 0.05;
     o.offset[1] = -0.03;
+    o.fov = 186;    /* the off-centre band stays in the lens field */
     o.drift[0] = 6;
     o.drift[1] = -4;
     o.drift[2] = 0.7;
@@ -592,9 +593,9 @@ static void gen_command_parses_options_and_writes_atomically(void **state)
     int fd = mkstemp(path);
     assert_true(fd >= 0);
     close(fd);
-    char *ok[] = {"gen", "--raster", "256", "--step", "30", "--offset", "0.01,0,0",
+    char *ok[] = {"gen", "--raster", "256", "--fov", "186", "--step", "30", "--offset", "0.01,0,0",
                   "--drift", "1,2,0.5", "--stale", "-o", path};
-    assert_int_equal(cmd_gen(12, ok), EXIT_OK);
+    assert_int_equal(cmd_gen(14, ok), EXIT_OK);
     scene s;
     assert_int_equal(cli_load_scene(path, &s), EXIT_OK);
     assert_int_equal(s.w, 256);

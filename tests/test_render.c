@@ -108,7 +108,7 @@ static void test_render_replay_diff_and_span_pixel_agree(void **state)
 {
     tmpdir *t = *state;
     char scene_path[600], o1[600], o2[600], o3[600], trace[600], a[700], b[700];
-    gen(t, "s.scene", scene_path, sizeof scene_path, "--tilt", "3", NULL);
+    gen(t, "s.scene", scene_path, sizeof scene_path, "--drift", "2,1,0.5", NULL);
     tmpdir_file(t, "span", o1, sizeof o1);
     tmpdir_file(t, "pixel", o2, sizeof o2);
     tmpdir_file(t, "replay", o3, sizeof o3);

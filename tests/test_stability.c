@@ -147,8 +147,9 @@ static void stab_check_plan(const blend_plan *p, const blend_channel *ch, const 
         const blend_region *g = &p->region[k];
         for (int32_t ys = 0; ys < g->nlines; ys++) {
             size_t L = g->line0 + (size_t)ys;
-            int32_t next = 0, end = blend_region_line_end(g, ch->method, ch->w, ch->h, ch->cx,
-                                                          ch->cy, ys);
+            /* The origin the planner used (it may have moved it). */
+            int32_t next = 0, end = blend_region_line_end(g, ch->method, ch->w, ch->h, p->cx,
+                                                          p->cy, ys);
             int last = 0;
             for (size_t q = p->line_start[L]; q < p->line_start[L + 1]; q++) {
                 const blend_run *r = &p->runs[q];
@@ -379,6 +380,11 @@ static void stab_circle_bounds(const scene *s, int c, const stab_circles *rc,
 static void stab_assert_bound(const stab_case *k, const stab_run *u, int c, stab_bound b)
 {
     const dome_error *e = &u->err[c];
+    /* An RMS over a handful of band pixels is their rounding, not the
+     * method's accuracy (2x2: four pixels off by the 8-bit position step):
+     * below 64 band pixels only the max is claimed. */
+    if (e->band_px < 64)
+        b.rms_err = -1.0;
     if ((b.max_err >= 0 && e->max_err > b.max_err) || (b.rms_err >= 0 && e->rms_err > b.rms_err))
         fail_msg("%s/%s/%s: max_err %.3f rms_err %.3f, the method claims <= %.3f / %.3f",
                  k->label, scene_method_name(u->method), k->s.ch[c].name, e->max_err, e->rms_err,
@@ -816,6 +822,7 @@ static void test_dome_offset_projectors(void **state)
     stab_dome_defaults(&g);
     g.offset[0] = 0.3;
     g.offset[1] = 0.2;
+    g.fov = 186.0;                      /* the off-centre band stays in the lens field (gen needs 184.7) */
     stab_dome("dome offset .3,.2,0", &g, &k);
     stab_assert_dome(&k, &g, 90.0, 45.0 + stab_asin_deg(hypot(g.offset[0], g.offset[1])));
     stab_case_free(&k);
