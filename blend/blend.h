@@ -199,8 +199,12 @@ typedef struct {
 /* An empty plan (no buffers). */
 void blend_plan_init(blend_plan *p);
 
-/* Plans a channel into p, reusing p's buffers. Returns 0; or -1 with err
- * (bad input that cannot give a bounded plan, out of memory). */
+/* Failure returns of blend_plan_build. */
+#define BLEND_ERR_INPUT  (-1)   /* geometry that cannot give a bounded plan */
+#define BLEND_ERR_NOMEM  (-2)   /* out of memory */
+
+/* Plans a channel into p, reusing p's buffers. Returns 0; or
+ * BLEND_ERR_INPUT / BLEND_ERR_NOMEM with err, p then empty but freeable. */
 int blend_plan_build(const blend_channel *ch, blend_plan *p, blend_error *err);
 void blend_plan_free(blend_plan *p);
 

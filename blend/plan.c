@@ -645,7 +645,8 @@ static void plan_clear(blend_plan *p)
 static int plan_out_of_memory(blend_plan *p, blend_error *err)
 {
     plan_clear(p);      /* never a half plan; still freeable */
-    return blend_fail(err, "plan", "out of memory");
+    blend_fail(err, "plan", "out of memory");
+    return BLEND_ERR_NOMEM;
 }
 
 /* Regions and line numbering of the plan for channel c. */

@@ -96,14 +96,6 @@ static int channel_input(const scene *s, int c, const render_opts *o, blend_pt *
     return 0;
 }
 
-/* blend_plan_build has one failure return for bad geometry and for a failed
- * allocation (blend/blend.h); its message tells them apart, and the exit
- * status must (design 5: 2 bad input, 3 internal failure). */
-static int plan_failure_code(const blend_error *be)
-{
-    return strstr(be->msg, "out of memory") ? RENDER_FAIL_INTERNAL : RENDER_FAIL_INPUT;
-}
-
 int render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
                  char *err, size_t errlen)
 {
@@ -124,7 +116,7 @@ int render_blend(render_rig *r, const scene *s, const render_opts *o, int increm
         if (rc != 0) {
             snprintf(err, errlen, "channel %s: %s%s%s", s->ch[c].name, be.field,
                      be.field[0] ? ": " : "", be.msg);
-            return plan_failure_code(&be);
+            return rc == BLEND_ERR_NOMEM ? RENDER_FAIL_INTERNAL : RENDER_FAIL_INPUT;
         }
         blend_plan_rasterize(&r->plan, r->direct);
         double t2 = render_now_us();
