@@ -742,12 +742,16 @@ static void write_row_run(const blend_plan *p, const blend_region *g,
 {
     int32_t i0, j0;
     size_t len = (size_t)(r->x1 - r->x0 + 1);
-    const uint8_t *src = p->vals + r->vals;
     blend_region_to_raster(g, r->x0, ys, &i0, &j0);
     uint8_t *row = vmem + (size_t)j0 * (size_t)p->w;
-    if (r->kind == BLEND_RUN_CONST)
+    if (r->kind == BLEND_RUN_CONST) {
         memset(row + (g->sx > 0 ? (size_t)i0 : (size_t)i0 - (len - 1)), r->value, len);
-    else if (g->sx > 0)
+        return;
+    }
+    /* Only a ramp run points into vals (which a plan without a band may
+     * not even have allocated). */
+    const uint8_t *src = p->vals + r->vals;
+    if (g->sx > 0)
         memcpy(row + i0, src, len);
     else
         for (size_t k = 0; k < len; k++)

@@ -1,10 +1,12 @@
 # mk/fuzz.mk — libFuzzer targets (Debian's clang), included by the Makefile.
-#   make fuzz FUZZ_SECONDS=N   runs every target for N seconds (default 30)
+#   make fuzz FUZZ_SECONDS=N [FUZZ_SEED=S]   runs every target for N seconds
+#   (default 30); a fixed seed S > 0 makes the run repeatable (CI uses one).
 # Seeds live in fixtures/fuzz/TARGET/; what the fuzzer finds goes to
 # build/fuzz/corpus/TARGET/, crashes to build/fuzz/crash-*. A crash becomes
 # a file in fixtures/fuzz/TARGET/, which tests/test_fuzz_corpus.c replays in
 # every `make check`.
 FUZZ_SECONDS ?= 30
+FUZZ_SEED    ?= 0
 FUZZ_TARGETS := scene trace png regs
 FUZZ_DIR     := build/fuzz
 FUZZ_CC      := clang
@@ -30,7 +32,7 @@ fuzz: fuzz-build
 	    mkdir -p $(FUZZ_DIR)/corpus/$$t; \
 	    log=$(FUZZ_DIR)/fuzz_$$t.log; \
 	    if ! $(FUZZ_DIR)/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=6144 -max_len=65536 \
-	        -artifact_prefix=$(FUZZ_DIR)/crash-$$t- -print_final_stats=1 \
+	        -artifact_prefix=$(FUZZ_DIR)/crash-$$t- -print_final_stats=1 -seed=$(FUZZ_SEED) \
 	        $(FUZZ_DIR)/corpus/$$t fixtures/fuzz/$$t > $$log 2>&1; then \
 	        tail -40 $$log; echo "fuzz_$$t: FAILED (input in $(FUZZ_DIR)/crash-$$t-*)"; exit 1; \
 	    fi; \
