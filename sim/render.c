@@ -96,6 +96,28 @@ static int channel_input(const scene *s, int c, const render_opts *o, blend_pt *
     return 0;
 }
 
+/* Pixels whose gain lies strictly between 0 and kmax, from the plan's runs
+ * (the board was just checked to hold exactly the plan). */
+static uint64_t plan_band_px(const blend_plan *p, const scene *s, const render_opts *o)
+{
+    uint8_t lut[256];
+    render_gain_lut(s, o, lut);
+    uint64_t band = 0;
+    for (size_t k = 0; k < p->nruns; k++) {
+        const blend_run *u = &p->runs[k];
+        size_t len = (size_t)(u->x1 - u->x0 + 1);
+        if (u->kind == BLEND_RUN_CONST) {
+            band += lut[u->value] > 0 && lut[u->value] < s->kmax ? len : 0;
+            continue;
+        }
+        for (size_t i = 0; i < len; i++) {
+            uint8_t g = lut[p->vals[u->vals + i]];
+            band += g > 0 && g < s->kmax;
+        }
+    }
+    return band;
+}
+
 int render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
                  char *err, size_t errlen)
 {
@@ -136,15 +158,7 @@ int render_blend(render_rig *r, const scene *s, const render_opts *o, int increm
                      "(status 0x%02X)", s->ch[c].name, r->gc[c].status);
             return RENDER_FAIL_INTERNAL;
         }
-        uint8_t lut[256];
-        render_gain_lut(s, o, lut);
-        int kmax = s->kmax;
-        uint64_t band = 0;
-        for (size_t p = 0; p < npx; p++) {
-            uint8_t k = lut[r->direct[p]];
-            band += k > 0 && k < kmax;
-        }
-        f->band_px = band;
+        f->band_px = plan_band_px(&r->plan, s, o);
     }
     return 0;
 }
