@@ -76,9 +76,11 @@ check: $(TEST_BIN) $(BUILD)/domeblend
 	done; \
 	echo "$$pass passed, $$fail failed"; [ $$fail = 0 ]
 
+# The thesis' method as the scene asks, then the normal method beside it.
 demo: $(BUILD)/domeblend
-	@mkdir -p out
+	@mkdir -p out/normal
 	$(BUILD)/domeblend render fixtures/dome-2e6.scene -o out --input pattern
+	$(BUILD)/domeblend render fixtures/dome-2e6.scene -o out/normal --method normal --input pattern
 
 bench: $(BUILD)/domeblend
 	$(BUILD)/domeblend bench --raster 4096

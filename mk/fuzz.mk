@@ -14,6 +14,7 @@ FUZZ_FLAGS   := -std=c11 -g -O1 -I. -D_POSIX_C_SOURCE=200809L -DDOMEBLEND_VERSIO
                 -fsanitize=address,undefined -fno-sanitize-recover=all
 FUZZ_LIB_OBJ := $(LIB_SRC:%.c=$(FUZZ_DIR)/obj/%.o)
 FUZZ_BIN     := $(FUZZ_TARGETS:%=$(FUZZ_DIR)/fuzz_%)
+.SECONDARY: $(FUZZ_LIB_OBJ)
 
 $(FUZZ_DIR)/obj/%.o: %.c
 	@mkdir -p $(dir $@)
@@ -25,7 +26,7 @@ $(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_LIB_OBJ)
 .PHONY: fuzz fuzz-build
 fuzz-build:
 	@sh mk/deps.sh clang
-	$(MAKE) $(FUZZ_BIN)
+	$(MAKE) -j2 $(FUZZ_BIN)
 
 fuzz: fuzz-build
 	@for t in $(FUZZ_TARGETS); do \
