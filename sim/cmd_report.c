@@ -28,14 +28,15 @@ typedef struct {
     const char *what;
     double radius_frac;     /* of the raster; 0: gen's default */
     double offset[3], tilt, drift[3];
+    double fov;             /* 0: gen's default (183) */
 } geometry;
 
 static const geometry geometries[] = {
-    {"2e6", "default 2E6 dome: centred projectors, 183 deg lens, band circle inside the raster", 0, {0, 0, 0}, 0, {0, 0, 0}},
-    {"inside", "smaller image circle (0.40 N): band parallel to the lines at four points", 0.40, {0, 0, 0}, 0, {0, 0, 0}},
-    {"overfill", "lens overfills the raster (0.68 N): the band crosses only the corners", 0.68, {0, 0, 0}, 0, {0, 0, 0}},
-    {"offset-tilt", "projectors off the dome centre (0.15, 0.1, 0.05) and tilted 8 deg", 0, {0.15, 0.1, 0.05}, 8, {0, 0, 0}},
-    {"drift", "channel A's light valve drifted (6, -4 px, 1.5 deg), indicators re-measured", 0, {0, 0, 0}, 0, {6, -4, 1.5}},
+    {"2e6", "default 2E6 dome: centred projectors, 183 deg lens, band circle inside the raster", 0, {0, 0, 0}, 0, {0, 0, 0}, 0},
+    {"inside", "smaller image circle (0.40 N): band parallel to the lines at four points", 0.40, {0, 0, 0}, 0, {0, 0, 0}, 0},
+    {"overfill", "lens overfills the raster (0.68 N): the band crosses only the corners", 0.68, {0, 0, 0}, 0, {0, 0, 0}, 0},
+    {"offset-tilt", "projectors off the dome centre (0.15, 0.1, 0.05) and tilted 8 deg, 205 deg lens", 0, {0.15, 0.1, 0.05}, 8, {0, 0, 0}, 205},
+    {"drift", "channel A's light valve drifted (6, -4 px, 1.5 deg), indicators re-measured", 0, {0, 0, 0}, 0, {6, -4, 1.5}, 0},
 };
 #define NGEOM (sizeof geometries / sizeof geometries[0])
 
@@ -68,10 +69,13 @@ static int measure(const scene *s, blend_method m, float *const kref[2], report_
     render_opts o = {.poke = DRV_POKE_SPAN, .override_method = 1, .method = m};
     if (render_rig_open(&r, s, &o, err, errlen) != 0)
         return -1;
-    if (render_blend(&r, s, &o, 0, err, errlen) != 0) {
-        render_rig_close(&r);
-        return -1;
-    }
+    /* Twice: the first grows the plan's buffers; the figures are the second's
+     * (as a driver re-blending after a drift would see them). */
+    for (int pass = 0; pass < 2; pass++)
+        if (render_blend(&r, s, &o, 0, err, errlen) != 0) {
+            render_rig_close(&r);
+            return -1;
+        }
     size_t npx = (size_t)s->w * (size_t)s->h;
     row->memset_us = time_memset(r.direct, npx);
     row->max_err = row->rms_err = row->over1_pct = 0;
@@ -255,6 +259,8 @@ int cmd_report(int argc, char **argv)
             go.radius = geo->radius_frac * rasters[ri];
             memcpy(go.offset, geo->offset, sizeof go.offset);
             go.tilt = geo->tilt;
+            if (geo->fov > 0)
+                go.fov = geo->fov;
             memcpy(go.drift, geo->drift, sizeof go.drift);
             scene s;
             if (render_gen_scene(&go, &s, err, sizeof err) != 0) {

@@ -33,6 +33,8 @@ int render_rig_open(render_rig *r, const scene *s, const render_opts *o,
         snprintf(err, errlen, "out of memory for a %dx%d raster", s->w, s->h);
         return -1;
     }
+    /* Touched once here, so that fill_us times the fill, not page faults. */
+    memset(r->direct, 0, (size_t)s->w * (size_t)s->h);
     for (int c = 0; c < s->nch; c++) {
         char e[160];
         if (gc_init(&r->gc[c], s->w, s->h, e, sizeof e) != 0) {
