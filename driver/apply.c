@@ -15,9 +15,12 @@
  *   thesis' Y_SR != Y_ER case) is poked pixel by pixel.
  * - Pixel mode: every pixel addressed on its own (X written in full, Y when
  *   the line changes), then DATA: the thesis' per-pixel path.
+ * - Auto mode: per constant run, FILL or DATA writes, whichever costs less;
+ *   transposed regions are regrouped into raster rows first.
  */
 #include "driver/driver.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 #include "driver/port.h"
@@ -173,13 +176,106 @@ static void apply_region(drv_board *d, const blend_plan *p, const blend_region *
     }
 }
 
+/* Shortest constant stretch worth a FILL of its own inside a row piece:
+ * FILL costs XEND (1-2 writes) + the command, about what 3 DATA writes cost. */
+#define ROW_FILL_MIN 4
+
+/* Writes the covered pixels of one box row (i0.., values row[], coverage
+ * cov[]) as raster runs: constant stretches of ROW_FILL_MIN or more as
+ * constant runs, the rest as sequences. */
+static void write_box_row(drv_board *d, int32_t j, int32_t i0, int32_t bw,
+                          const uint8_t *row, const uint8_t *cov)
+{
+    int32_t x = 0;
+    while (x < bw) {
+        if (!cov[x]) {
+            x++;
+            continue;
+        }
+        int32_t seg = x;                 /* a covered piece seg..end-1 */
+        while (x < bw && cov[x])
+            x++;
+        int32_t end = x, k = seg, mixed = seg;
+        while (k < end) {
+            int32_t e = k + 1;
+            while (e < end && row[e] == row[k])
+                e++;
+            if (e - k >= ROW_FILL_MIN || (k == seg && e == end)) {
+                if (k > mixed) {
+                    raster_run r = {0, j, i0 + mixed, i0 + k - 1, 0, 0, row + mixed, 0};
+                    write_run(d, &r, DRV_POKE_AUTO);
+                }
+                raster_run c = {0, j, i0 + k, i0 + e - 1, 1, row[k], NULL, 0};
+                write_run(d, &c, DRV_POKE_AUTO);
+                mixed = e;
+            }
+            k = e;
+        }
+        if (end > mixed) {
+            raster_run r = {0, j, i0 + mixed, i0 + end - 1, 0, 0, row + mixed, 0};
+            write_run(d, &r, DRV_POKE_AUTO);
+        }
+    }
+}
+
+/* Auto mode, transposed region (lines are raster columns): the region's
+ * pixels are gathered into their bounding box and written row by row, so
+ * its constant runs become span fills and its ramps DATA sequences, as for
+ * row regions. The pixels are the same; only the order of the writes
+ * differs. Returns -1 (nothing written) when the box cannot be allocated:
+ * the caller then pokes pixel by pixel. */
+static int apply_transposed_by_rows(drv_board *d, const blend_plan *p, const blend_region *g)
+{
+    int32_t xmax = -1;
+    for (int32_t ys = 0; ys < g->nlines; ys++) {
+        size_t b = p->line_start[g->line0 + (size_t)ys + 1];
+        if (b > p->line_start[g->line0 + (size_t)ys] && p->runs[b - 1].x1 > xmax)
+            xmax = p->runs[b - 1].x1;
+    }
+    if (xmax < 0 || g->nlines == 0)
+        return 0;
+    int32_t ia, ja, ib, jb;
+    blend_region_to_raster(g, 0, 0, &ia, &ja);
+    blend_region_to_raster(g, xmax, g->nlines - 1, &ib, &jb);
+    int32_t i0 = ia < ib ? ia : ib, j0 = ja < jb ? ja : jb;
+    int32_t bw = (ia < ib ? ib - ia : ia - ib) + 1, bh = (ja < jb ? jb - ja : ja - jb) + 1;
+    size_t n = (size_t)bw * (size_t)bh;
+    uint8_t *val = malloc(n), *cov = calloc(n, 1);
+    if (!val || !cov) {
+        free(val);
+        free(cov);
+        return -1;
+    }
+    for (int32_t ys = 0; ys < g->nlines; ys++)
+        for (size_t q = p->line_start[g->line0 + (size_t)ys];
+             q < p->line_start[g->line0 + (size_t)ys + 1]; q++) {
+            const blend_run *u = &p->runs[q];
+            for (int32_t xs = u->x0; xs <= u->x1; xs++) {
+                int32_t i, j;
+                blend_region_to_raster(g, xs, ys, &i, &j);
+                size_t at = (size_t)(j - j0) * (size_t)bw + (size_t)(i - i0);
+                val[at] = u->kind == BLEND_RUN_CONST ? u->value : p->vals[u->vals + (size_t)(xs - u->x0)];
+                cov[at] = 1;
+            }
+        }
+    for (int32_t r = 0; r < bh; r++)
+        write_box_row(d, j0 + r, i0, bw, val + (size_t)r * (size_t)bw, cov + (size_t)r * (size_t)bw);
+    free(val);
+    free(cov);
+    return 0;
+}
+
 int drv_apply_plan(drv_board *d, const blend_plan *p, drv_poke_mode mode, drv_cost *out)
 {
     if (p->w != d->w || p->h != d->h)
         return -1;
     drv_cost before = d->cost;
-    for (int g = 0; g < p->nregions; g++)
-        apply_region(d, p, &p->region[g], mode);
+    for (int g = 0; g < p->nregions; g++) {
+        const blend_region *r = &p->region[g];
+        if (r->transposed && mode == DRV_POKE_AUTO && apply_transposed_by_rows(d, p, r) == 0)
+            continue;
+        apply_region(d, p, r, mode);
+    }
     drv_update_time(d);
     if (out) {
         out->bus_writes = d->cost.bus_writes - before.bus_writes;

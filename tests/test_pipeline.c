@@ -87,10 +87,12 @@ static void all_paths_identical(const scene *s, const char *what)
             assert_true(fs[c].cost.bus_writes < fp[c].cost.bus_writes);
         else
             assert_true(fs[c].cost.bus_writes * 5 < fp[c].cost.bus_writes);
+        /* Auto regroups them into raster rows: span-like cost for all. */
+        assert_true(fa[c].cost.bus_writes * 5 < fp[c].cost.bus_writes);
         assert_true(fa[c].cost.isa_us <= fs[c].cost.isa_us + 1e-6);
-        print_message("%s %s: bus writes span %llu pixel %llu (ratio %.4f), band %llu px\n", what,
-                      s->ch[c].name, (unsigned long long)fs[c].cost.bus_writes,
-                      (unsigned long long)fp[c].cost.bus_writes,
+        print_message("%s %s: bus writes span %llu auto %llu pixel %llu (span/pixel %.4f), band %llu px\n",
+                      what, s->ch[c].name, (unsigned long long)fs[c].cost.bus_writes,
+                      (unsigned long long)fa[c].cost.bus_writes, (unsigned long long)fp[c].cost.bus_writes,
                       (double)fs[c].cost.bus_writes / (double)fp[c].cost.bus_writes,
                       (unsigned long long)fs[c].band_px);
     }
