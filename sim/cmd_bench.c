@@ -14,8 +14,9 @@
 static const char usage[] =
     "usage: domeblend bench [--raster N] [--method M] [--ramp linear|offset|power|smooth] [--repeat R]\n"
     "Blends channel A of a generated 2E6 dome at N x N (default 4096) and prints key=value\n"
-    "lines: memset_us plan_us fill_direct_us fill_bus_us bus_writes_span bus_writes_pixel\n"
-    "isa_ms_span isa_ms_pixel reference_us, each the median of R runs (default 7).\n";
+    "lines: memset_us plan_us fill_direct_us fill_bus_us (span path) bus_writes_span\n"
+    "bus_writes_auto bus_writes_pixel isa_ms_span isa_ms_auto isa_ms_pixel reference_us;\n"
+    "times are the median of R runs (default 7).\n";
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -134,7 +135,7 @@ int cmd_bench(int argc, char **argv)
     double *t_fill = calloc((size_t)n, sizeof(double)), *t_bus = calloc((size_t)n, sizeof(double));
     double *t_ref = calloc((size_t)n, sizeof(double));
     float *kref = malloc((size_t)s.w * (size_t)s.h * sizeof *kref);
-    render_figures span = {0}, pixel = {0};
+    render_figures span = {0}, pixel = {0}, autom = {0};
     int nref = n < 3 ? n : 3;  /* the oracle is slow on purpose */
     if (!t_memset || !t_plan || !t_fill || !t_bus || !t_ref || !kref) {
         cli_error("bench: out of memory");
@@ -155,7 +156,8 @@ int cmd_bench(int argc, char **argv)
         t_fill[i] = span.fill_us;
         t_bus[i] = span.bus_us;
     }
-    if (rc == EXIT_OK && apply_once(&r, &one, DRV_POKE_PIXEL, &pixel, err, sizeof err) != 0) {
+    if (rc == EXIT_OK && (apply_once(&r, &one, DRV_POKE_AUTO, &autom, err, sizeof err) != 0
+                          || apply_once(&r, &one, DRV_POKE_PIXEL, &pixel, err, sizeof err) != 0)) {
         cli_error("bench: %s", err);
         rc = EXIT_BAD_INPUT;
     }
@@ -175,8 +177,10 @@ int cmd_bench(int argc, char **argv)
         printf("band_px=%llu\neval_px=%llu\nruns=%llu\n", (unsigned long long)span.band_px,
                (unsigned long long)span.plan.eval_px, (unsigned long long)span.plan.runs);
         printf("bus_writes_span=%llu\n", (unsigned long long)span.cost.bus_writes);
+        printf("bus_writes_auto=%llu\n", (unsigned long long)autom.cost.bus_writes);
         printf("bus_writes_pixel=%llu\n", (unsigned long long)pixel.cost.bus_writes);
         printf("isa_ms_span=%.3f\n", span.cost.isa_us / 1000.0);
+        printf("isa_ms_auto=%.3f\n", autom.cost.isa_us / 1000.0);
         printf("isa_ms_pixel=%.3f\n", pixel.cost.isa_us / 1000.0);
         printf("reference_us=%.1f\n", median(t_ref, nref));
         printf("direct_over_memset=%.3f\n", (median(t_plan, n) + median(t_fill, n)) / (ms > 0 ? ms : 1));

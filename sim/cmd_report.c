@@ -66,7 +66,8 @@ static int measure(const scene *s, blend_method m, float *const kref[2], report_
                    char *err, size_t errlen)
 {
     render_rig r;
-    render_opts o = {.poke = DRV_POKE_SPAN, .override_method = 1, .method = m};
+    /* auto: the cheapest correct bus path of each method (docs/driver.md). */
+    render_opts o = {.poke = DRV_POKE_AUTO, .override_method = 1, .method = m};
     if (render_rig_open(&r, s, &o, err, errlen) != 0)
         return -1;
     /* Twice: the first grows the plan's buffers; the figures are the second's
