@@ -328,6 +328,51 @@ static void test_failed_render_leaves_older_outputs(void **state)
     free(after);
 }
 
+/* bench prints every figure of design 5 as key=value; report writes its
+ * CSV (15 rows: 3 methods x 5 geometries at one raster) and markdown. */
+static void test_bench_and_report_print_their_figures(void **state)
+{
+    tmpdir *t = *state;
+    cli_result r;
+    CLI_RUN(&r, "bench", "--raster", "128", "--repeat", "2", "--method", "normal");
+    expect_status(&r, 0);
+    static const char *const keys[] = {"memset_us", "plan_us", "fill_direct_us", "fill_bus_us",
+                                       "bus_writes_span", "bus_writes_auto", "bus_writes_pixel",
+                                       "isa_ms_span", "isa_ms_pixel", "reference_us"};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+        char pat[64];
+        snprintf(pat, sizeof pat, "\n%s=", keys[k]);
+        cli_check_contains(r.out, pat);
+    }
+    cli_check_contains(r.out, "method=normal\n");
+    cli_result_free(&r);
+    CLI_RUN(&r, "bench", "--ramp", "cubic");
+    expect_status(&r, 2);
+    cli_check_contains(r.err, "--ramp: 'cubic' is not linear, offset, power or smooth");
+    cli_result_free(&r);
+    char dir[600], csv[700];
+    tmpdir_file(t, "rep", dir, sizeof dir);
+    CLI_RUN(&r, "report", "-o", dir, "--rasters", "128");
+    expect_status(&r, 0);
+    cli_check_contains(r.out, "geometry=offset-tilt method=normal raster=128 ");
+    cli_result_free(&r);
+    snprintf(csv, sizeof csv, "%s/report.csv", dir);
+    size_t len;
+    char *text = tmpdir_slurp(csv, &len);
+    assert_non_null(text);
+    int lines = 0;
+    for (size_t i = 0; i < len; i++)
+        lines += text[i] == '\n';
+    assert_int_equal(lines, 1 + 15);
+    cli_check_contains(text, "geometry,method,raster,max_err,");
+    free(text);
+    snprintf(csv, sizeof csv, "%s/report.md", dir);
+    text = tmpdir_slurp(csv, &len);
+    assert_non_null(text);
+    cli_check_contains(text, "#### overfill");
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -338,6 +383,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_render_from_old_scene_is_incremental, tmpdir_setup, tmpdir_teardown),
         cmocka_unit_test_setup_teardown(test_render_errors, tmpdir_setup, tmpdir_teardown),
         cmocka_unit_test_setup_teardown(test_failed_render_leaves_older_outputs, tmpdir_setup, tmpdir_teardown),
+        cmocka_unit_test_setup_teardown(test_bench_and_report_print_their_figures, tmpdir_setup, tmpdir_teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
