@@ -126,12 +126,37 @@ void blend_local_circle(const blend_pt *p, int n, int k, blend_circle *c)
     *c = blend_circle_average(&c1, &c2);
 }
 
+/* Which root of c on the axis-parallel line an edge crossing belongs to,
+ * as a hint for blend_circle_cross: the root where the circle's inside of
+ * the loop lies the way the edge's does. Along the line (x for axis 0, y
+ * for axis 1), the loop's interior normal nrm points one way at the edge;
+ * at the root wc - s the circle's centre lies ahead (+), at wc + s behind,
+ * and the loop's interior is toward the centre on a convex arc, away from
+ * it on a concave one. So the lower root when (nrm along > 0) == convex.
+ * The root nearest the linear crossing is not enough: near the circle's
+ * lowest point the chord's crossing can lie past that point while the arc
+ * is crossed before it (docs/algorithm.md section 3, "which root"). */
+static double root_side_hint(const blend_pt *p, int n, int k,
+                             const blend_circle *c, int axis, double orient,
+                             double hint)
+{
+    if (orient == 0.0 || c->is_line)
+        return hint;
+    blend_pt a = p[k], b = p[(k + 1) % n];
+    double nx = -(b.y - a.y) * orient, ny = (b.x - a.x) * orient;
+    double along = axis ? ny : nx;
+    if (along == 0.0)
+        return hint;
+    int convex = nx * (c->xc - a.x) + ny * (c->yc - a.y) >= 0.0;
+    return (along > 0.0) == convex ? -INFINITY : INFINITY;
+}
+
 double blend_arc_cross(const blend_pt *p, int n, int k, const blend_circle *c,
-                       int axis, double v, double hint)
+                       int axis, double v, double hint, double orient)
 {
     blend_pt a = p[k], b = p[(k + 1) % n];
     double out;
-    blend_circle_cross(c, axis, v, hint, &out);
+    blend_circle_cross(c, axis, v, root_side_hint(p, n, k, c, axis, orient, hint), &out);
     /* The arc between two points lies within one chord length of the
      * chord: anything farther is a rounding casualty, not geometry. */
     double dx = b.x - a.x, dy = b.y - a.y, off = out - hint;
@@ -144,7 +169,7 @@ double blend_edge_cross(const blend_pt *p, int n, int k, int axis, double v,
                         double hint, blend_circle *c)
 {
     blend_local_circle(p, n, k, c);
-    return blend_arc_cross(p, n, k, c, axis, v, hint);
+    return blend_arc_cross(p, n, k, c, axis, v, hint, 0.0);
 }
 
 /* The edge a-b at x (a.x != b.x), from its left end: the same bits
@@ -208,7 +233,7 @@ void blend_loop_profile(const blend_pt *p, int n, int32_t w, double *y,
             blend_local_circle(p, n, k, &c);
             last = k;
         }
-        y[xs] = blend_arc_cross(p, n, k, &c, 1, xs + 0.5, y[xs]);
+        y[xs] = blend_arc_cross(p, n, k, &c, 1, xs + 0.5, y[xs], 0.0);
     }
 }
 

@@ -62,9 +62,12 @@ void blend_local_circle(const blend_pt *p, int n, int k, blend_circle *c);
 double blend_edge_cross(const blend_pt *p, int n, int k, int axis, double v,
                         double hint, blend_circle *c);
 
-/* The same on a local circle c of edge k already at hand. */
+/* The same on a local circle c of edge k already at hand. orient (+-1,
+ * the loop's turning sense, 0 for none) picks the root on the side of the
+ * loop the edge crossing is on (entering or leaving along the line)
+ * instead of the root nearest hint. */
 double blend_arc_cross(const blend_pt *p, int n, int k, const blend_circle *c,
-                       int axis, double v, double hint);
+                       int axis, double v, double hint, double orient);
 
 /* The lowest linear crossing of the loop with the vertical x = xv:
  * returns 1 with *k and *y; 0 when the loop does not reach x = xv. */

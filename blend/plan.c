@@ -36,6 +36,7 @@ typedef struct {
     double xcol;            /* the last pixel column's centre (Xmax + 0.5) */
     double cxs;             /* the channel centre's x */
     double ymin;            /* lines with Yj <= ymin are wholly masked */
+    double ycirc;           /* the Ymin circle's lowest point on this side */
     double ylow;            /* lowest outer point within reach */
     probe col;              /* at x = xcol: col.yo is the thesis' Ymin */
     probe low;              /* at the inner loop's lowest point (<= xcol) */
@@ -189,6 +190,25 @@ static void probe_at(probe *pr, const blend_pt *out, const blend_pt *in,
     pr->ki = k;
 }
 
+/* The lowest point of the Ymin circle (the outer arc crossing the last
+ * column) that this region's lines can reach: its bottom Y_C - r when the
+ * bottom lies on this side of the last column and on the arc itself, else
+ * its crossing with the last column. The bottom lies on this side when the
+ * quadrant origin is off the loop's centre (a tilted or offset projector:
+ * the split column is not the loop's lowest); the lines down to it cross
+ * the circle, so none of them may be skipped as masked. */
+static double circle_bottom(const probe *pr, const blend_pt *out, int n)
+{
+    if (!pr->has_o)
+        return INFINITY;
+    const blend_circle *c = &pr->co;
+    blend_pt a = out[pr->ko], b = out[(pr->ko + 1) % n];
+    if (c->is_line || !(c->xc < pr->x) || c->xc < fmax(0.0, fmin(a.x, b.x)) ||
+        c->xc > fmax(a.x, b.x))
+        return pr->yo;
+    return fmin(pr->yo, c->yc - c->r);
+}
+
 /* Columns beyond a loop's ends take its end column's edge: where the
  * band turns a corner its boundary is continued straight, so the columns
  * just past a loop's end blend like their neighbours. A loop that misses
@@ -243,7 +263,8 @@ static void region_prepare(region_ctx *r, const blend_region *g,
     /* Ymin only skips work, so it must never hide a crossed line: below
      * the lowest outer point within reach no line can cross. */
     r->ylow = blend_loop_low(out, n, r->reach, NULL);
-    r->ymin = fmin(r->col.has_o ? r->col.yo : INFINITY, r->ylow);
+    r->ycirc = circle_bottom(&r->col, out, n);
+    r->ymin = fmin(r->ycirc, r->ylow);
     /* Where the band is lowest: the inner loop's lowest point, at most
      * the last column (lines that cross only the outer boundary). */
     double xl;
@@ -406,13 +427,13 @@ static void line_virtual_inner(const region_ctx *r, double yj, blend_method m,
 /* blend_edge_cross for a line, reusing the local circle of the edge the
  * previous line crossed (*klast, *c) when it is the same edge. */
 static double arc_cross(const blend_pt *p, int n, int k, double yj,
-                        double hint, int *klast, blend_circle *c)
+                        double hint, double orient, int *klast, blend_circle *c)
 {
     if (k != *klast) {
         blend_local_circle(p, n, k, c);
         *klast = k;
     }
-    return blend_arc_cross(p, n, k, c, 0, yj, hint);
+    return blend_arc_cross(p, n, k, c, 0, yj, hint, orient);
 }
 
 static void line_evaluate(region_ctx *r, blend_method m, double yj,
@@ -429,12 +450,16 @@ static void line_evaluate(region_ctx *r, blend_method m, double yj,
     le->kind = LINE_BAND;
     if (fo) {
         /* X_O on the average circle of the crossed arc (Figures 16, 17). */
-        le->xo = arc_cross(r->out, n, ko, yj, xlo, &r->ko_last, &r->co_last);
+        le->xo = arc_cross(r->out, n, ko, yj, xlo, r->orient_o, &r->ko_last, &r->co_last);
         set_bound(&le->bo, &r->co_last, r->out, n, ko, r->orient_o);
-    } else if (r->col.has_o && yj > r->col.yo && yj < r->ylow &&
-               blend_circle_cross(&r->col.co, 0, yj, r->xcol, &le->xo) == 0) {
+    } else if (r->col.has_o && yj > r->ycirc && yj < r->ylow &&
+               blend_circle_left_x(&r->col.co, yj, &le->xo) == 0) {
         /* Between the circle's bottom and the lowest chord: the circle
-         * (which gave Ymin) is crossed, the polygon is not. */
+         * (which gave Ymin) is crossed, the polygon is not. The left root
+         * is where the line enters the outer loop (masked lies left); the
+         * root nearest the last column would be the exit whenever the
+         * circle's bottom lies left of that column (an origin off the
+         * loop's centre), masking a line that is in the band. */
         set_bound(&le->bo, &r->col.co, r->out, n, r->col.ko, r->orient_o);
     } else if (ino) {
         le->xo = -1.0;      /* line starts inside the outer loop */
@@ -443,7 +468,7 @@ static void line_evaluate(region_ctx *r, blend_method m, double yj,
         return;
     }
     if (fi) {
-        le->xi = arc_cross(r->in, n, ki, yj, xli, &r->ki_last, &r->ci_last);
+        le->xi = arc_cross(r->in, n, ki, yj, xli, r->orient_i, &r->ki_last, &r->ci_last);
         set_bound(&le->bi, &r->ci_last, r->in, n, ki, r->orient_i);
         if (!(le->xi >= le->xo))
             le->xi = le->xo;    /* loops cross each other: a step */

@@ -828,6 +828,29 @@ static void test_dome_offset_projectors(void **state)
     stab_case_free(&k);
 }
 
+/* Offset and tilted together (issue 6): the quadrant origin (the centre
+ * of the seam's bounding box) lies off the outer boundary's centre, so
+ * the outer arc crossing the split column has its lowest point on the far
+ * side of that column. The lines between that bottom and the lowest chord
+ * enter the outer loop at the circle's left root; the root nearest the
+ * split column (the exit) masked them: normal max 25 levels at 512. */
+static void test_dome_offset_and_tilted_projectors(void **state)
+{
+    (void)state;
+    dome_gen_opts g;
+    stab_case k;
+    stab_dome_defaults(&g);
+    g.offset[0] = 0.15;
+    g.offset[1] = 0.1;
+    g.offset[2] = 0.05;
+    g.tilt = 8.0;
+    g.fov = 205.0;
+    stab_dome("dome offset .15,.1,.05 tilt 8", &g, &k);
+    double off = hypot(g.offset[0], g.offset[1]) + g.tilt / (90.0 - g.band / 2.0);
+    stab_assert_dome(&k, &g, 90.0, 45.0 + stab_asin_deg(off));
+    stab_case_free(&k);
+}
+
 static void test_dome_drifted_light_valve(void **state)
 {
     (void)state;
@@ -959,6 +982,7 @@ int main(void)
         cmocka_unit_test(test_dome_band_in_the_corners_only),
         cmocka_unit_test(test_dome_tilted_projectors),
         cmocka_unit_test(test_dome_offset_projectors),
+        cmocka_unit_test(test_dome_offset_and_tilted_projectors),
         cmocka_unit_test(test_dome_drifted_light_valve),
         cmocka_unit_test(test_dome_sub_pixel_band),
         cmocka_unit_test(test_dome_wide_band),
