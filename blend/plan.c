@@ -564,6 +564,25 @@ static void line_positions(const line_eval *le, blend_method m, double yj,
     }
 }
 
+/* The linear ramp through the knots (quadrant, octant) straight to levels:
+ * the same positions as line_positions, in one pass without the buffer
+ * (the hot loop of the planner: one multiply-add, a rounding and a table
+ * load per band pixel). */
+static void line_levels_linear(const line_eval *le, int32_t a, int32_t b,
+                               const level_table *lt, uint8_t *v)
+{
+    int seg = 0, qmax = 0;
+    double x0, t0, slope, x1 = ramp_piece(le, 0, &x0, &t0, &slope);
+    for (int32_t xs = a; xs < b; xs++) {
+        double x = xs + 0.5;
+        while (seg < le->nk && x > x1)
+            x1 = ramp_piece(le, ++seg, &x0, &t0, &slope);
+        int q = quantise(t0 + (x - x0) * slope);
+        qmax = q > qmax ? q : qmax;
+        v[xs - a] = lt->lut[qmax];
+    }
+}
+
 /* Emits the runs of one evaluated line of e pixels (Figure 19). */
 static int line_emit(blend_plan *p, const blend_channel *ch,
                      const level_table *lt, const line_eval *le, double yj,
@@ -584,14 +603,18 @@ static int line_emit(blend_plan *p, const blend_channel *ch,
         if (grow((void **)&p->vals, &p->cap_vals, p->nvals + len + 1, 1) < 0)
             return -1;
         uint8_t *v = p->vals + p->nvals;
-        line_positions(le, ch->method, yj, a, b, tbuf);
-        int qmax = 0;
-        for (size_t k = 0; k < len; k++) {
-            /* Monotone along the line whatever the geometry: the running
-             * maximum of the quantised position. */
-            int q = quantise(tbuf[k]);
-            qmax = q > qmax ? q : qmax;
-            v[k] = lt->lut[qmax];
+        if (ch->method == BLEND_NORMAL) {
+            line_positions(le, ch->method, yj, a, b, tbuf);
+            int qmax = 0;
+            for (size_t k = 0; k < len; k++) {
+                /* Monotone along the line whatever the geometry: the
+                 * running maximum of the quantised position. */
+                int q = quantise(tbuf[k]);
+                qmax = q > qmax ? q : qmax;
+                v[k] = lt->lut[qmax];
+            }
+        } else {
+            line_levels_linear(le, a, b, lt, v);
         }
         p->stats.eval_px += len;
         /* Fold leading 0 and trailing Kmax levels into the CONST runs:
@@ -761,18 +784,48 @@ int blend_plan_build(const blend_channel *ch, blend_plan *p, blend_error *err)
 
 /* ---- the direct fill */
 
-/* A run of a row region on its raster row: memset or (reversed) copy. */
+/* A constant stretch not yet written, so that adjacent stretches of one
+ * value become one memset: the display spans of the left and right
+ * quadrants meet at the centre column, and wholly masked rows follow each
+ * other in memory. Few long stores instead of many short ones (short
+ * memsets go through the cache line by line, long ones stream). */
+typedef struct {
+    uint8_t *at;
+    size_t len;
+    uint8_t value;
+} pending_fill;
+
+static void pending_flush(pending_fill *f)
+{
+    if (f->len)
+        memset(f->at, f->value, f->len);
+    f->len = 0;
+}
+
+static void pending_add(pending_fill *f, uint8_t *at, size_t len, uint8_t value)
+{
+    if (f->len && f->at + f->len == at && f->value == value) {
+        f->len += len;
+        return;
+    }
+    pending_flush(f);
+    *f = (pending_fill){at, len, value};
+}
+
+/* A run of a row region on its raster row: a constant stretch, or the
+ * ramp's levels copied (reversed in mirrored regions). */
 static void write_row_run(const blend_plan *p, const blend_region *g,
-                          int32_t ys, const blend_run *r, uint8_t *vmem)
+                          int32_t ys, const blend_run *r, uint8_t *vmem, pending_fill *f)
 {
     int32_t i0, j0;
     size_t len = (size_t)(r->x1 - r->x0 + 1);
     blend_region_to_raster(g, r->x0, ys, &i0, &j0);
     uint8_t *row = vmem + (size_t)j0 * (size_t)p->w;
     if (r->kind == BLEND_RUN_CONST) {
-        memset(row + (g->sx > 0 ? (size_t)i0 : (size_t)i0 - (len - 1)), r->value, len);
+        pending_add(f, row + (g->sx > 0 ? (size_t)i0 : (size_t)i0 - (len - 1)), len, r->value);
         return;
     }
+    pending_flush(f);
     /* Only a ramp run points into vals (which a plan without a band may
      * not even have allocated). */
     const uint8_t *src = p->vals + r->vals;
@@ -820,18 +873,42 @@ static void write_columns(const blend_plan *p, const blend_region *g,
     }
 }
 
+/* Leftmost raster column of a row region. */
+static int32_t region_left(const blend_region *g)
+{
+    return g->sx > 0 ? g->ox : g->ox - (g->width - 1);
+}
+
 void blend_plan_rasterize(const blend_plan *p, uint8_t *vmem)
 {
+    /* Row regions in raster order along a row: regions sharing a row never
+     * overlap (exact cover), so ordering them by their left column orders
+     * their pixels. */
+    int rows[BLEND_MAX_REGIONS], n = 0;
     for (int k = 0; k < p->nregions; k++) {
         const blend_region *g = &p->region[k];
         if (g->transposed) {
             write_columns(p, g, vmem);
             continue;
         }
-        for (int32_t ys = 0; ys < g->nlines; ys++) {
-            size_t L = g->line0 + (size_t)ys;
-            for (size_t q = p->line_start[L]; q < p->line_start[L + 1]; q++)
-                write_row_run(p, g, ys, &p->runs[q], vmem);
+        int at = n++;
+        while (at > 0 && region_left(&p->region[rows[at - 1]]) > region_left(g)) {
+            rows[at] = rows[at - 1];
+            at--;
         }
+        rows[at] = k;
     }
+    /* Raster row by raster row, each line's runs left to right. */
+    pending_fill f = {NULL, 0, 0};
+    for (int32_t j = 0; j < p->h; j++)
+        for (int q = 0; q < n; q++) {
+            const blend_region *g = &p->region[rows[q]];
+            int32_t ys = (j - g->oy) * g->sy;
+            if (ys < 0 || ys >= g->nlines)
+                continue;
+            size_t L = g->line0 + (size_t)ys, a = p->line_start[L], b = p->line_start[L + 1];
+            for (size_t m = 0; m < b - a; m++)
+                write_row_run(p, g, ys, &p->runs[g->sx > 0 ? a + m : b - 1 - m], vmem, &f);
+        }
+    pending_flush(&f);
 }
