@@ -19,9 +19,12 @@ OPT     := -O2 -g
 endif
 
 CC      ?= cc
+# Every goal but clean needs the Debian dependencies (installed as root).
+ifneq ($(MAKECMDGOALS),clean)
 DEPS_OK := $(shell sh mk/deps.sh >&2 && echo yes)
 ifneq ($(DEPS_OK),yes)
 $(error build dependencies missing (see above))
+endif
 endif
 PNG_CFLAGS := $(shell pkg-config --cflags libpng)
 PNG_LIBS   := $(shell pkg-config --libs libpng)
