@@ -64,6 +64,7 @@ static int trace_fail(trace_error *err, long line, const char *fmt, ...)
 {
     va_list ap;
     err->line = line;
+    err->nomem = 0;
     va_start(ap, fmt);
     vsnprintf(err->msg, sizeof err->msg, fmt, ap);
     va_end(ap);
@@ -222,8 +223,12 @@ static int trace_add_board(const trace_reader *rd, trace_replay *r, trace_error 
 
     int i = r->nboards;
     char gerr[128];
-    if (gc_init(&r->gc[i], w, h, gerr, sizeof gerr) < 0)
-        return trace_fail(err, ln, "board %s: %s", name, gerr);
+    if (gc_init(&r->gc[i], w, h, gerr, sizeof gerr) < 0) {
+        /* The size was checked above: what fails here is memory. */
+        trace_fail(err, ln, "board %s: %s", name, gerr);
+        err->nomem = 1;
+        return -1;
+    }
     trace_board_decl *d = &r->decl[i];
     memset(d, 0, sizeof *d);
     memcpy(d->name, name, strlen(name) + 1);
@@ -260,6 +265,10 @@ static int trace_do_access(const trace_reader *rd, trace_replay *r, trace_error 
     } else if (isa_inb(&r->bus, (uint16_t)port) != value) {
         if (r->read_mismatches++ == 0)
             r->first_mismatch_line = ln;
+        const isa_mapping *m = isa_bus_owner(&r->bus, (uint16_t)port);
+        for (int i = 0; m && i < r->nboards; i++)
+            if (m->dev == &r->gc[i])
+                r->board_mismatches[i]++;
     }
     r->accesses++;
     return 0;

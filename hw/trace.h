@@ -35,6 +35,7 @@ void trace_sink_file(void *ctx, char dir, uint16_t port, uint8_t value);
 typedef struct {
     long line;
     char msg[256];
+    int nomem;          /* 1: a board could not be allocated (not a bad trace) */
 } trace_error;
 
 /* Boards rebuilt from a trace. */
@@ -45,6 +46,7 @@ typedef struct {
     isa_bus bus;
     uint64_t accesses;          /* access lines replayed */
     uint64_t read_mismatches;   /* reads whose value differs from the trace */
+    uint64_t board_mismatches[ISA_MAX_DEVICES];  /* the same, per board */
     long first_mismatch_line;   /* 0: none */
 } trace_replay;
 

@@ -57,7 +57,7 @@ static int replay_load(const char *path, trace_replay *r)
         fclose(f);
         return EXIT_BAD_INPUT;
     }
-    trace_error err = {0, ""};
+    trace_error err = {0};
     int rc = trace_replay_file(f, r, &err);
     if (!is_stdin)
         fclose(f);
@@ -66,9 +66,9 @@ static int replay_load(const char *path, trace_replay *r)
             cli_error("%s:%ld: %s", path, err.line, err.msg);
         else
             cli_error("%s: %s", path, err.msg);
-        /* trace_replay_file has one failure return (hw/trace.h); a board
-         * whose memory cannot be had is not a bad trace (design 5: exit 3). */
-        return strstr(err.msg, "out of memory") ? EXIT_IO : EXIT_BAD_INPUT;
+        /* A board whose memory cannot be had is not a bad trace (design 5:
+         * exit 3). */
+        return err.nomem ? EXIT_IO : EXIT_BAD_INPUT;
     }
     return EXIT_OK;
 }
@@ -87,11 +87,10 @@ static int replay_dump_board(const trace_replay *r, int i, const char *dir)
         cli_error("%s", err);
         return EXIT_IO;
     }
-    /* read_mismatches: the replay counts them for the whole trace. */
     printf("board=%s port=0x%03X raster=%dx%d accesses=%llu read_mismatches=%llu errors=%llu\n",
            d->name, (unsigned)d->base, gc->w, gc->h,
            (unsigned long long)(gc->stats.writes + gc->stats.reads),
-           (unsigned long long)r->read_mismatches, (unsigned long long)gc->stats.errors);
+           (unsigned long long)r->board_mismatches[i], (unsigned long long)gc->stats.errors);
     return EXIT_OK;
 }
 

@@ -237,7 +237,29 @@ static void test_replay_counts_read_mismatches_and_first_line(void **state)
     assert_int_equal(r->accesses, 7);
     assert_int_equal(r->read_mismatches, 2);
     assert_int_equal(r->first_mismatch_line, 7);
+    assert_int_equal(r->board_mismatches[0], 2);
     assert_int_equal(r->gc[0].vmem[0], 0x07);
+    trace_replay_free(r);
+    free(r);
+}
+
+/* Mismatches are counted on the board whose port was read; reads of an
+ * unmapped port (0xFF) count in the total only. */
+static void test_replay_counts_mismatches_per_board(void **state)
+{
+    (void)state;
+    trace_replay *r = new_replay();
+    trace_error e;
+    assert_int_equal(replay_text("domeblend-trace 1\n"
+                                 "board A 0x300 4 4\n"
+                                 "board B 0x310 4 4\n"
+                                 "r 0x031E 0x00\n"   /* B's ID reads 0xDB */
+                                 "r 0x030E 0xDB\n"   /* A's: as recorded */
+                                 "r 0x0200 0x00\n",  /* unmapped: 0xFF */
+                                 r, &e), 0);
+    assert_int_equal(r->read_mismatches, 2);
+    assert_int_equal(r->board_mismatches[0], 0);
+    assert_int_equal(r->board_mismatches[1], 1);
     trace_replay_free(r);
     free(r);
 }
@@ -359,7 +381,7 @@ static void test_replay_errors_name_the_line_and_free_everything(void **state)
     (void)state;
     trace_replay *r = new_replay();
     for (size_t i = 0; i < sizeof replay_errors / sizeof replay_errors[0]; i++) {
-        trace_error e = {-1, "unset"};
+        trace_error e = {-1, "unset", -1};
         int rc = replay_text(replay_errors[i].text, r, &e);
         if (rc != -1 || e.line != replay_errors[i].line || !strstr(e.msg, replay_errors[i].msg))
             fail_msg("case %zu: rc %d, line %ld '%s'; want line %ld '%s'", i, rc, e.line, e.msg,
@@ -443,6 +465,7 @@ static void test_replay_out_of_memory_for_a_board_frees_everything(void **state)
     assert_int_equal(rc, -1);
     assert_int_equal(e.line, 3);
     assert_string_equal(e.msg, "board B: out of memory for 16384x16384 video memory");
+    assert_int_equal(e.nomem, 1);
     assert_int_equal(r->nboards, 0);
     assert_null(r->gc[0].vmem);
     free(r);
@@ -455,6 +478,7 @@ int main(void)
         cmocka_unit_test(test_sink_writes_one_line_per_access_like_printf),
         cmocka_unit_test(test_long_random_trace_replays_exactly),
         cmocka_unit_test(test_replay_counts_read_mismatches_and_first_line),
+        cmocka_unit_test(test_replay_counts_mismatches_per_board),
         cmocka_unit_test(test_replay_ignores_comments_blank_lines_and_crlf),
         cmocka_unit_test(test_replay_of_head_only_gives_power_on_boards),
         cmocka_unit_test(test_replay_of_datasheet_example),
