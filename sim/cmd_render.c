@@ -19,7 +19,7 @@
 static const char usage[] =
     "usage: domeblend render SCENE [-o DIR] [--poke span|pixel|auto] [--method M]\n"
     "                        [--gain memory|palette] [--trace FILE] [--input PNG|pattern]\n"
-    "                        [--from OLD_SCENE] [--json]\n"
+    "                        [--from OLD_SCENE] [--timing IO_US,FILL_PX_US] [--json]\n"
     "Blends every channel of SCENE into emulated blend boards and writes DIR/NAME.png\n"
     "(video memory, palette PNG), DIR/NAME.out.png with --input, DIR/dome.png and\n"
     "DIR/seam.png when two or more channels carry projector models. DIR (default out)\n"
@@ -31,6 +31,25 @@ typedef struct {
     render_opts o;
 } render_args;
 
+/* --timing IO_US,FILL_PX_US: the modeled ISA time's two costs. */
+static int parse_timing(const char *v, gc_timing *t)
+{
+    char io[64], px[64];
+    const char *comma = strchr(v, ',');
+    size_t n = comma ? (size_t)(comma - v) : 0;
+    if (!comma || n >= sizeof io || strlen(comma + 1) >= sizeof px) {
+        cli_error("render: --timing: '%s' is not IO_US,FILL_PX_US", v);
+        return -1;
+    }
+    memcpy(io, v, n);
+    io[n] = '\0';
+    strcpy(px, comma + 1);
+    return cli_parse_double("render: --timing IO_US", io, 0, 1e6, &t->io_us) != 0
+                   || cli_parse_double("render: --timing FILL_PX_US", px, 0, 1e6, &t->fill_px_us) != 0
+               ? -1
+               : 0;
+}
+
 static int parse_args(int argc, char **argv, render_args *a)
 {
     memset(a, 0, sizeof *a);
@@ -41,7 +60,8 @@ static int parse_args(int argc, char **argv, render_args *a)
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         int takes = strcmp(k, "-o") == 0 || strcmp(k, "--poke") == 0 || strcmp(k, "--method") == 0
                     || strcmp(k, "--trace") == 0 || strcmp(k, "--input") == 0
-                    || strcmp(k, "--from") == 0 || strcmp(k, "--gain") == 0;
+                    || strcmp(k, "--from") == 0 || strcmp(k, "--gain") == 0
+                    || strcmp(k, "--timing") == 0;
         if (takes && !v) {
             cli_error("render: %s needs a value", k);
             return -1;
@@ -51,6 +71,11 @@ static int parse_args(int argc, char **argv, render_args *a)
         else if (strcmp(k, "--input") == 0) a->input = v;
         else if (strcmp(k, "--from") == 0) a->from = v;
         else if (strcmp(k, "--json") == 0) a->json = 1;
+        else if (strcmp(k, "--timing") == 0) {
+            if (parse_timing(v, &a->o.timing) != 0)
+                return -1;
+            a->o.has_timing = 1;
+        }
         else if (strcmp(k, "--poke") == 0) {
             if (strcmp(v, "span") == 0) a->o.poke = DRV_POKE_SPAN;
             else if (strcmp(v, "pixel") == 0) a->o.poke = DRV_POKE_PIXEL;

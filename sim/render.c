@@ -60,6 +60,8 @@ int render_rig_open(render_rig *r, const scene *s, const render_opts *o,
             render_rig_close(r);
             return -1;
         }
+        if (o->has_timing)
+            d->timing = o->timing;
         if (o->gain == GAIN_IN_PALETTE)
             drv_load_ramp_palette(d, &s->ramp, s->kmax, DRV_TRIM_NONE);
         else

@@ -46,6 +46,8 @@ typedef struct {
     int override_method;    /* 1: use method below instead of the scene's */
     blend_method method;
     FILE *trace;            /* bus trace sink, or NULL */
+    int has_timing;         /* 1: use timing below, else GC_TIMING_DEFAULT */
+    gc_timing timing;       /* the modeled ISA time (docs/registers.md) */
 } render_opts;
 
 /* Seats one board per channel of s on a fresh bus (ports from the scene),

@@ -285,6 +285,19 @@ static void test_render_errors(void **state)
     expect_status(&r, 3);
     cli_check_contains(r.err, "domeblend: /dev/full: not a regular file");
     cli_result_free(&r);
+    CLI_RUN(&r, "render", s, "-o", out, "--timing", "0.5");
+    expect_status(&r, 2);
+    cli_check_contains(r.err, "--timing: '0.5' is not IO_US,FILL_PX_US");
+    cli_result_free(&r);
+    /* The modeled time is linear in both costs: halving them halves it. */
+    CLI_RUN(&r, "render", s, "-o", out);
+    expect_status(&r, 0);
+    double full = figure(r.out, "isa_ms");
+    cli_result_free(&r);
+    CLI_RUN(&r, "render", s, "-o", out, "--timing", "0.5,0.05");
+    expect_status(&r, 0);
+    assert_true(fabs(figure(r.out, "isa_ms") - full / 2) < 0.002);
+    cli_result_free(&r);
     CLI_RUN(&r, "render", "--help");
     expect_status(&r, 0);
     cli_check_contains(r.out, "usage: domeblend render SCENE");
