@@ -144,6 +144,32 @@ int cli_make_dir(const char *dir)
     return 0;
 }
 
+int cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n,
+                      const char *what, double lo, double hi, double *v)
+{
+    char buf[256];
+    if (strlen(text) >= sizeof buf) {
+        cli_error("%s: %s: value too long", cmd, opt);
+        return -1;
+    }
+    strcpy(buf, text);
+    char *part = buf;
+    for (int k = 0; k < n; k++) {
+        char *comma = strchr(part, ',');
+        if ((k < n - 1) != (comma != NULL)) {
+            cli_error("%s: %s: '%s' is not %s", cmd, opt, text, what);
+            return -1;
+        }
+        if (comma)
+            *comma = '\0';
+        if (cli_parse_double(opt, part, lo, hi, &v[k]) != 0)
+            return -1;
+        if (comma)
+            part = comma + 1;
+    }
+    return 0;
+}
+
 int cli_parse_method(const char *opt, const char *text, blend_method *m)
 {
     for (int k = BLEND_QUADRANT; k <= BLEND_NORMAL; k++)

@@ -42,6 +42,12 @@ int cli_read_file(const char *path, size_t max, char **buf, size_t *len);
 int cli_parse_int(const char *opt, const char *text, long lo, long hi, long *out);
 int cli_parse_double(const char *opt, const char *text, double lo, double hi, double *out);
 
+/* Parses n comma-separated numbers in lo..hi ("A,B,C"). 0, else prints
+ * "domeblend: CMD: OPTION: 'TEXT' is not WHAT" (or the number's own
+ * message) and returns -1. */
+int cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n,
+                      const char *what, double lo, double hi, double *v);
+
 /* Parses a method name (quadrant, octant, normal): 0, else prints
  * "domeblend: OPTION: ..." and returns -1. */
 int cli_parse_method(const char *opt, const char *text, blend_method *m);

@@ -31,25 +31,6 @@ typedef struct {
     render_opts o;
 } render_args;
 
-/* --timing IO_US,FILL_PX_US: the modeled ISA time's two costs. */
-static int parse_timing(const char *v, gc_timing *t)
-{
-    char io[64], px[64];
-    const char *comma = strchr(v, ',');
-    size_t n = comma ? (size_t)(comma - v) : 0;
-    if (!comma || n >= sizeof io || strlen(comma + 1) >= sizeof px) {
-        cli_error("render: --timing: '%s' is not IO_US,FILL_PX_US", v);
-        return -1;
-    }
-    memcpy(io, v, n);
-    io[n] = '\0';
-    strcpy(px, comma + 1);
-    return cli_parse_double("render: --timing IO_US", io, 0, 1e6, &t->io_us) != 0
-                   || cli_parse_double("render: --timing FILL_PX_US", px, 0, 1e6, &t->fill_px_us) != 0
-               ? -1
-               : 0;
-}
-
 static int parse_args(int argc, char **argv, render_args *a)
 {
     memset(a, 0, sizeof *a);
@@ -72,8 +53,10 @@ static int parse_args(int argc, char **argv, render_args *a)
         else if (strcmp(k, "--from") == 0) a->from = v;
         else if (strcmp(k, "--json") == 0) a->json = 1;
         else if (strcmp(k, "--timing") == 0) {
-            if (parse_timing(v, &a->o.timing) != 0)
+            double t[2];
+            if (cli_parse_doubles("render", "--timing", v, 2, "IO_US,FILL_PX_US", 0, 1e6, t) != 0)
                 return -1;
+            a->o.timing = (gc_timing){t[0], t[1]};
             a->o.has_timing = 1;
         }
         else if (strcmp(k, "--poke") == 0) {

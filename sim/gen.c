@@ -286,32 +286,6 @@ static const char gen_usage[] =
     "\n"
     "See docs/dome-model.md.\n";
 
-/* "X,Y,Z" into v[3]. 0, or -1 with a message. */
-static int gen_parse_triple(const char *opt, const char *text, double lo, double hi, double v[3])
-{
-    char buf[256];
-    if (strlen(text) >= sizeof buf) {
-        cli_error("gen: %s: value too long", opt);
-        return -1;
-    }
-    strcpy(buf, text);
-    char *part = buf;
-    for (int k = 0; k < 3; k++) {
-        char *comma = strchr(part, ',');
-        if ((k < 2) != (comma != NULL)) {
-            cli_error("gen: %s: '%s' is not three numbers A,B,C", opt, text);
-            return -1;
-        }
-        if (comma)
-            *comma = '\0';
-        if (cli_parse_double(opt, part, lo, hi, &v[k]) != 0)
-            return -1;
-        if (comma)
-            part = comma + 1;
-    }
-    return 0;
-}
-
 /* EXIT_OK, or EXIT_BAD_INPUT with a message; *help set for --help. */
 static int gen_parse_args(int argc, char **argv, dome_gen_opts *o, const char **out, int *help)
 {
@@ -354,9 +328,9 @@ static int gen_parse_args(int argc, char **argv, dome_gen_opts *o, const char **
         case 2: rc = cli_parse_double(a, v, 1e-6, 1e6, &o->radius); break;
         case 3: rc = cli_parse_double(a, v, 1e-6, 89.999999, &o->band); break;
         case 4: rc = cli_parse_double(a, v, 360.0 / SCENE_MAX_ROWS, 90.0, &o->step); break;
-        case 5: rc = gen_parse_triple(a, v, -0.999999, 0.999999, o->offset); break;
+        case 5: rc = cli_parse_doubles("gen", a, v, 3, "three numbers A,B,C", -0.999999, 0.999999, o->offset); break;
         case 6: rc = cli_parse_double(a, v, -89.999999, 89.999999, &o->tilt); break;
-        case 7: rc = gen_parse_triple(a, v, -1e5, 1e5, o->drift); break;
+        case 7: rc = cli_parse_doubles("gen", a, v, 3, "three numbers A,B,C", -1e5, 1e5, o->drift); break;
         default: *out = v; break;
         }
         if (rc != 0)
