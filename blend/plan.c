@@ -537,15 +537,15 @@ static double ramp_piece(const line_eval *le, int seg, double *x0, double *t0,
     return x1;
 }
 
-/* Positions t of the band pixels a..b-1 into t[]: the linear ramp through
- * the knots (the continuous case 2/3 reading), or (BLEND_NORMAL) the
- * distance ratio. */
-static void line_positions(const line_eval *le, blend_method m, double yj,
-                           int32_t a, int32_t b, double *t)
+/* BLEND_NORMAL: positions t of the band pixels a..b-1 into t[], the
+ * distance ratio; where the line lacks the bounds for it, the linear ramp
+ * through the knots (as line_levels_linear). */
+static void line_positions_normal(const line_eval *le, double yj, int32_t a, int32_t b,
+                                  double *t)
 {
     const region_ctx *r = le->region;
     int seg = 0, kco = -1, kci = -1;
-    int normal = m == BLEND_NORMAL && le->bo.ok && (le->bi.ok || r);
+    int normal = le->bo.ok && (le->bi.ok || r);
     bound co, ci;
     double x0, t0, slope, x1 = ramp_piece(le, 0, &x0, &t0, &slope);
     for (int32_t xs = a; xs < b; xs++) {
@@ -565,7 +565,7 @@ static void line_positions(const line_eval *le, blend_method m, double yj,
 }
 
 /* The linear ramp through the knots (quadrant, octant) straight to levels:
- * the same positions as line_positions, in one pass without the buffer
+ * the same positions as line_positions_normal's fallback, in one pass without the buffer
  * (the hot loop of the planner: one multiply-add, a rounding and a table
  * load per band pixel). */
 static void line_levels_linear(const line_eval *le, int32_t a, int32_t b,
@@ -604,7 +604,7 @@ static int line_emit(blend_plan *p, const blend_channel *ch,
             return -1;
         uint8_t *v = p->vals + p->nvals;
         if (ch->method == BLEND_NORMAL) {
-            line_positions(le, ch->method, yj, a, b, tbuf);
+            line_positions_normal(le, yj, a, b, tbuf);
             int qmax = 0;
             for (size_t k = 0; k < len; k++) {
                 /* Monotone along the line whatever the geometry: the

@@ -50,7 +50,6 @@ void drv_close(drv_board *d)
 void drv_reset(drv_board *d)
 {
     drv_out(d, GC_REG_CTRL, GC_CTRL_RESET);
-    drv_forget_regs(d);
     /* Power-on values are documented: registers 0, memory 0. */
     d->reg_x = d->reg_y = d->reg_xend = 0;
     memset(d->shadow, 0, (size_t)d->w * (size_t)d->h);
