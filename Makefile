@@ -36,7 +36,7 @@ CFLAGS  += -std=c11 -Wall -Wextra -Werror $(OPT) -I. -D_POSIX_C_SOURCE=200809L \
            -DDOMEBLEND_VERSION='"$(VERSION)"' -MMD -MP
 LDLIBS  := -lm
 
-LIB_SRC := $(wildcard blend/*.c hw/*.c driver/*.c) $(filter-out sim/main.c,$(wildcard sim/*.c))
+LIB_SRC := $(wildcard base/*.c blend/*.c hw/*.c driver/*.c) $(filter-out sim/main.c,$(wildcard sim/*.c))
 LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
