@@ -1,9 +1,14 @@
 # domeblend — the only build entry point.
-#   make            build/domeblend and build/libdomeblend.a
-#   make check      build and run every test (SAN=1: ASan + UBSan; VALGRIND=1)
-#   make demo       render fixtures/dome-2e6.scene into out/
+#   make            build/domeblend, build/libdomeblend.a (the installed blend
+#                   stack: base, hw, driver, blend) and build/libdomesim.a (the
+#                   simulator's parts, internal: the command and the tests)
+#   make deps       install the Debian build dependencies (as root) or say which
+#   make check      deps, then build and run every test (SAN=1: ASan + UBSan;
+#                   VALGRIND=1: the end-to-end tests under valgrind)
+#   make demo       deps, then render fixtures/dome-2e6.scene into out/
 #   make bench      benchmark figures;  make report: error against run time
 #   make install PREFIX=/usr/local DESTDIR=
+# A user's CFLAGS are added to the build's flags, never replace them.
 VERSION := 0.1.0
 PREFIX  ?= /usr/local
 DESTDIR ?=
@@ -19,49 +24,59 @@ OPT     := -O2 -g
 endif
 
 CC      ?= cc
-# Every goal but clean needs the Debian dependencies (installed as root).
-ifneq ($(MAKECMDGOALS),clean)
-DEPS_OK := $(shell sh mk/deps.sh >&2 && echo yes)
-ifneq ($(DEPS_OK),yes)
-$(error build dependencies missing (see above))
-endif
-endif
-PNG_CFLAGS := $(shell pkg-config --cflags libpng)
-PNG_LIBS   := $(shell pkg-config --libs libpng)
-CMOCKA_CFLAGS := $(shell pkg-config --cflags cmocka)
-CMOCKA_LIBS   := $(shell pkg-config --libs cmocka)
-
 CFLAGS  ?=
-CFLAGS  += -std=c11 -Wall -Wextra -Werror $(OPT) -I. -D_POSIX_C_SOURCE=200809L \
-           -DDOMEBLEND_VERSION='"$(VERSION)"' -MMD -MP
+# Recursive on purpose: pkg-config runs when a recipe needs the flags (after
+# `make deps`), never while make reads this file.
+PNG_CFLAGS    = $(shell pkg-config --cflags libpng 2>/dev/null)
+PNG_LIBS      = $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng)
+CMOCKA_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
+CMOCKA_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
+DB_CFLAGS := -std=c11 -Wall -Wextra -Werror $(OPT) -I. -D_POSIX_C_SOURCE=200809L \
+             -DDOMEBLEND_VERSION='"$(VERSION)"' -MMD -MP
 LDLIBS  := -lm
 
-LIB_SRC := $(wildcard base/*.c blend/*.c hw/*.c driver/*.c) $(filter-out sim/main.c,$(wildcard sim/*.c))
-LIB_OBJ := $(LIB_SRC:%.c=$(BUILD)/obj/%.o)
+CORE_SRC := $(wildcard base/*.c hw/*.c driver/*.c blend/*.c)
+SIM_SRC  := $(filter-out sim/cli/main.c,$(wildcard sim/io/*.c sim/optics/*.c sim/rig/*.c sim/cli/*.c))
+LIB_SRC  := $(CORE_SRC) $(SIM_SRC)
+CORE_OBJ := $(CORE_SRC:%.c=$(BUILD)/obj/%.o)
+SIM_OBJ  := $(SIM_SRC:%.c=$(BUILD)/obj/%.o)
+CORE_LIB := $(BUILD)/libdomeblend.a
+SIM_LIB  := $(BUILD)/libdomesim.a
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_HELPER_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(wildcard tests/support/*.c))
+ALL_OBJ  := $(CORE_OBJ) $(SIM_OBJ) $(BUILD)/obj/sim/cli/main.o $(TEST_HELPER_OBJ) \
+            $(TEST_SRC:%.c=$(BUILD)/obj/%.o)
+# Objects are kept (a second `make check` compiles nothing).
+.SECONDARY: $(ALL_OBJ)
 
-.PHONY: all check demo bench report install clean
-all: $(BUILD)/domeblend $(BUILD)/libdomeblend.a
+.PHONY: all deps check check-run demo demo-run bench report install clean
+all: $(BUILD)/domeblend $(CORE_LIB)
 
-$(BUILD)/obj/sim/%.o: CFLAGS += $(PNG_CFLAGS)
-$(BUILD)/obj/tests/%.o: CFLAGS += $(CMOCKA_CFLAGS) $(PNG_CFLAGS)
+deps:
+	@sh mk/deps.sh
+
+$(BUILD)/obj/sim/%.o: XCFLAGS = $(PNG_CFLAGS)
+$(BUILD)/obj/tests/%.o: XCFLAGS = $(CMOCKA_CFLAGS) $(PNG_CFLAGS)
 
 $(BUILD)/obj/%.o: %.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -c $< -o $@
+	$(CC) $(DB_CFLAGS) $(XCFLAGS) $(CFLAGS) -c $< -o $@
 
-$(BUILD)/libdomeblend.a: $(LIB_OBJ)
+$(CORE_LIB): $(CORE_OBJ)
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $^
 
-$(BUILD)/domeblend: $(BUILD)/obj/sim/main.o $(BUILD)/libdomeblend.a
-	$(CC) $(CFLAGS) -o $@ $^ $(PNG_LIBS) $(LDLIBS)
-
-$(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_HELPER_OBJ) $(BUILD)/libdomeblend.a
+$(SIM_LIB): $(SIM_OBJ)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(PNG_LIBS) $(LDLIBS)
+	rm -f $@ && ar rcs $@ $^
+
+$(BUILD)/domeblend: $(BUILD)/obj/sim/cli/main.o $(SIM_LIB) $(CORE_LIB)
+	$(CC) $(DB_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) $(LDLIBS)
+
+$(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_HELPER_OBJ) $(SIM_LIB) $(CORE_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(DB_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(PNG_LIBS) $(LDLIBS)
 
 # Every test binary runs from the top folder; the CLI tests find the binary
 # through DOMEBLEND. One line per binary, then a closing count.
@@ -69,7 +84,9 @@ $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_HELPER_OBJ) $(BUILD)/libdomeblen
 # process they start under valgrind memcheck (errors and definite leaks fail).
 E2E_TESTS := $(filter $(BUILD)/tests/test_cli $(BUILD)/tests/test_render $(BUILD)/tests/test_limits,$(TEST_BIN))
 CHECK_BIN := $(if $(filter 1,$(VALGRIND)),$(E2E_TESTS),$(TEST_BIN))
-check: $(TEST_BIN) $(BUILD)/domeblend
+check: deps
+	@$(MAKE) --no-print-directory check-run
+check-run: $(TEST_BIN) $(BUILD)/domeblend
 	@if [ "$(VALGRIND)" = 1 ]; then sh mk/deps.sh valgrind || exit 1; fi; \
 	pass=0; fail=0; \
 	for t in $(CHECK_BIN); do \
@@ -80,7 +97,9 @@ check: $(TEST_BIN) $(BUILD)/domeblend
 	echo "$$pass passed, $$fail failed"; [ $$fail = 0 ]
 
 # The thesis' method as the scene asks, then the normal method beside it.
-demo: $(BUILD)/domeblend
+demo: deps
+	@$(MAKE) --no-print-directory demo-run
+demo-run: $(BUILD)/domeblend
 	@mkdir -p out/normal
 	$(BUILD)/domeblend render fixtures/dome-2e6.scene -o out --input pattern
 	$(BUILD)/domeblend render fixtures/dome-2e6.scene -o out/normal --method normal --input pattern
@@ -92,15 +111,14 @@ report: $(BUILD)/domeblend
 	@sh mk/deps.sh gnuplot
 	$(BUILD)/domeblend report -o out/report
 
+# The installed library is the blend stack alone: no libpng, no simulator.
+CORE_HDR := base/status.h blend/blend.h blend/scene.h hw/isa.h hw/gc.h hw/vmb.h hw/trace.h \
+            driver/driver.h
 install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
-	    $(DESTDIR)$(PREFIX)/include/domeblend/blend $(DESTDIR)$(PREFIX)/include/domeblend/hw \
-	    $(DESTDIR)$(PREFIX)/include/domeblend/driver
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	for h in $(CORE_HDR); do install -D -m 644 $$h $(DESTDIR)$(PREFIX)/include/domeblend/$$h; done
 	install -m 755 $(BUILD)/domeblend $(DESTDIR)$(PREFIX)/bin/
-	install -m 644 $(BUILD)/libdomeblend.a $(DESTDIR)$(PREFIX)/lib/
-	install -m 644 blend/blend.h blend/scene.h $(DESTDIR)$(PREFIX)/include/domeblend/blend/
-	install -m 644 hw/isa.h hw/gc.h hw/vmb.h hw/trace.h $(DESTDIR)$(PREFIX)/include/domeblend/hw/
-	install -m 644 driver/driver.h $(DESTDIR)$(PREFIX)/include/domeblend/driver/
+	install -m 644 $(CORE_LIB) $(DESTDIR)$(PREFIX)/lib/
 	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' mk/domeblend.pc.in \
 	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/domeblend.pc
 

@@ -11,7 +11,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "sim/atomic.h"
+#include "sim/io/atomic.h"
 #include "tests/support/tmpdir.h"
 
 /* The whole content of path; fails the test when unreadable. */

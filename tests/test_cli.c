@@ -14,7 +14,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "sim/png.h"
+#include "sim/io/png.h"
 #include "tests/support/cli_check.h"
 #include "tests/support/tmpdir.h"
 
@@ -33,7 +33,7 @@ static const char *make_png(const tmpdir *t, const char *name, int w, int h,
         grey[i] = (gc_rgb){(uint8_t)i, (uint8_t)i, (uint8_t)i};
     char err[512] = "";
     tmpdir_file(t, name, buf, cap);
-    assert_int_equal(png_write_indexed(buf, w, h, idx, pal ? pal : grey, err, sizeof err), 0);
+    assert_int_equal(pngio_write_indexed(buf, w, h, idx, pal ? pal : grey, err, sizeof err), 0);
     free(idx);
     return buf;
 }
@@ -54,10 +54,10 @@ static uint8_t ramp_changed(int x, int y)
 }
 
 /* Reads path with png_read; fails the test with its message if it cannot. */
-static void read_ok(const char *path, sim_png_image *img)
+static void read_ok(const char *path, pngio_image *img)
 {
     char err[512] = "";
-    if (png_read(path, img, err, sizeof err) != 0)
+    if (pngio_read(path, img, err, sizeof err) != 0)
         fail_msg("%s", err);
 }
 
@@ -230,7 +230,7 @@ static void test_diff_refuses_an_rgb_png(void **state)
     make_png(t, "a.png", 2, 2, ramp, NULL, a, sizeof a);
     uint8_t rgb[12] = {0};
     tmpdir_file(t, "rgb.png", b, sizeof b);
-    assert_int_equal(png_write_rgb(b, 2, 2, rgb, err, sizeof err), 0);
+    assert_int_equal(pngio_write_rgb(b, 2, 2, rgb, err, sizeof err), 0);
     cli_result r;
     CLI_RUN(&r, "diff", a, b);
     assert_int_equal(r.status, 2);
@@ -286,7 +286,7 @@ static void test_diff_writes_the_difference_image(void **state)
     assert_int_equal(r.status, 1);
     cli_result_free(&r);
 
-    sim_png_image img;
+    pngio_image img;
     read_ok(d, &img);
     assert_non_null(img.rgb);
     assert_int_equal(img.w, 8);
@@ -301,7 +301,7 @@ static void test_diff_writes_the_difference_image(void **state)
     assert_true(far[0] > near[0]);
     assert_int_equal(near[1], 0);
     assert_int_equal(far[2], 0);
-    sim_png_image_free(&img);
+    pngio_image_free(&img);
 }
 
 static void test_diff_that_cannot_write_its_image_exits_3(void **state)
@@ -371,7 +371,7 @@ static void test_replay_writes_each_boards_video_memory_and_palette(void **state
     assert_int_equal(r.errlen, 0);
     cli_result_free(&r);
 
-    sim_png_image img;
+    pngio_image img;
     snprintf(png, sizeof png, "%s/A.png", dir);
     read_ok(png, &img);
     assert_int_equal(img.w, 8);
@@ -386,13 +386,13 @@ static void test_replay_writes_each_boards_video_memory_and_palette(void **state
     assert_int_equal(img.pal[5].g, 20);
     assert_int_equal(img.pal[5].b, 30);
     assert_int_equal(img.pal[6].r, 6);  /* the power-on grey ramp elsewhere */
-    sim_png_image_free(&img);
+    pngio_image_free(&img);
 
     snprintf(png, sizeof png, "%s/B.png", dir);
     read_ok(png, &img);
     uint8_t want_b[8] = {0, 0, 0, 0, 0, 0xAA, 0, 0};
     assert_memory_equal(img.idx, want_b, sizeof want_b);
-    sim_png_image_free(&img);
+    pngio_image_free(&img);
 }
 
 static void test_replay_reads_a_trace_from_stdin(void **state)

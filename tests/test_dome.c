@@ -15,8 +15,13 @@
 
 #include <cmocka.h>
 
-#include "sim/cmd.h"
-#include "sim/dome.h"
+#include "sim/io/file.h"
+#include "sim/cli/cmd.h"
+#include "sim/optics/projector.h"
+#include "sim/optics/reference.h"
+#include "sim/optics/seam.h"
+#include "sim/optics/pattern.h"
+#include "sim/optics/scenegen.h"
 
 /* ---- helpers */
 
@@ -626,7 +631,7 @@ static void fixture_is_the_default_gen_scene(void **state)
     dome_gen_defaults(&o);
     size_t len, flen;
     char *want = gen_text(&o, &len), *got;
-    assert_int_equal(cli_read_file("fixtures/dome-2e6.scene", 1 << 20, &got, &flen), 0);
+    assert_int_equal(file_read_all("fixtures/dome-2e6.scene", 1 << 20, &got, &flen), 0);
     assert_int_equal(flen, len);
     assert_memory_equal(got, want, len);
     free(want);

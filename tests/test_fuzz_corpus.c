@@ -15,7 +15,8 @@
 
 #include <cmocka.h>
 
-#include "sim/cmd.h"
+#include "sim/io/file.h"
+#include "sim/cli/cmd.h"
 
 #define LLVMFuzzerTestOneInput fuzz_scene_one
 #include "fuzz/fuzz_scene.c"
@@ -45,7 +46,7 @@ static int replay_dir(const char *dir, fuzz_fn fn)
         snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
         char *buf;
         size_t len;
-        assert_int_equal(cli_read_file(path, 1u << 24, &buf, &len), 0);
+        assert_int_equal(file_read_all(path, 1u << 24, &buf, &len), 0);
         assert_int_equal(fn((const uint8_t *)buf, len), 0);
         free(buf);
         n++;

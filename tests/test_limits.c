@@ -32,7 +32,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include "sim/png.h"
+#include "sim/io/png.h"
 #include "tests/support/cli_check.h"
 #include "tests/support/tmpdir.h"
 
@@ -512,12 +512,12 @@ static void replay_long(const tmpdir *t, long nlines, cli_result *r)
     cli_check_contains(r->out, want);
     assert_int_equal(r->errlen, 0);
     snprintf(png, sizeof png, "%s/A.png", out);
-    sim_png_image img;
+    pngio_image img;
     char err[512];
-    if (png_read(png, &img, err, sizeof err) != 0)
+    if (pngio_read(png, &img, err, sizeof err) != 0)
         fail_msg("%s", err);
     assert_memory_equal(img.idx, vmem, sizeof vmem);
-    sim_png_image_free(&img);
+    pngio_image_free(&img);
     remove(path);
 }
 
@@ -826,11 +826,11 @@ static void make_input(const error_case *c, make_kind k, const char *path)
         write_two_channel_scene(path, 4096, 255);
         return;
     case MK_PNG_RGB:
-        if (png_write_rgb(path, 64, 64, idx, err, sizeof err) != 0)
+        if (pngio_write_rgb(path, 64, 64, idx, err, sizeof err) != 0)
             fail_msg("%s", err);
         return;
     default:
-        if (png_write_indexed(path, k == MK_PNG32 ? 32 : 64, k == MK_PNG32 ? 32 : 64, idx, pal, err,
+        if (pngio_write_indexed(path, k == MK_PNG32 ? 32 : 64, k == MK_PNG32 ? 32 : 64, idx, pal, err,
                               sizeof err) != 0)
             fail_msg("%s", err);
         if (k != MK_PNG64 && k != MK_PNG32)

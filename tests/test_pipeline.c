@@ -16,9 +16,9 @@
 #include <cmocka.h>
 
 #include "hw/vmb.h"
-#include "sim/cmd.h"
-#include "sim/dome.h"
-#include "sim/render.h"
+#include "sim/cli/cmd.h"
+#include "sim/optics/scenegen.h"
+#include "sim/rig/render.h"
 
 static const blend_ramp ramps[] = {
     {BLEND_RAMP_LINEAR, 160, 1, 1, 0.5},

@@ -9,7 +9,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-/* libpng first: sim/png.h then leaves out its png_image aliases. */
+/* libpng first: sim/png.h then leaves out its pngio_image aliases. */
 #include <png.h>
 
 #include <errno.h>
@@ -18,7 +18,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "sim/png.h"
+#include "sim/io/png.h"
 #include "tests/support/tmpdir.h"
 
 /* ---- fixtures ---------------------------------------------------------- */
@@ -167,23 +167,23 @@ static void write_sample_indexed(const char *path, int w, int h)
     make_palette(pal);
     uint8_t *idx = make_indices(w, h);
     char err[512] = "";
-    assert_int_equal(png_write_indexed(path, w, h, idx, pal, err, sizeof err), 0);
+    assert_int_equal(pngio_write_indexed(path, w, h, idx, pal, err, sizeof err), 0);
     free(idx);
 }
 
 /* Reads path with png_read; fails the test with its message if it cannot. */
-static void read_ok(const char *path, sim_png_image *img)
+static void read_ok(const char *path, pngio_image *img)
 {
     char err[512] = "";
-    if (png_read(path, img, err, sizeof err) != 0)
+    if (pngio_read(path, img, err, sizeof err) != 0)
         fail_msg("%s", err);
 }
 
 static void assert_read_fails(const char *path, const char *msg)
 {
-    sim_png_image img;
+    pngio_image img;
     char err[512] = "";
-    assert_int_equal(png_read(path, &img, err, sizeof err), -1);
+    assert_int_equal(pngio_read(path, &img, err, sizeof err), -1);
     assert_non_null(strstr(err, path));
     if (msg && !strstr(err, msg))
         fail_msg("'%s' does not say '%s'", err, msg);
@@ -228,7 +228,7 @@ static void test_indexed_round_trip_through_png_read(void **state)
     char path[1024];
     tmpdir_file(t, "rt.png", path, sizeof path);
     write_sample_indexed(path, 64, 3);
-    sim_png_image img;
+    pngio_image img;
     read_ok(path, &img);
     assert_int_equal(img.w, 64);
     assert_int_equal(img.h, 3);
@@ -241,7 +241,7 @@ static void test_indexed_round_trip_through_png_read(void **state)
     uint8_t *idx = make_indices(64, 3);
     assert_memory_equal(img.idx, idx, 64 * 3);
     free(idx);
-    sim_png_image_free(&img);
+    pngio_image_free(&img);
     assert_null(img.idx);
 }
 
@@ -254,7 +254,7 @@ static void test_rgb_round_trip(void **state)
     uint8_t rgb[5 * 7 * 3];
     for (size_t i = 0; i < sizeof rgb; i++)
         rgb[i] = (uint8_t)(i * 29 + 3);
-    assert_int_equal(png_write_rgb(path, w, h, rgb, err, sizeof err), 0);
+    assert_int_equal(pngio_write_rgb(path, w, h, rgb, err, sizeof err), 0);
 
     raw_png r;
     raw_read(path, &r);
@@ -263,14 +263,14 @@ static void test_rgb_round_trip(void **state)
     assert_memory_equal(r.rows, rgb, sizeof rgb);
     free(r.rows);
 
-    sim_png_image img;
+    pngio_image img;
     read_ok(path, &img);
     assert_null(img.idx);
     assert_non_null(img.rgb);
     assert_int_equal(img.w, w);
     assert_int_equal(img.h, h);
     assert_memory_equal(img.rgb, rgb, sizeof rgb);
-    sim_png_image_free(&img);
+    pngio_image_free(&img);
 }
 
 static void test_write_refuses_bad_sizes_and_creates_nothing(void **state)
@@ -281,10 +281,10 @@ static void test_write_refuses_bad_sizes_and_creates_nothing(void **state)
     uint8_t px[3] = {0};
     gc_rgb pal[256];
     make_palette(pal);
-    assert_int_equal(png_write_indexed(path, 0, 1, px, pal, err, sizeof err), -1);
+    assert_int_equal(pngio_write_indexed(path, 0, 1, px, pal, err, sizeof err), -1);
     assert_non_null(strstr(err, "0x1"));
-    assert_int_equal(png_write_rgb(path, 1, 16385, px, err, sizeof err), -1);
-    assert_int_equal(png_write_rgb(path, 1, 1, NULL, err, sizeof err), -1);
+    assert_int_equal(pngio_write_rgb(path, 1, 16385, px, err, sizeof err), -1);
+    assert_int_equal(pngio_write_rgb(path, 1, 1, NULL, err, sizeof err), -1);
     assert_int_equal(tmpdir_count(t, ""), 0);
 }
 
@@ -296,7 +296,7 @@ static void test_write_into_missing_folder_fails_and_leaves_no_file(void **state
     uint8_t idx[4] = {1, 2, 3, 4};
     gc_rgb pal[256];
     make_palette(pal);
-    assert_int_equal(png_write_indexed(path, 2, 2, idx, pal, err, sizeof err), -1);
+    assert_int_equal(pngio_write_indexed(path, 2, 2, idx, pal, err, sizeof err), -1);
     assert_non_null(strstr(err, strerror(ENOENT)));
     assert_int_equal(tmpdir_count(t, ""), 0);
 }
@@ -308,7 +308,7 @@ static void test_write_onto_a_directory_fails_and_leaves_it(void **state)
     tmpdir_file(t, "dir.png", path, sizeof path);
     assert_int_equal(mkdir(path, 0777), 0);
     uint8_t rgb[12] = {0};
-    assert_int_equal(png_write_rgb(path, 2, 2, rgb, err, sizeof err), -1);
+    assert_int_equal(pngio_write_rgb(path, 2, 2, rgb, err, sizeof err), -1);
     struct stat st;
     assert_int_equal(stat(path, &st), 0);
     assert_true(S_ISDIR(st.st_mode));
@@ -337,7 +337,7 @@ static void test_failed_write_keeps_the_older_file_byte_identical(void **state)
     }
     tmpdir_fsize lim;
     assert_int_equal(tmpdir_fsize_limit(&lim, 8192), 0);
-    int rc = png_write_rgb(path, w, h, rgb, err, sizeof err);
+    int rc = pngio_write_rgb(path, w, h, rgb, err, sizeof err);
     tmpdir_fsize_restore(&lim);
     free(rgb);
 
@@ -429,13 +429,13 @@ static void test_read_accepts_the_largest_width(void **state)
     char path[1024];
     tmpdir_file(t, "wide.png", path, sizeof path);
     write_sample_indexed(path, 16384, 1);
-    sim_png_image img;
+    pngio_image img;
     read_ok(path, &img);
     assert_int_equal(img.w, 16384);
     uint8_t *idx = make_indices(16384, 1);
     assert_memory_equal(img.idx, idx, 16384);
     free(idx);
-    sim_png_image_free(&img);
+    pngio_image_free(&img);
 }
 
 static void test_low_bit_depth_palettes_read_as_stored_indices(void **state)
@@ -456,7 +456,7 @@ static void test_low_bit_depth_palettes_read_as_stored_indices(void **state)
         tmpdir_file(t, "low.png", path, sizeof path);
         raw_write(path, &s);
 
-        sim_png_image img;
+        pngio_image img;
         read_ok(path, &img);
         assert_non_null(img.idx);
         assert_int_equal(img.npal, n);
@@ -466,7 +466,7 @@ static void test_low_bit_depth_palettes_read_as_stored_indices(void **state)
             assert_int_equal(img.pal[i].g, plte[i].green);
             assert_int_equal(img.pal[i].b, plte[i].blue);
         }
-        sim_png_image_free(&img);
+        pngio_image_free(&img);
     }
 }
 
@@ -476,14 +476,14 @@ static void assert_reads_as_rgb(tmpdir *t, const raw_spec *s, const uint8_t *wan
     char path[1024];
     tmpdir_file(t, "conv.png", path, sizeof path);
     raw_write(path, s);
-    sim_png_image img;
+    pngio_image img;
     read_ok(path, &img);
     assert_null(img.idx);
     assert_non_null(img.rgb);
     assert_int_equal(img.w, s->w);
     assert_int_equal(img.h, s->h);
     assert_memory_equal(img.rgb, want, (size_t)s->w * s->h * 3);
-    sim_png_image_free(&img);
+    pngio_image_free(&img);
 }
 
 static void test_gray_reads_as_rgb(void **state)
@@ -550,11 +550,11 @@ static void test_interlaced_palette_image_reads_whole(void **state)
     char path[1024];
     tmpdir_file(t, "ilace.png", path, sizeof path);
     raw_write(path, &s);
-    sim_png_image img;
+    pngio_image img;
     read_ok(path, &img);
     assert_int_equal(img.npal, 200);
     assert_memory_equal(img.idx, idx, sizeof idx);
-    sim_png_image_free(&img);
+    pngio_image_free(&img);
 }
 
 int main(void)

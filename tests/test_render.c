@@ -19,9 +19,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "sim/cmd.h"
-#include "sim/png.h"
-#include "sim/render.h"
+#include "sim/cli/cmd.h"
+#include "sim/io/png.h"
+#include "sim/rig/render.h"
 #include "tests/support/cli_check.h"
 #include "tests/support/tmpdir.h"
 
@@ -88,15 +88,15 @@ static void test_render_pngs_hold_board_memory(void **state)
     assert_int_equal(render_blend(&rig, &s, &o, 0, err, sizeof err), 0);
     for (int c = 0; c < s.nch; c++) {
         snprintf(png, sizeof png, "%s/%s.png", out, s.ch[c].name);
-        png_image img;
-        assert_int_equal(png_read(png, &img, err, sizeof err), 0);
+        pngio_image img;
+        assert_int_equal(pngio_read(png, &img, err, sizeof err), 0);
         assert_int_equal(img.w, s.w);
         assert_int_equal(img.h, s.h);
         assert_non_null(img.idx);
         assert_int_equal(img.npal, 256);
         assert_memory_equal(img.idx, rig.gc[c].vmem, (size_t)s.w * s.h);
         assert_memory_equal(img.pal, rig.gc[c].pal, sizeof img.pal);
-        png_image_free(&img);
+        pngio_image_free(&img);
     }
     render_rig_close(&rig);
     scene_free(&s);

@@ -26,9 +26,12 @@
 
 #include <cmocka.h>
 
-#include "sim/cmd.h"
-#include "sim/dome.h"
-#include "sim/render.h"
+#include "sim/io/file.h"
+#include "sim/cli/cmd.h"
+#include "sim/optics/projector.h"
+#include "sim/optics/reference.h"
+#include "sim/optics/scenegen.h"
+#include "sim/rig/render.h"
 
 #define STAB_DIR "fixtures/stability"
 #define STAB_NMETHODS 3
@@ -87,7 +90,7 @@ static void stab_read_expect(const char *path, stab_expect *ex)
     char *text;
     size_t len;
     memset(ex, 0, sizeof *ex);
-    if (cli_read_file(path, 1 << 20, &text, &len) != 0)
+    if (file_read_all(path, 1 << 20, &text, &len) != 0)
         fail_msg("%s: cannot read", path);
     int expects = 0;
     for (char *line = text; line && *line;) {

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-#include "sim/png.h"
+#include "sim/io/png.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -21,10 +21,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     fwrite(data, 1, size, f);
     fclose(f);
-    png_image img;
+    pngio_image img;
     char err[256];
-    if (png_read(path, &img, err, sizeof err) == 0)
-        png_image_free(&img);
+    if (pngio_read(path, &img, err, sizeof err) == 0)
+        pngio_image_free(&img);
     unlink(path);
     return 0;
 }

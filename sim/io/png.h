@@ -1,7 +1,7 @@
 /*
- * sim/png.h — PNG files through libpng: 8-bit palette images (video memory
+ * sim/io/png.h — PNG files through libpng: 8-bit palette images (video memory
  * dumps) and 8-bit RGB images (multiplier output, dome and seam views).
- * Files are written whole or not at all (sim/atomic.h).
+ * Files are written whole or not at all (sim/io/atomic.h).
  *
  * Every err message begins with the file's path ("out/A.png: truncated"),
  * ready for cli_error("%s", err).
@@ -16,11 +16,11 @@
 
 /* Writes an indexed PNG: w x h indices, PLTE = pal (256 entries). Returns 0,
  * or -1 with err (the file is then not created, an older one untouched). */
-int png_write_indexed(const char *path, int w, int h, const uint8_t *idx,
+int pngio_write_indexed(const char *path, int w, int h, const uint8_t *idx,
                       const gc_rgb pal[256], char *err, size_t errlen);
 
 /* Writes an RGB PNG from w*h*3 bytes. Same contract. */
-int png_write_rgb(const char *path, int w, int h, const uint8_t *rgb,
+int pngio_write_rgb(const char *path, int w, int h, const uint8_t *rgb,
                   char *err, size_t errlen);
 
 /* An image read back. For an indexed file: idx (w*h) and pal (npal entries);
@@ -31,21 +31,11 @@ typedef struct {
     gc_rgb pal[256];
     int npal;
     uint8_t *rgb;
-} sim_png_image;
+} pngio_image;
 
 /* Reads path. Returns 0; -1 on a bad or unreadable file (err says which),
  * *img then owning nothing. Refuses images over 16384 x 16384. */
-int png_read(const char *path, sim_png_image *img, char *err, size_t errlen);
-void sim_png_image_free(sim_png_image *img);
-
-/* The first names of the two above. libpng's own <png.h> declares a
- * png_image type and an exported png_image_free function (its simplified
- * API), so the library cannot define them; they remain as aliases for code
- * that does not include <png.h>. A file that needs both includes <png.h>
- * first and uses the sim_ names. */
-#ifndef PNG_H
-typedef sim_png_image png_image;
-static inline void png_image_free(png_image *img) { sim_png_image_free(img); }
-#endif
+int pngio_read(const char *path, pngio_image *img, char *err, size_t errlen);
+void pngio_image_free(pngio_image *img);
 
 #endif

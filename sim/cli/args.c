@@ -1,10 +1,10 @@
 /* sim/args.c — the option scanner of diff and replay (sim/args.h). */
-#include "sim/args.h"
+#include "sim/cli/args.h"
 
 #include <stdio.h>
 #include <string.h>
 
-#include "sim/cmd.h"
+#include "sim/cli/cmd.h"
 
 static const args_opt *args_find(const args_opt *opts, int nopts, const char *s)
 {

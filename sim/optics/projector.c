@@ -2,7 +2,7 @@
  * sim/dome.c — the projector model: an f-theta fisheye in the unit dome
  * with a drifting light valve (docs/dome-model.md, "Projector").
  */
-#include "sim/dome.h"
+#include "sim/optics/projector.h"
 
 #include <math.h>
 

@@ -7,9 +7,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/cmd.h"
-#include "sim/dome.h"
-#include "sim/render.h"
+#include "sim/cli/cmd.h"
+#include "sim/optics/reference.h"
+#include "sim/optics/scenegen.h"
+#include "sim/rig/render.h"
 
 static const char usage[] =
     "usage: domeblend bench [--raster N] [--method M] [--ramp linear|offset|power|smooth] [--repeat R]\n"

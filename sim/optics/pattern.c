@@ -3,7 +3,8 @@
  * (docs/dome-model.md, "Test pattern"): what a CIG would feed the channel,
  * drawn in dome coordinates so the two channels agree across the seam.
  */
-#include "sim/dome.h"
+#include "sim/optics/pattern.h"
+#include "sim/optics/projector.h"
 
 #include <math.h>
 

@@ -9,7 +9,7 @@
  * fflush, fsync and fclose; buffered stdio may only notice a full disk at the
  * flush.
  */
-#include "sim/atomic.h"
+#include "sim/io/atomic.h"
 
 #include <dirent.h>
 #include <errno.h>

@@ -3,7 +3,8 @@
  * pixel from the dome latitude it lights, and the error of a blend's levels
  * against it (docs/dome-model.md, "Reference" and "Error").
  */
-#include "sim/dome.h"
+#include "sim/optics/reference.h"
+#include "sim/optics/projector.h"
 
 #include <math.h>
 

@@ -1,5 +1,5 @@
 /* sim/render.c — one blend of a scene into emulated boards (sim/render.h). */
-#include "sim/render.h"
+#include "sim/rig/render.h"
 
 #include "hw/trace.h"
 

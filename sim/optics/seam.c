@@ -4,13 +4,15 @@
  * (design 6), and its two figures, dome.png and seam.png
  * (docs/dome-model.md, "Seam deviation" and "Figures").
  */
-#include "sim/dome.h"
+#include "sim/optics/seam.h"
+#include "sim/optics/projector.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/png.h"
+#include "sim/io/canvas.h"
 
 /* Figure sizes: 0.25 degree of azimuth per column in both. */
 #define DOME_FIG_W   1440
@@ -92,157 +94,32 @@ static double deviation_at(const seam_view *sv, double lat, double az, int *ncov
 
 /* ---- figures: a small RGB canvas with a 5x7 font for the legends. */
 
-typedef struct {
-    int w, h;
-    uint8_t *rgb;
-} canvas;
-
-typedef struct { uint8_t r, g, b; } colour;
-
-static void put(canvas *cv, int x, int y, colour c)
-{
-    if (x < 0 || y < 0 || x >= cv->w || y >= cv->h)
-        return;
-    uint8_t *p = cv->rgb + 3 * ((size_t)y * (size_t)cv->w + (size_t)x);
-    p[0] = c.r;
-    p[1] = c.g;
-    p[2] = c.b;
-}
-
-static void fill_rect(canvas *cv, int x0, int y0, int w, int h, colour c)
-{
-    for (int y = y0; y < y0 + h; y++)
-        for (int x = x0; x < x0 + w; x++)
-            put(cv, x, y, c);
-}
-
-static const char FONT_CHARS[] = "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZ.%+-=<>/,:()";
-static const uint8_t FONT[][7] = {
-    {0x0E, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0E}, {0x04, 0x0C, 0x04, 0x04, 0x04, 0x04, 0x0E},
-    {0x0E, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1F}, {0x1F, 0x02, 0x04, 0x02, 0x01, 0x11, 0x0E},
-    {0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02}, {0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E},
-    {0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E}, {0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08},
-    {0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E}, {0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C},
-    {0x0E, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11}, {0x1E, 0x11, 0x11, 0x1E, 0x11, 0x11, 0x1E},
-    {0x0E, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0E}, {0x1C, 0x12, 0x11, 0x11, 0x11, 0x12, 0x1C},
-    {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x1F}, {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x10},
-    {0x0E, 0x11, 0x10, 0x17, 0x11, 0x11, 0x0F}, {0x11, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11},
-    {0x0E, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0E}, {0x07, 0x02, 0x02, 0x02, 0x02, 0x12, 0x0C},
-    {0x11, 0x12, 0x14, 0x18, 0x14, 0x12, 0x11}, {0x10, 0x10, 0x10, 0x10, 0x10, 0x10, 0x1F},
-    {0x11, 0x1B, 0x15, 0x15, 0x11, 0x11, 0x11}, {0x11, 0x11, 0x19, 0x15, 0x13, 0x11, 0x11},
-    {0x0E, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}, {0x1E, 0x11, 0x11, 0x1E, 0x10, 0x10, 0x10},
-    {0x0E, 0x11, 0x11, 0x11, 0x15, 0x12, 0x0D}, {0x1E, 0x11, 0x11, 0x1E, 0x14, 0x12, 0x11},
-    {0x0F, 0x10, 0x10, 0x0E, 0x01, 0x01, 0x1E}, {0x1F, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04},
-    {0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}, {0x11, 0x11, 0x11, 0x11, 0x11, 0x0A, 0x04},
-    {0x11, 0x11, 0x11, 0x15, 0x15, 0x15, 0x0A}, {0x11, 0x11, 0x0A, 0x04, 0x0A, 0x11, 0x11},
-    {0x11, 0x11, 0x11, 0x0A, 0x04, 0x04, 0x04}, {0x1F, 0x01, 0x02, 0x04, 0x08, 0x10, 0x1F},
-    {0x00, 0x00, 0x00, 0x00, 0x00, 0x0C, 0x0C}, {0x18, 0x19, 0x02, 0x04, 0x08, 0x13, 0x03},
-    {0x00, 0x04, 0x04, 0x1F, 0x04, 0x04, 0x00}, {0x00, 0x00, 0x00, 0x1F, 0x00, 0x00, 0x00},
-    {0x00, 0x00, 0x1F, 0x00, 0x1F, 0x00, 0x00}, {0x02, 0x04, 0x08, 0x10, 0x08, 0x04, 0x02},
-    {0x08, 0x04, 0x02, 0x01, 0x02, 0x04, 0x08}, {0x00, 0x01, 0x02, 0x04, 0x08, 0x10, 0x00},
-    {0x00, 0x00, 0x00, 0x00, 0x0C, 0x04, 0x08}, {0x00, 0x0C, 0x0C, 0x00, 0x0C, 0x0C, 0x00},
-    {0x02, 0x04, 0x08, 0x08, 0x08, 0x04, 0x02}, {0x08, 0x04, 0x02, 0x02, 0x02, 0x04, 0x08},
-};
-
-#define TEXT_SCALE 2
-#define TEXT_ADVANCE (6 * TEXT_SCALE)
-
-/* Upper-case text at (x, y) (top left); unknown characters are blanks. */
-static void draw_text(canvas *cv, int x, int y, const char *s, colour c)
-{
-    for (; *s; s++, x += TEXT_ADVANCE) {
-        const char *f = strchr(FONT_CHARS, *s);
-        if (*s == ' ' || !f)
-            continue;
-        const uint8_t *g = FONT[f - FONT_CHARS];
-        for (int row = 0; row < 7; row++)
-            for (int col = 0; col < 5; col++)
-                if (g[row] & (0x10 >> col))
-                    fill_rect(cv, x + col * TEXT_SCALE, y + row * TEXT_SCALE, TEXT_SCALE,
-                              TEXT_SCALE, c);
-    }
-}
-
-static void draw_text_centred(canvas *cv, int x, int y, const char *s, colour c)
-{
-    draw_text(cv, x - (int)strlen(s) * TEXT_ADVANCE / 2, y, s, c);
-}
-
-static colour mix(colour a, colour b, double t)
-{
-    t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
-    return (colour){(uint8_t)lround(a.r + (b.r - a.r) * t), (uint8_t)lround(a.g + (b.g - a.g) * t),
-                    (uint8_t)lround(a.b + (b.b - a.b) * t)};
-}
-
-static const colour C_NONE = {0, 0, 0};
-static const colour C_BG = {24, 24, 24};
-static const colour C_TEXT = {230, 230, 230};
-static const colour C_WHITE = {245, 245, 245};
-static const colour C_GRID = {200, 200, 200};
-static const colour C_UNDER_LO = {10, 20, 80}, C_UNDER_HI = {110, 160, 255};
-static const colour C_OVER_LO = {255, 170, 110}, C_OVER_HI = {140, 10, 10};
-static const colour C_BLUE = {30, 70, 210}, C_RED = {210, 30, 20};
+static const canvas_colour C_NONE = {0, 0, 0};
+static const canvas_colour C_BG = {24, 24, 24};
+static const canvas_colour C_TEXT = {230, 230, 230};
+static const canvas_colour C_WHITE = {245, 245, 245};
+static const canvas_colour C_GRID = {200, 200, 200};
+static const canvas_colour C_UNDER_LO = {10, 20, 80}, C_UNDER_HI = {110, 160, 255};
+static const canvas_colour C_OVER_LO = {255, 170, 110}, C_OVER_HI = {140, 10, 10};
+static const canvas_colour C_BLUE = {30, 70, 210}, C_RED = {210, 30, 20};
 
 /* dome.png: q = L / L_ref; within 1 % of 1 is white, below shades of blue,
  * above shades of red (saturating at q = 2). */
-static colour dome_colour(double q)
+static canvas_colour dome_colour(double q)
 {
     if (q < 0.99)
-        return mix(C_UNDER_LO, C_UNDER_HI, q / 0.99);
+        return canvas_mix(C_UNDER_LO, C_UNDER_HI, q / 0.99);
     if (q <= 1.01)
         return C_WHITE;
-    return mix(C_OVER_LO, C_OVER_HI, (q - 1.01) / 0.99);
+    return canvas_mix(C_OVER_LO, C_OVER_HI, (q - 1.01) / 0.99);
 }
 
 /* seam.png: deviation in percent, diverging around 0. The 0.6 power opens
  * the small end of the scale, so that 1 % is half-way to saturation. */
-static colour seam_colour(double dev_pct)
+static canvas_colour seam_colour(double dev_pct)
 {
     double t = pow(fmin(fabs(dev_pct) / SEAM_FULL_PCT, 1.0), 0.6);
-    return mix(C_WHITE, dev_pct < 0.0 ? C_BLUE : C_RED, t);
-}
-
-/* A horizontal colour bar of a figure's legend: value lo..hi over bw px,
- * labelled ticks below. */
-typedef struct {
-    double value;
-    const char *label;
-} tick;
-
-static void draw_bar(canvas *cv, int x0, int y0, int bw, double lo, double hi,
-                     colour (*map)(double), const tick *ticks, int nticks)
-{
-    for (int i = 0; i < bw; i++) {
-        colour c = map(lo + (hi - lo) * (i + 0.5) / bw);
-        fill_rect(cv, x0 + i, y0, 1, 20, c);
-    }
-    for (int k = 0; k < nticks; k++) {
-        int x = x0 + (int)lround((ticks[k].value - lo) / (hi - lo) * bw);
-        fill_rect(cv, x, y0 + 20, 1, 6, C_TEXT);
-        draw_text_centred(cv, x, y0 + 30, ticks[k].label, C_TEXT);
-    }
-}
-
-static int canvas_new(canvas *cv, int w, int h, char *err, size_t errlen)
-{
-    cv->w = w;
-    cv->h = h;
-    cv->rgb = malloc((size_t)w * (size_t)h * 3);
-    if (!cv->rgb) {
-        snprintf(err, errlen, "out of memory for a %dx%d figure", w, h);
-        return -1;
-    }
-    fill_rect(cv, 0, 0, w, h, C_BG);
-    return 0;
-}
-
-static int canvas_write(canvas *cv, const char *path, char *err, size_t errlen)
-{
-    int rc = path ? png_write_rgb(path, cv->w, cv->h, cv->rgb, err, errlen) : 0;
-    free(cv->rgb);
-    cv->rgb = NULL;
-    return rc;
+    return canvas_mix(C_WHITE, dev_pct < 0.0 ? C_BLUE : C_RED, t);
 }
 
 /* dome.png: equirectangular, azimuth 0..360 left to right, latitude +90 at
@@ -251,7 +128,7 @@ static int write_dome_png(const seam_view *sv, double dev, const char *path, cha
                           size_t errlen)
 {
     canvas cv;
-    if (canvas_new(&cv, DOME_FIG_W, DOME_FIG_H + LEGEND_H, err, errlen) != 0)
+    if (canvas_new(&cv, DOME_FIG_W, DOME_FIG_H + LEGEND_H, C_BG, err, errlen) != 0)
         return -1;
     for (int j = 0; j < DOME_FIG_H; j++) {
         double lat = 90.0 - (j + 0.5) * 180.0 / DOME_FIG_H;
@@ -259,26 +136,26 @@ static int write_dome_png(const seam_view *sv, double dev, const char *path, cha
             double l, lref;
             int n;
             light_at(sv, lat, (i + 0.5) * 360.0 / DOME_FIG_W, &l, &lref, &n);
-            put(&cv, i, j, n ? dome_colour(l / lref) : C_NONE);
+            canvas_put(&cv, i, j, n ? dome_colour(l / lref) : C_NONE);
         }
     }
     /* Faint graticule every 30 degrees for orientation, kept off the band. */
     for (int g = 1; g < 6; g++)
         if (g != 3)
-            fill_rect(&cv, 0, g * DOME_FIG_H / 6, DOME_FIG_W, 1, C_GRID);
+            canvas_fill_rect(&cv, 0, g * DOME_FIG_H / 6, DOME_FIG_W, 1, C_GRID);
     for (int g = 1; g < 12; g++)
         for (int j = 0; j < DOME_FIG_H; j++)
             if (abs(2 * j - DOME_FIG_H) > DOME_FIG_H / 9)
-                put(&cv, g * DOME_FIG_W / 12, j, C_GRID);
+                canvas_put(&cv, g * DOME_FIG_W / 12, j, C_GRID);
     int y0 = DOME_FIG_H + 8;
-    fill_rect(&cv, 20, y0, 40, 20, C_NONE);
-    fill_rect(&cv, 20, y0 + 20, 40, 1, C_TEXT);
-    draw_text(&cv, 14, y0 + 30, "NONE", C_TEXT);
-    static const tick t[] = {{0.0, "0"}, {0.5, "0.5"}, {1.0, "1"}, {1.5, "1.5"}, {2.0, ">=2"}};
-    draw_bar(&cv, 120, y0, 900, 0.0, 2.0, dome_colour, t, 5);
+    canvas_fill_rect(&cv, 20, y0, 40, 20, C_NONE);
+    canvas_fill_rect(&cv, 20, y0 + 20, 40, 1, C_TEXT);
+    canvas_text(&cv, 14, y0 + 30, "NONE", C_TEXT);
+    static const canvas_tick t[] = {{0.0, "0"}, {0.5, "0.5"}, {1.0, "1"}, {1.5, "1.5"}, {2.0, ">=2"}};
+    canvas_bar(&cv, 120, y0, 900, 0.0, 2.0, dome_colour, t, 5, C_TEXT);
     char cap[128];
     snprintf(cap, sizeof cap, "DOME L/LREF (WHITE: WITHIN 1%%)  AZ 0-360, LAT +90 TOP, GRID 30  SEAM DEV %.2f%%", dev);
-    draw_text(&cv, 20, y0 + 56, cap, C_TEXT);
+    canvas_text(&cv, 20, y0 + 56, cap, C_TEXT);
     return canvas_write(&cv, path, err, errlen);
 }
 
@@ -288,7 +165,7 @@ static int write_seam_png(const seam_view *sv, double band, double dev, const ch
                           char *err, size_t errlen)
 {
     canvas cv;
-    if (canvas_new(&cv, DOME_FIG_W, SEAM_FIG_H + LEGEND_H, err, errlen) != 0)
+    if (canvas_new(&cv, DOME_FIG_W, SEAM_FIG_H + LEGEND_H, C_BG, err, errlen) != 0)
         return -1;
     double span = band > 0.0 ? band : 1.0;
     for (int j = 0; j < SEAM_FIG_H; j++) {
@@ -296,25 +173,25 @@ static int write_seam_png(const seam_view *sv, double band, double dev, const ch
         for (int i = 0; i < DOME_FIG_W; i++) {
             int n;
             double d = deviation_at(sv, lat, (i + 0.5) * 360.0 / DOME_FIG_W, &n);
-            put(&cv, i, j, n ? seam_colour(d) : C_NONE);
+            canvas_put(&cv, i, j, n ? seam_colour(d) : C_NONE);
         }
     }
     for (int e = 0; e < 2; e++) {
         int row = (int)lround((span - (e ? -0.5 : 0.5) * band) / (2.0 * span) * SEAM_FIG_H);
         for (int i = 0; i < DOME_FIG_W; i += 16)
-            fill_rect(&cv, i, row, 8, 1, (colour){90, 90, 90});
+            canvas_fill_rect(&cv, i, row, 8, 1, (canvas_colour){90, 90, 90});
     }
     int y0 = SEAM_FIG_H + 8;
-    static const tick t[] = {{-3.0, "-3%"}, {-2.0, "-2%"}, {-1.0, "-1%"}, {0.0, "0"},
+    static const canvas_tick t[] = {{-3.0, "-3%"}, {-2.0, "-2%"}, {-1.0, "-1%"}, {0.0, "0"},
                              {1.0, "+1%"}, {2.0, "+2%"}, {3.0, "+3%"}};
-    draw_bar(&cv, 120, y0, 900, -SEAM_FULL_PCT, SEAM_FULL_PCT, seam_colour, t, 7);
-    fill_rect(&cv, 1080, y0, 40, 20, C_NONE);
-    fill_rect(&cv, 1080, y0 + 20, 40, 1, C_TEXT);
-    draw_text(&cv, 1076, y0 + 30, "NONE", C_TEXT);
+    canvas_bar(&cv, 120, y0, 900, -SEAM_FULL_PCT, SEAM_FULL_PCT, seam_colour, t, 7, C_TEXT);
+    canvas_fill_rect(&cv, 1080, y0, 40, 20, C_NONE);
+    canvas_fill_rect(&cv, 1080, y0 + 20, 40, 1, C_TEXT);
+    canvas_text(&cv, 1076, y0 + 30, "NONE", C_TEXT);
     char cap[128];
     snprintf(cap, sizeof cap, "SEAM (L-LREF)/LREF  LAT %+.2f TO %+.2f  DASHES: BAND  MAX %.2f%%",
              span, -span, dev);
-    draw_text(&cv, 20, y0 + 56, cap, C_TEXT);
+    canvas_text(&cv, 20, y0 + 56, cap, C_TEXT);
     return canvas_write(&cv, path, err, errlen);
 }
 

@@ -33,10 +33,6 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
  * (EXIT_IO when the file cannot be read). */
 int cli_load_scene(const char *path, scene *s);
 
-/* Reads a whole file into a NUL-terminated buffer (free()). 0, or -1 with
- * errno set. Refuses files over max bytes (errno EFBIG). */
-int cli_read_file(const char *path, size_t max, char **buf, size_t *len);
-
 /* Parses the text of a number option: 0 on success, else prints
  * "domeblend: OPTION: ..." and returns -1. */
 int cli_parse_int(const char *opt, const char *text, long lo, long hi, long *out);

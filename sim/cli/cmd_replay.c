@@ -11,7 +11,7 @@
  * mismatches are a warning on stderr, not a failure: exit 0. A trace that
  * cannot be parsed is bad input: "domeblend: TRACE:LINE: message", exit 2.
  */
-#include "sim/cmd.h"
+#include "sim/cli/cmd.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -19,8 +19,8 @@
 #include <sys/stat.h>
 
 #include "hw/trace.h"
-#include "sim/args.h"
-#include "sim/png.h"
+#include "sim/cli/args.h"
+#include "sim/io/png.h"
 
 #define REPLAY_DEFAULT_DIR "out"
 
@@ -83,7 +83,7 @@ static int replay_dump_board(const trace_replay *r, int i, const char *dir)
         cli_error("%s/%s.png: %s", dir, d->name, strerror(ENAMETOOLONG));
         return EXIT_IO;
     }
-    if (png_write_indexed(path, gc->w, gc->h, gc->vmem, gc->pal, err, sizeof err) != 0) {
+    if (pngio_write_indexed(path, gc->w, gc->h, gc->vmem, gc->pal, err, sizeof err) != 0) {
         cli_error("%s", err);
         return EXIT_IO;
     }

@@ -13,7 +13,7 @@
 #include "driver/driver.h"
 #include "hw/gc.h"
 #include "hw/isa.h"
-#include "sim/dome.h"
+#include "sim/optics/scenegen.h"
 
 /* Where the gain lives (docs/driver.md, "Palette-shaped ramps"). */
 typedef enum {

@@ -8,13 +8,13 @@
  * dump read back from real hardware often carries a palette that was loaded
  * separately (or not at all).
  */
-#include "sim/cmd.h"
+#include "sim/cli/cmd.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "sim/args.h"
-#include "sim/png.h"
+#include "sim/cli/args.h"
+#include "sim/io/png.h"
 
 #define DIFF_SHOW_MAX 10    /* coordinate lines printed, first in row order */
 
@@ -34,16 +34,16 @@ static const char diff_usage[] =
     "count), 2 bad input or usage, 3 the difference image could not be written.\n";
 
 /* Reads path and checks that it is an indexed PNG. EXIT_OK or EXIT_BAD_INPUT. */
-static int diff_load(const char *path, sim_png_image *img)
+static int diff_load(const char *path, pngio_image *img)
 {
     char err[512];
-    if (png_read(path, img, err, sizeof err) != 0) {
+    if (pngio_read(path, img, err, sizeof err) != 0) {
         cli_error("%s", err);
         return EXIT_BAD_INPUT;
     }
     if (!img->idx) {
         cli_error("%s: not an indexed PNG", path);
-        sim_png_image_free(img);
+        pngio_image_free(img);
         return EXIT_BAD_INPUT;
     }
     return EXIT_OK;
@@ -51,7 +51,7 @@ static int diff_load(const char *path, sim_png_image *img)
 
 /* Entries i < max(npal) where one palette lacks i or the colours differ;
  * *first is the lowest such index (-1: none). */
-static int diff_palettes(const sim_png_image *a, const sim_png_image *b, int *first)
+static int diff_palettes(const pngio_image *a, const pngio_image *b, int *first)
 {
     int n = a->npal > b->npal ? a->npal : b->npal, count = 0;
     *first = -1;
@@ -79,7 +79,7 @@ static void diff_pixel_rgb(uint8_t a, uint8_t b, uint8_t *rgb)
 }
 
 /* Writes the difference image. EXIT_OK or EXIT_IO. */
-static int diff_write_image(const char *path, const sim_png_image *a, const sim_png_image *b)
+static int diff_write_image(const char *path, const pngio_image *a, const pngio_image *b)
 {
     size_t npx = (size_t)a->w * (size_t)a->h;
     uint8_t *rgb = malloc(npx * 3);
@@ -90,7 +90,7 @@ static int diff_write_image(const char *path, const sim_png_image *a, const sim_
     for (size_t i = 0; i < npx; i++)
         diff_pixel_rgb(a->idx[i], b->idx[i], rgb + 3 * i);
     char err[512];
-    int rc = png_write_rgb(path, a->w, a->h, rgb, err, sizeof err);
+    int rc = pngio_write_rgb(path, a->w, a->h, rgb, err, sizeof err);
     free(rgb);
     if (rc != 0) {
         cli_error("%s", err);
@@ -101,7 +101,7 @@ static int diff_write_image(const char *path, const sim_png_image *a, const sim_
 
 /* Prints the report of two same-size images; returns the number of
  * differing pixels. */
-static size_t diff_report(const sim_png_image *a, const sim_png_image *b)
+static size_t diff_report(const pngio_image *a, const pngio_image *b)
 {
     size_t npx = (size_t)a->w * (size_t)a->h, n = 0;
     for (size_t i = 0; i < npx; i++)
@@ -128,11 +128,11 @@ int cmd_diff(int argc, char **argv)
     int n, rc = args_scan(argc, argv, diff_usage, opts, 1, files, 2, 2, &n);
     if (rc != ARGS_GO_ON)
         return rc;
-    sim_png_image a, b;
+    pngio_image a, b;
     if ((rc = diff_load(files[0], &a)) != EXIT_OK)
         return rc;
     if ((rc = diff_load(files[1], &b)) != EXIT_OK) {
-        sim_png_image_free(&a);
+        pngio_image_free(&a);
         return rc;
     }
     if (a.w != b.w || a.h != b.h) {
@@ -146,7 +146,7 @@ int cmd_diff(int argc, char **argv)
                 rc = wrc;
         }
     }
-    sim_png_image_free(&a);
-    sim_png_image_free(&b);
+    pngio_image_free(&a);
+    pngio_image_free(&b);
     return rc;
 }

@@ -10,10 +10,10 @@
  *
  * Writes go through sim/atomic.h: the file appears whole or not at all.
  */
-/* libpng first: sim/png.h then leaves out its png_image aliases. */
+/* The module's prefix is pngio_: libpng owns png_ (its own png_image). */
 #include <png.h>
 
-#include "sim/png.h"
+#include "sim/io/png.h"
 
 #include <errno.h>
 #include <setjmp.h>
@@ -21,7 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/atomic.h"
+#include "sim/io/atomic.h"
 
 #define PNG_DIM_MAX 16384  /* the largest raster the boards hold (GC_MAX_DIM) */
 
@@ -153,14 +153,14 @@ static int png_write_job(const char *path, const png_wjob *job, char *err, size_
     return atomic_commit(&a, err, errlen);
 }
 
-int png_write_indexed(const char *path, int w, int h, const uint8_t *idx,
+int pngio_write_indexed(const char *path, int w, int h, const uint8_t *idx,
                       const gc_rgb pal[256], char *err, size_t errlen)
 {
     png_wjob job = {w, h, PNG_COLOR_TYPE_PALETTE, 1, idx, pal};
     return png_write_job(path, &job, err, errlen);
 }
 
-int png_write_rgb(const char *path, int w, int h, const uint8_t *rgb,
+int pngio_write_rgb(const char *path, int w, int h, const uint8_t *rgb,
                   char *err, size_t errlen)
 {
     png_wjob job = {w, h, PNG_COLOR_TYPE_RGB, 3, rgb, NULL};
@@ -268,7 +268,7 @@ static int png_check_head(png_reader *r)
 }
 
 /* Decodes r->f into img. 0, or -1 with err; r keeps what it allocated. */
-static int png_decode(png_reader *r, sim_png_image *img)
+static int png_decode(png_reader *r, pngio_image *img)
 {
     png_structp png = r->png;
     png_infop info = r->info;
@@ -341,7 +341,7 @@ static int png_decode(png_reader *r, sim_png_image *img)
     return 0;
 }
 
-int png_read(const char *path, sim_png_image *img, char *err, size_t errlen)
+int pngio_read(const char *path, pngio_image *img, char *err, size_t errlen)
 {
     memset(img, 0, sizeof *img);
     png_reader r = {.ec = {err, errlen, path}};
@@ -373,7 +373,7 @@ done:
     return rc;
 }
 
-void sim_png_image_free(sim_png_image *img)
+void pngio_image_free(pngio_image *img)
 {
     free(img->idx);
     free(img->rgb);

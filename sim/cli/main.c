@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "sim/cmd.h"
+#include "sim/cli/cmd.h"
 
 #ifndef DOMEBLEND_VERSION
 #define DOMEBLEND_VERSION "unknown"

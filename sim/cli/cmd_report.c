@@ -9,10 +9,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/atomic.h"
-#include "sim/cmd.h"
-#include "sim/dome.h"
-#include "sim/render.h"
+#include "sim/io/atomic.h"
+#include "sim/cli/cmd.h"
+#include "sim/optics/reference.h"
+#include "sim/optics/seam.h"
+#include "sim/optics/scenegen.h"
+#include "sim/rig/render.h"
 
 static const char usage[] =
     "usage: domeblend report [-o DIR] [--rasters N,N,...]\n"

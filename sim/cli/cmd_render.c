@@ -10,11 +10,13 @@
 
 #include "hw/trace.h"
 #include "hw/vmb.h"
-#include "sim/atomic.h"
-#include "sim/cmd.h"
-#include "sim/dome.h"
-#include "sim/png.h"
-#include "sim/render.h"
+#include "sim/io/atomic.h"
+#include "sim/cli/cmd.h"
+#include "sim/optics/reference.h"
+#include "sim/optics/seam.h"
+#include "sim/optics/pattern.h"
+#include "sim/io/png.h"
+#include "sim/rig/render.h"
 
 static const char usage[] =
     "usage: domeblend render SCENE [-o DIR] [--poke span|pixel|auto] [--method M]\n"
@@ -95,9 +97,9 @@ static int parse_args(int argc, char **argv, render_args *a)
  * any work: rgb gets w*h*3 bytes (free()). */
 static int read_input(const char *path, const scene *s, uint8_t **rgb)
 {
-    sim_png_image img;
+    pngio_image img;
     char err[320];
-    if (png_read(path, &img, err, sizeof err) != 0) {
+    if (pngio_read(path, &img, err, sizeof err) != 0) {
         cli_error("%s", err);
         return EXIT_BAD_INPUT;
     }
@@ -119,7 +121,7 @@ static int read_input(const char *path, const scene *s, uint8_t **rgb)
             (*rgb)[3 * p + 2] = q.b;
         }
     }
-    sim_png_image_free(&img);
+    pngio_image_free(&img);
     return rc;
 }
 
@@ -150,7 +152,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
     size_t npx = (size_t)s->w * (size_t)s->h;
     for (int c = 0; c < s->nch; c++) {
         snprintf(path, sizeof path, "%s/%s.png", dir, s->ch[c].name);
-        if (png_write_indexed(path, s->w, s->h, r->gc[c].vmem, r->gc[c].pal, err, sizeof err) != 0) {
+        if (pngio_write_indexed(path, s->w, s->h, r->gc[c].vmem, r->gc[c].pal, err, sizeof err) != 0) {
             output_error(a, dir, "", err);
             return EXIT_IO;
         }
@@ -168,7 +170,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
                 dome_pattern(s, c, rgb);
             vmb_multiply(&r->gc[c], rgb, rgb);
             snprintf(path, sizeof path, "%s/%s.out.png", dir, s->ch[c].name);
-            if (png_write_rgb(path, s->w, s->h, rgb, err, sizeof err) != 0) {
+            if (pngio_write_rgb(path, s->w, s->h, rgb, err, sizeof err) != 0) {
                 output_error(a, dir, "", err);
                 free(rgb);
                 return EXIT_IO;

@@ -1,0 +1,15 @@
+/*
+ * sim/io/file.h — reading a whole input file (a scene, a fuzz input) into
+ * memory, bounded.
+ */
+#ifndef DOMEBLEND_SIM_IO_FILE_H
+#define DOMEBLEND_SIM_IO_FILE_H
+
+#include <stddef.h>
+
+/* Reads a whole file into a NUL-terminated buffer (free()). 0, or -1 with
+ * errno set (EISDIR for a folder). Refuses files over max bytes (errno
+ * EFBIG). */
+int file_read_all(const char *path, size_t max, char **buf, size_t *len);
+
+#endif

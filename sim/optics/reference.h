@@ -1,0 +1,29 @@
+/*
+ * sim/optics/reference.h — the per-pixel reference gains (the oracle of
+ * docs/dome-model.md, "Reference") and the error of a blend against them.
+ */
+#ifndef DOMEBLEND_SIM_OPTICS_REFERENCE_H
+#define DOMEBLEND_SIM_OPTICS_REFERENCE_H
+
+#include <stdint.h>
+#include "blend/scene.h"
+
+/* Reference gains of channel c (design 6): w*h floats into kref, each
+ * blend_ramp_eval(ramp, kmax, t) at the pixel centre (i+0.5, j+0.5), 0 where
+ * the pixel misses the dome. Exact and slow on purpose: the oracle.
+ * Returns 0; -1 when c has no projector (or c is out of range). */
+int dome_reference(const scene *s, int c, float *kref);
+
+/* The error of gain levels against a reference (design 6). */
+typedef struct {
+    double max_err;     /* max |K - K_ref|, levels */
+    double rms_err;     /* RMS of K - K_ref, levels */
+    double over1_pct;   /* share of counted pixels with |K - K_ref| > 1, % */
+    uint64_t band_px;   /* counted pixels */
+} dome_error;
+
+/* Over the pixels where either value lies strictly between 0 and kmax
+ * (the band as either side sees it). All zero when no pixel counts. */
+void dome_measure_error(const uint8_t *levels, const float *kref, int w, int h,
+                        int kmax, dome_error *e);
+#endif

@@ -1,0 +1,35 @@
+/*
+ * sim/optics/scenegen.h — the scene generator's model: a two-channel dome
+ * with ground-truth projectors, laid out like the 2E6 (docs/dome-model.md,
+ * "The generated scene").
+ */
+#ifndef DOMEBLEND_SIM_OPTICS_SCENEGEN_H
+#define DOMEBLEND_SIM_OPTICS_SCENEGEN_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+/* Options of `gen` (design 5). radius <= 0 means 0.48 * raster. */
+typedef struct {
+    int raster;         /* W = H, default 1024 */
+    double fov;         /* lens field, degrees, default 183 */
+    double radius;      /* px of the fov/2 circle, default 0 (auto) */
+    double band;        /* band width, degrees, default 3 */
+    double step;        /* indicator spacing in azimuth, degrees, default 10 */
+    double offset[3];   /* channel A at +offset, B at -offset */
+    double tilt;        /* both lens axes tilted from vertical toward az 0 */
+    double drift[3];    /* channel A light-valve drift: dx, dy px, rot deg */
+    int stale;          /* indicators as measured before the drift */
+} dome_gen_opts;
+
+void dome_gen_defaults(dome_gen_opts *o);
+
+/* Writes the whole two-channel scene of o to f. Returns 0; -1 with err
+ * (options out of range, a write error). */
+int dome_gen_write(const dome_gen_opts *o, FILE *f, char *err, size_t errlen);
+
+/* All of gen's checks: each value, then how they fit together (the lens
+ * field must hold the band). 0, or -1 with err. */
+int dome_gen_validate(const dome_gen_opts *o, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,34 @@
+/*
+ * sim/optics/seam.h — what the dome shows: the light of every channel summed
+ * through the light-valve response, the seam deviation over the band, and its
+ * figures dome.png and seam.png (docs/dome-model.md, "Seam deviation").
+ */
+#ifndef DOMEBLEND_SIM_OPTICS_SEAM_H
+#define DOMEBLEND_SIM_OPTICS_SEAM_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "blend/scene.h"
+#include "hw/gc.h"
+
+/* One channel's board as the dome view sees it: video memory and palette.
+ * w, h must be the scene's raster. */
+typedef struct {
+    int w, h;
+    const uint8_t *vmem;
+    const gc_rgb *pal;
+} dome_view_input;
+
+/* Seam deviation (design 6): max |L - L_ref| / L_ref * 100 over sample
+ * points of the band |lat| <= band/2 (azimuth every DOME_SEAM_AZ_STEP deg x
+ * DOME_SEAM_NLAT latitudes), L the light of all channels through the scene's
+ * response model, L_ref = 1 + (covering channels - 1) * black. in holds one
+ * entry per scene channel (channels without a projector are skipped).
+ * Writes dome.png and seam.png when the paths are not NULL. Returns 0; -1
+ * with err (fewer than two projector channels, bad input, out of memory,
+ * a PNG that cannot be written). */
+#define DOME_SEAM_AZ_STEP 0.05
+#define DOME_SEAM_NLAT    33
+int dome_seam(const scene *s, const dome_view_input *in, double *seam_dev_pct,
+              const char *dome_png, const char *seam_png, char *err, size_t errlen);
+#endif
