@@ -10,17 +10,13 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "base/status.h"
+
 #define BLEND_MAX_DIM    16384
 #define BLEND_MAX_REGIONS 8
 
 typedef struct { double x, y; } blend_pt;
 
-/* An error: line (0 when not about a file line), field, message. */
-typedef struct {
-    int line;
-    char field[32];
-    char msg[224];
-} blend_error;
 
 /* ---- ramps (design 3.7): t in [0, 1] is the position across the band,
  * 0 at the outer boundary, 1 at the inner (display) boundary. */
@@ -199,13 +195,10 @@ typedef struct {
 /* An empty plan (no buffers). */
 void blend_plan_init(blend_plan *p);
 
-/* Failure returns of blend_plan_build. */
-#define BLEND_ERR_INPUT  (-1)   /* geometry that cannot give a bounded plan */
-#define BLEND_ERR_NOMEM  (-2)   /* out of memory */
-
-/* Plans a channel into p, reusing p's buffers. Returns 0; or
- * BLEND_ERR_INPUT / BLEND_ERR_NOMEM with err, p then empty but freeable. */
-int blend_plan_build(const blend_channel *ch, blend_plan *p, blend_error *err);
+/* Plans a channel into p, reusing p's buffers. Returns DB_OK; or
+ * DB_ERR_INPUT (geometry that cannot give a bounded plan) or DB_ERR_NOMEM
+ * with err (may be NULL), p then empty but freeable. */
+db_status blend_plan_build(const blend_channel *ch, blend_plan *p, db_error *err);
 void blend_plan_free(blend_plan *p);
 
 /* Writes the plan into vmem (w*h bytes, row-major): the direct fill path,

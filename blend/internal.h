@@ -8,10 +8,10 @@
 #include "blend/blend.h"
 
 /* Sets err (line 0) and returns -1. */
-int blend_fail(blend_error *err, const char *field, const char *msg);
+int blend_fail(db_error *err, const char *field, const char *msg);
 
 /* Checks the ramp parameters against kmax: 0, or -1 with err. */
-int blend_ramp_check(const blend_ramp *r, int kmax, blend_error *err);
+int blend_ramp_check(const blend_ramp *r, int kmax, db_error *err);
 
 /* Where the axis-parallel line (axis 0: y = v, axis 1: x = v) crosses c,
  * the root nearest hint. Returns 0; 1 when the line misses c (the nearest

@@ -77,7 +77,7 @@ static int coord_ok(double v)
 }
 
 static int loop_check(const blend_pt *p, int n, const char *field,
-                      blend_error *err)
+                      db_error *err)
 {
     int b = -1, c = -1;
     for (int k = 0; k < n; k++) {
@@ -96,7 +96,7 @@ static int loop_check(const blend_pt *p, int n, const char *field,
     return 0;
 }
 
-static int channel_check(const blend_channel *ch, blend_error *err)
+static int channel_check(const blend_channel *ch, db_error *err)
 {
     if (ch->w < 2 || ch->w > BLEND_MAX_DIM || ch->h < 2 || ch->h > BLEND_MAX_DIM)
         return blend_fail(err, "raster", "raster must be 2..16384 each way");
@@ -690,11 +690,10 @@ static void plan_clear(blend_plan *p)
     p->nlines = p->nruns = p->nvals = 0;
 }
 
-static int plan_out_of_memory(blend_plan *p, blend_error *err)
+static db_status plan_out_of_memory(blend_plan *p, db_error *err)
 {
     plan_clear(p);      /* never a half plan; still freeable */
-    blend_fail(err, "plan", "out of memory");
-    return BLEND_ERR_NOMEM;
+    return db_fail(err, DB_ERR_NOMEM, 0, "plan", "out of memory");
 }
 
 /* Regions and line numbering of the plan for channel c. */
@@ -717,13 +716,13 @@ static void plan_layout(blend_plan *p, const blend_channel *c)
     memset(&p->stats, 0, sizeof p->stats);
 }
 
-int blend_plan_build(const blend_channel *ch, blend_plan *p, blend_error *err)
+db_status blend_plan_build(const blend_channel *ch, blend_plan *p, db_error *err)
 {
     if (!ch || !p)
-        return blend_fail(err, "channel", "no channel or plan");
+        return db_fail(err, DB_ERR_INPUT, 0, "channel", "no channel or plan");
     plan_clear(p);      /* until it succeeds: never a stale earlier plan */
     if (channel_check(ch, err) < 0)
-        return -1;
+        return DB_ERR_INPUT;
     blend_channel c = *ch;
     /* Inner must be the display side, inside the outer loop: the larger
      * loop is the outer one; swapped input is swapped back and counted. */
@@ -742,8 +741,8 @@ int blend_plan_build(const blend_channel *ch, blend_plan *p, blend_error *err)
     if (moved) {
         blend_pt g = loop_centroid(c.inner, c.n);
         if (!point_inside(c.inner, c.n, g))
-            return blend_fail(err, "center",
-                              "the quadrant origin (center) must lie inside the inner boundary loop");
+            return db_fail(err, DB_ERR_INPUT, 0, "center",
+                           "the quadrant origin (center) must lie inside the inner boundary loop");
         c.cx = g.x;
         c.cy = g.y;
     }
@@ -779,5 +778,5 @@ int blend_plan_build(const blend_channel *ch, blend_plan *p, blend_error *err)
         return plan_out_of_memory(p, err);
     p->line_start[line] = p->nruns;
     p->stats.runs = p->nruns;
-    return 0;
+    return DB_OK;
 }

@@ -55,24 +55,20 @@ uint8_t blend_ramp_level(const blend_ramp *r, int kmax, double t)
     return (uint8_t)(k > kmax ? kmax : k);
 }
 
-int blend_fail(blend_error *err, const char *field, const char *msg)
+int blend_fail(db_error *err, const char *field, const char *msg)
 {
-    if (err) {
-        err->line = 0;
-        snprintf(err->field, sizeof err->field, "%s", field);
-        snprintf(err->msg, sizeof err->msg, "%s", msg);
-    }
+    db_fail(err, DB_ERR_INPUT, 0, field, "%s", msg);
     return -1;
 }
 
-static int ramp_check_gamma(const blend_ramp *r, blend_error *err)
+static int ramp_check_gamma(const blend_ramp *r, db_error *err)
 {
     if (!(r->gamma > 0.0 && isfinite(r->gamma)))
         return blend_fail(err, "ramp", "gamma must be > 0");
     return 0;
 }
 
-int blend_ramp_check(const blend_ramp *r, int kmax, blend_error *err)
+int blend_ramp_check(const blend_ramp *r, int kmax, db_error *err)
 {
     switch (r->kind) {
     case BLEND_RAMP_LINEAR:

@@ -23,7 +23,7 @@
 
 #define SCENE_VERSION    1
 #define LINE_MAX_BYTES   4096   /* content, without LF or CRLF */
-#define MAX_FIELDS       32     /* the longest statement (projector) has 25 */
+#define MAX_FIELDS       SCENE_STMT_MAX_FIELDS
 #define COORD_LIMIT      1e6    /* |coordinate| in raster pixels */
 #define AZ_MIN           (-360.0)
 #define AZ_MAX           720.0
@@ -33,19 +33,23 @@
 #define PORT_MIN         0x100
 #define PORT_MAX         0xFFF0
 #define MIN_ROWS         4      /* design 4: a channel needs at least 4 rows */
-#define QUOTE_MAX        32     /* bytes of a bad token quoted in a message */
+#define QUOTE_MAX        SCENE_QUOTE_MAX
 
 /* ---- parser state */
 
 enum {
-    ST_HEADER, ST_RASTER, ST_KMAX, ST_RAMP, ST_METHOD, ST_RESPONSE,
-    ST_CHANNEL, ST_CENTER, ST_INDICATOR, ST_BOUNDARY, ST_PROJECTOR,
+    ST_HEADER, ST_RASTER, ST_KMAX, ST_RAMP, ST_METHOD,
+    ST_CHANNEL, ST_CENTER, ST_INDICATOR, ST_BOUNDARY,
     ST_COUNT
 };
 
-typedef struct {
+struct scene_stmt {
     scene *s;
-    blend_error *err;
+    db_error *err;
+    const scene_ext *ext;           /* statements of other layers */
+    int next;
+    void *ext_ctx;
+    int ext_seen[SCENE_MAX_CHANNELS + 1][SCENE_MAX_EXT]; /* line, 0: not yet; [0]: scene level */
     int line;                       /* 1-based number of the current line */
     char buf[LINE_MAX_BYTES + 1];   /* the current line, tokens cut in place */
     char *f[MAX_FIELDS];            /* f[0] is the keyword */
@@ -53,7 +57,8 @@ typedef struct {
     int seen[ST_COUNT];             /* line of a scene-wide singleton, 0: not yet */
     int ch_seen[SCENE_MAX_CHANNELS][ST_COUNT]; /* same, per channel */
     size_t cap[SCENE_MAX_CHANNELS]; /* allocated rows per channel */
-} parser;
+};
+typedef struct scene_stmt parser;
 
 /* A closed or open interval for a real field; the message prints it. */
 typedef struct {
@@ -66,19 +71,12 @@ static const num_range RANGE_AZ = {AZ_MIN, AZ_MAX, 0, 0};
 static const num_range RANGE_GAMMA = {0.0, 10.0, 1, 0};
 static const num_range RANGE_POWER = {0.0, 16.0, 1, 0};
 static const num_range RANGE_A = {0.0, 1.0, 1, 1};
-static const num_range RANGE_BLACK = {0.0, 1.0, 0, 1};
 static const num_range RANGE_K0 = {0.0, 255.0, 0, 0};
-static const num_range RANGE_FOV = {1.0, 360.0, 0, 0};
-static const num_range RANGE_RADIUS = {0.0, COORD_LIMIT, 1, 0};
-static const num_range RANGE_POS = {-1.0, 1.0, 1, 1};
-static const num_range RANGE_EL = {-90.0, 90.0, 0, 0};
-static const num_range RANGE_ANGLE = {-360.0, 360.0, 0, 0};
-static const num_range RANGE_BAND = {0.0, 90.0, 1, 1};
 
 /* ---- errors */
 
 /* Copies at most QUOTE_MAX bytes of tok, unprintable bytes as '?', so a
- * message stays readable and inside blend_error.msg whatever the input. */
+ * message stays readable and inside db_error.msg whatever the input. */
 static void quote_token(const char *tok, char *out, size_t outsz)
 {
     size_t n = 0, i = 0;
@@ -98,7 +96,8 @@ static int fail(parser *p, const char *kw, const char *name, const char *fmt, ..
     __attribute__((format(printf, 4, 5)));
 static int fail(parser *p, const char *kw, const char *name, const char *fmt, ...)
 {
-    blend_error *e = p->err;
+    db_error *e = p->err;
+    e->status = DB_ERR_INPUT;
     e->line = p->line;
     /* field[] is short; a long keyword (an unknown one) is cut, not overrun. */
     size_t n = 0, cap = sizeof e->field - 1;
@@ -118,7 +117,9 @@ static int fail(parser *p, const char *kw, const char *name, const char *fmt, ..
 
 static int fail_oom(parser *p)
 {
-    return fail(p, "", NULL, "out of memory");
+    fail(p, "", NULL, "out of memory");
+    p->err->status = DB_ERR_NOMEM;
+    return -1;
 }
 
 /* ---- fields */
@@ -320,26 +321,6 @@ static int st_method(parser *p)
     char q[QUOTE_MAX + 8];
     quote_token(m, q, sizeof q);
     return fail(p, "method", NULL, "unknown method '%s' (quadrant, octant, normal)", q);
-}
-
-static int st_response(parser *p)
-{
-    const char *g = field(p, 1, "gamma");
-    if (!g)
-        return -1;
-    if (strcmp(g, "gamma") != 0)
-        return fail(p, "response", "gamma", "expected 'gamma G'");
-    if (get_gamma(p, 1, &p->s->resp_gamma) != 0)
-        return -1;
-    int n = 3;
-    if (p->nf > 3) {
-        if (strcmp(p->f[3], "black") != 0)
-            return no_more(p, 3);
-        if (get_real(p, 4, "B", &RANGE_BLACK, &p->s->resp_black) != 0)
-            return -1;
-        n = 5;
-    }
-    return no_more(p, n);
 }
 
 /* ---- channels */
@@ -551,101 +532,6 @@ static int st_boundary(parser *p)
     return add_row(p, az, in, out);
 }
 
-/* One "projector" key: its name, how many values follow, and where they
- * go. Keys come in any order, each at most once. */
-enum { PK_FOV, PK_RADIUS, PK_CENTER, PK_POS, PK_AIM, PK_ROLL, PK_DRIFT, PK_BAND,
-       PK_SIDE, PK_COUNT };
-
-static int projector_key(parser *p, int key, int i, scene_projector *pr)
-{
-    switch (key) {
-    case PK_FOV:
-        return get_real(p, i, "fov", &RANGE_FOV, &pr->fov_deg);
-    case PK_RADIUS:
-        return get_real(p, i, "radius", &RANGE_RADIUS, &pr->radius_px);
-    case PK_CENTER:
-        if (get_real(p, i, "center X", &RANGE_COORD, &pr->cx) != 0)
-            return -1;
-        return get_real(p, i + 1, "center Y", &RANGE_COORD, &pr->cy);
-    case PK_POS:
-        for (int k = 0; k < 3; k++)
-            if (get_real(p, i + k, "pos", &RANGE_POS, &pr->pos[k]) != 0)
-                return -1;
-        /* The design eye is the dome's centre; the projector is inside. */
-        if (!(pr->pos[0] * pr->pos[0] + pr->pos[1] * pr->pos[1] +
-              pr->pos[2] * pr->pos[2] < 1.0))
-            return fail(p, "projector", "pos", "must lie inside the unit dome (|pos| < 1)");
-        return 0;
-    case PK_AIM:
-        if (get_real(p, i, "aim AZ", &RANGE_AZ, &pr->aim_az) != 0)
-            return -1;
-        return get_real(p, i + 1, "aim EL", &RANGE_EL, &pr->aim_el);
-    case PK_ROLL:
-        return get_real(p, i, "roll", &RANGE_ANGLE, &pr->roll_deg);
-    case PK_DRIFT:
-        if (get_real(p, i, "drift DX", &RANGE_COORD, &pr->drift[0]) != 0 ||
-            get_real(p, i + 1, "drift DY", &RANGE_COORD, &pr->drift[1]) != 0)
-            return -1;
-        return get_real(p, i + 2, "drift ROT", &RANGE_ANGLE, &pr->drift[2]);
-    case PK_BAND:
-        return get_real(p, i, "band", &RANGE_BAND, &pr->band_deg);
-    default: {
-        const char *t = field(p, i, "side");
-        if (!t)
-            return -1;
-        if (strcmp(t, "+1") == 0 || strcmp(t, "1") == 0) {
-            pr->side = 1;
-            return 0;
-        }
-        if (strcmp(t, "-1") == 0) {
-            pr->side = -1;
-            return 0;
-        }
-        char q[QUOTE_MAX + 8];
-        quote_token(t, q, sizeof q);
-        return fail(p, "projector", "side", "must be +1 or -1, got '%s'", q);
-    }
-    }
-}
-
-static int st_projector(parser *p)
-{
-    static const struct { const char *name; int nvals, required; } keys[PK_COUNT] = {
-        [PK_FOV] = {"fov", 1, 1},       [PK_RADIUS] = {"radius", 1, 1},
-        [PK_CENTER] = {"center", 2, 0}, [PK_POS] = {"pos", 3, 0},
-        [PK_AIM] = {"aim", 2, 0},       [PK_ROLL] = {"roll", 1, 0},
-        [PK_DRIFT] = {"drift", 3, 0},   [PK_BAND] = {"band", 1, 1},
-        [PK_SIDE] = {"side", 1, 1},
-    };
-    scene_projector pr = {0};
-    pr.cx = p->s->w / 2.0;
-    pr.cy = p->s->h / 2.0;
-    pr.aim_el = 90.0;
-    int given[PK_COUNT] = {0};
-    for (int i = 1; i < p->nf;) {
-        int key = 0;
-        while (key < PK_COUNT && strcmp(p->f[i], keys[key].name) != 0)
-            key++;
-        if (key == PK_COUNT) {
-            char q[QUOTE_MAX + 8];
-            quote_token(p->f[i], q, sizeof q);
-            return fail(p, "projector", NULL, "unknown key '%s'", q);
-        }
-        if (given[key])
-            return fail(p, "projector", keys[key].name, "given twice");
-        given[key] = 1;
-        if (projector_key(p, key, i + 1, &pr) != 0)
-            return -1;
-        i += 1 + keys[key].nvals;
-    }
-    for (int key = 0; key < PK_COUNT; key++)
-        if (keys[key].required && !given[key])
-            return fail(p, "projector", keys[key].name, "missing (required)");
-    pr.present = 1;
-    current(p)->proj = pr;
-    return 0;
-}
-
 /* ---- dispatch */
 
 enum { IN_SCENE = 0, IN_CHANNEL = 1 };
@@ -661,13 +547,27 @@ static const struct {
     [ST_KMAX] = {"kmax", st_kmax, IN_SCENE, ONCE},
     [ST_RAMP] = {"ramp", st_ramp, IN_SCENE, ONCE},
     [ST_METHOD] = {"method", st_method, IN_SCENE, ONCE},
-    [ST_RESPONSE] = {"response", st_response, IN_SCENE, ONCE},
     [ST_CHANNEL] = {"channel", st_channel, IN_SCENE, MANY},
     [ST_CENTER] = {"center", st_center, IN_CHANNEL, ONCE},
     [ST_INDICATOR] = {"indicator", st_indicator, IN_CHANNEL, MANY},
     [ST_BOUNDARY] = {"boundary", st_boundary, IN_CHANNEL, MANY},
-    [ST_PROJECTOR] = {"projector", st_projector, IN_CHANNEL, ONCE},
 };
+
+/* Where a statement may stand and whether it was seen there: *seen is its
+ * slot (the line it was first given on, 0: not yet). 0, or -1 with err. */
+static int place(parser *p, const char *kw, int in_channel, int once, int **seen, int *slots)
+{
+    if (in_channel) {
+        if (p->s->nch == 0)
+            return fail(p, kw, NULL, "outside a channel: it belongs after a 'channel' statement");
+        *seen = &slots[p->s->nch - 1];
+    } else {
+        *seen = &slots[SCENE_MAX_CHANNELS];
+    }
+    if (once && **seen)
+        return fail(p, kw, NULL, "given twice (first on line %d)", **seen);
+    return 0;
+}
 
 static int statement(parser *p)
 {
@@ -675,26 +575,36 @@ static int statement(parser *p)
     int st = 0;
     while (st < ST_COUNT && strcmp(kw, STATEMENTS[st].kw) != 0)
         st++;
+    int ext = 0;
+    while (st == ST_COUNT && ext < p->next && strcmp(kw, p->ext[ext].kw) != 0)
+        ext++;
     char q[QUOTE_MAX + 8];
     quote_token(kw, q, sizeof q);
     if (!p->seen[ST_HEADER] && st != ST_HEADER)
         return fail(p, "domeblend-scene", NULL,
                     "the first statement must be 'domeblend-scene %d', got '%s'", SCENE_VERSION, q);
-    if (st == ST_COUNT)
+    if (st == ST_COUNT && ext == p->next)
         return fail(p, q, NULL, "unknown keyword '%s'", q);
-    int *seen;
-    if (STATEMENTS[st].scope == IN_CHANNEL) {
-        if (p->s->nch == 0)
-            return fail(p, kw, NULL, "outside a channel: it belongs after a 'channel' statement");
-        seen = &p->ch_seen[p->s->nch - 1][st];
-    } else {
-        seen = &p->seen[st];
+    int slots[SCENE_MAX_CHANNELS + 1], *seen;
+    if (st < ST_COUNT) {
+        for (int c = 0; c < SCENE_MAX_CHANNELS; c++)
+            slots[c] = p->ch_seen[c][st];
+        slots[SCENE_MAX_CHANNELS] = p->seen[st];
+        if (place(p, kw, STATEMENTS[st].scope == IN_CHANNEL, STATEMENTS[st].once, &seen, slots) != 0 ||
+            STATEMENTS[st].parse(p) != 0)
+            return -1;
+        if (STATEMENTS[st].scope == IN_CHANNEL)
+            p->ch_seen[p->s->nch - 1][st] = p->line;
+        else
+            p->seen[st] = p->line;
+        return 0;
     }
-    if (STATEMENTS[st].once && *seen)
-        return fail(p, kw, NULL, "given twice (first on line %d)", *seen);
-    if (STATEMENTS[st].parse(p) != 0)
+    const scene_ext *e = &p->ext[ext];
+    for (int c = 0; c <= SCENE_MAX_CHANNELS; c++)
+        slots[c] = p->ext_seen[c][ext];
+    if (place(p, kw, e->in_channel, e->once, &seen, slots) != 0 || e->parse(p->ext_ctx, p) != 0)
         return -1;
-    *seen = p->line;
+    p->ext_seen[e->in_channel ? p->s->nch - 1 : SCENE_MAX_CHANNELS][ext] = p->line;
     return 0;
 }
 
@@ -754,18 +664,21 @@ static void scene_defaults(scene *s)
     s->kmax = 255;
     s->ramp = BLEND_RAMP_DEFAULT;
     s->method = BLEND_QUADRANT;
-    s->resp_gamma = 1.0;
-    s->resp_black = 0.0;
 }
 
-int scene_parse(const char *text, size_t len, scene *s, blend_error *err)
+db_status scene_parse_ext(const char *text, size_t len, const scene_ext *ext, int next,
+                          void *ctx, scene *s, db_error *err)
 {
-    /* ~4.6 KiB on the stack: the rows are the only allocation (scene.h). */
+    /* ~4.8 KiB on the stack: the rows are the only allocation (scene.h). */
     parser state = {0}, *p = &state;
-    memset(err, 0, sizeof *err);
+    db_error local;
+    p->err = err ? err : &local;
+    db_error_clear(p->err);
     scene_defaults(s);
     p->s = s;
-    p->err = err;
+    p->ext = ext;
+    p->next = next < 0 ? 0 : next > SCENE_MAX_EXT ? SCENE_MAX_EXT : next;
+    p->ext_ctx = ctx;
     int rc = 0;
     size_t pos = 0;
     while (rc == 0 && pos < len) {
@@ -782,9 +695,62 @@ int scene_parse(const char *text, size_t len, scene *s, blend_error *err)
         rc = finish(p, p->line + 1);
     if (rc != 0) {
         scene_free(s);
-        return -1;
+        return p->err->status != DB_OK ? p->err->status : DB_ERR_INPUT;
     }
-    return 0;
+    return DB_OK;
+}
+
+db_status scene_parse(const char *text, size_t len, scene *s, db_error *err)
+{
+    return scene_parse_ext(text, len, NULL, 0, NULL, s, err);
+}
+
+/* ---- statements of other layers: the parser's helpers, for their parse */
+
+int scene_stmt_nfields(const scene_stmt *st)
+{
+    return st->nf;
+}
+
+const char *scene_stmt_field(scene_stmt *st, int i, const char *name)
+{
+    return field(st, i, name);
+}
+
+int scene_stmt_channel(const scene_stmt *st)
+{
+    return st->s->nch - 1;
+}
+
+const scene *scene_stmt_scene(const scene_stmt *st)
+{
+    return st->s;
+}
+
+int scene_stmt_real(scene_stmt *st, int i, const char *name, const scene_range *r, double *out)
+{
+    num_range nr = {r->lo, r->hi, (char)r->lo_open, (char)r->hi_open};
+    return get_real(st, i, name, &nr, out);
+}
+
+int scene_stmt_no_more(scene_stmt *st, int n)
+{
+    return no_more(st, n);
+}
+
+int scene_stmt_fail(scene_stmt *st, const char *name, const char *fmt, ...)
+{
+    char msg[sizeof st->err->msg];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    return fail(st, st->f[0], name, "%s", msg);
+}
+
+void scene_stmt_quote(const char *tok, char *out, size_t outsz)
+{
+    quote_token(tok, out, outsz);
 }
 
 void scene_free(scene *s)

@@ -7,11 +7,15 @@
 
 #include <stddef.h>
 
+#include "base/status.h"
 #include "blend/blend.h"
 
 #define SCENE_MAX_CHANNELS 4
 #define SCENE_NAME_MAX     16   /* incl. NUL; names are [A-Za-z0-9_-]+ */
 #define SCENE_MAX_ROWS     4096 /* boundary rows per channel */
+#define SCENE_MAX_EXT      8    /* statements of other layers per parse */
+#define SCENE_STMT_MAX_FIELDS 32 /* fields of one statement, keyword included */
+#define SCENE_QUOTE_MAX    32   /* bytes of a bad token quoted in a message */
 
 /* One row: both boundary points of one azimuth. */
 typedef struct {
@@ -20,20 +24,6 @@ typedef struct {
     int line;               /* source line */
 } scene_row;
 
-/* The ground-truth projector model (sim/dome.h gives its meaning). */
-typedef struct {
-    int present;
-    double fov_deg;         /* fisheye field of view (f-theta lens) */
-    double radius_px;       /* raster radius of the fov/2 circle */
-    double cx, cy;          /* raster centre of the lens axis */
-    double pos[3];          /* projector position in the unit dome */
-    double aim_az, aim_el;  /* direction of the lens axis, degrees */
-    double roll_deg;        /* rotation of the raster about the axis */
-    double drift[3];        /* light-valve drift: dx, dy (px), rot (deg) */
-    double band_deg;        /* width of the blend band on the dome */
-    int side;               /* +1: own display at latitude > 0; -1: < 0 */
-} scene_projector;
-
 typedef struct {
     char name[SCENE_NAME_MAX];
     int port;               /* base port; -1: default 0x300 + 0x10 * index */
@@ -41,7 +31,6 @@ typedef struct {
     double cx, cy;
     int nrows;
     scene_row *rows;
-    scene_projector proj;
     int line;               /* line of the channel statement */
 } scene_channel;
 
@@ -50,16 +39,65 @@ typedef struct {
     int kmax;               /* default 255 */
     blend_ramp ramp;        /* default linear */
     blend_method method;    /* default quadrant */
-    double resp_gamma;      /* default 1 */
-    double resp_black;      /* default 0 */
     int nch;
     scene_channel ch[SCENE_MAX_CHANNELS];
 } scene;
 
-/* Parses text (len bytes, need not be NUL-terminated). Returns 0; or -1 with
- * err->line, err->field and err->msg, *s then owning nothing. Every limit is
- * checked before any allocation beyond the rows themselves. */
-int scene_parse(const char *text, size_t len, scene *s, blend_error *err);
+/* Parses text (len bytes, need not be NUL-terminated). Returns DB_OK; or
+ * DB_ERR_INPUT (DB_ERR_NOMEM) with err->line, err->field and err->msg, *s
+ * then owning nothing. Every limit is checked before any allocation beyond
+ * the rows themselves. err may be NULL. Statements of other layers are
+ * unknown keywords here: see scene_parse_ext. */
+db_status scene_parse(const char *text, size_t len, scene *s, db_error *err);
+
+/* ---- statements of other layers (docs/scene-format.md, "Statements of
+ * other layers"). The scene file also carries what the algorithm does not
+ * interpret: the simulator's optics (projector, response) is one such
+ * layer. The parser checks where such a statement stands (scene level or
+ * inside a channel block) and that a once-only one is not repeated, then
+ * hands its fields to the owner's parse function, with the helpers below
+ * for the fields and the messages, so every statement's errors read alike
+ * ("FILE:LINE: projector fov: must be in [1, 360], got 0.5"). */
+typedef struct scene_stmt scene_stmt;   /* the statement being parsed */
+
+typedef struct {
+    const char *kw;         /* the keyword */
+    int in_channel;         /* 1: inside a channel block; 0: scene level */
+    int once;               /* 1: at most once in its scope */
+    /* Parses the statement: 0, or -1 after scene_stmt_fail (or a helper
+     * below that failed). ctx is scene_parse_ext's. */
+    int (*parse)(void *ctx, scene_stmt *st);
+} scene_ext;
+
+/* scene_parse, with next (<= SCENE_MAX_EXT) statements of other layers. */
+db_status scene_parse_ext(const char *text, size_t len, const scene_ext *ext, int next,
+                          void *ctx, scene *s, db_error *err);
+
+/* A closed or open interval of a real field. */
+typedef struct {
+    double lo, hi;
+    int lo_open, hi_open;
+} scene_range;
+
+/* Fields of the statement, the keyword included (field 0). */
+int scene_stmt_nfields(const scene_stmt *st);
+/* Field i, or NULL after failing with "FIELD name: missing". */
+const char *scene_stmt_field(scene_stmt *st, int i, const char *name);
+/* The channel the statement belongs to (-1 at scene level before any). */
+int scene_stmt_channel(const scene_stmt *st);
+/* The scene as parsed so far (the raster is known once given). */
+const scene *scene_stmt_scene(const scene_stmt *st);
+/* Field i as a finite decimal in r, named name in a message. 0, or -1. */
+int scene_stmt_real(scene_stmt *st, int i, const char *name, const scene_range *r, double *out);
+/* 0 when the statement has exactly n fields, else -1 ("unexpected extra field"). */
+int scene_stmt_no_more(scene_stmt *st, int n);
+/* Fails the statement: "KEYWORD name: message" at its line. Returns -1. */
+int scene_stmt_fail(scene_stmt *st, const char *name, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+/* A token as a message quotes it: at most SCENE_QUOTE_MAX bytes, unprintable
+ * bytes as '?'. out should hold SCENE_QUOTE_MAX + 8. */
+void scene_stmt_quote(const char *tok, char *out, size_t outsz);
+
 void scene_free(scene *s);
 
 /* Base port of channel c (its own, or the default). */

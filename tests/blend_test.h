@@ -107,7 +107,7 @@ static inline int bt_plan_check(const blend_plan *p)
 /* Plans and rasterizes; returns the buffer (caller frees) or NULL. */
 static inline uint8_t *bt_render(const blend_channel *ch, blend_plan *p)
 {
-    blend_error err;
+    db_error err;
     if (blend_plan_build(ch, p, &err) != 0)
         return NULL;
     uint8_t *vm = malloc((size_t)ch->w * (size_t)ch->h);

@@ -25,9 +25,9 @@
 
 /* ---- helpers */
 
-static scene_projector centred_projector(double raster, int side)
+static dome_lens centred_projector(double raster, int side)
 {
-    scene_projector p;
+    dome_lens p;
     memset(&p, 0, sizeof p);
     p.present = 1;
     p.fov_deg = 183.0;
@@ -61,15 +61,15 @@ static char *gen_text(const dome_gen_opts *o, size_t *len)
     return buf;
 }
 
-static void gen_scene(const dome_gen_opts *o, scene *s)
+static void gen_scene(const dome_gen_opts *o, scene *s, dome_optics *op)
 {
     size_t len;
     char *text = gen_text(o, &len);
-    blend_error e;
+    db_error e;
     memset(&e, 0, sizeof e);
-    int rc = scene_parse(text, len, s, &e);
+    int rc = dome_optics_parse(text, len, s, op, &e);
     if (rc != 0)
-        fprintf(stderr, "line %d: %s: %s\n", e.line, e.field, e.msg);
+        fprintf(stderr, "line %ld: %s: %s\n", e.line, e.field, e.msg);
     assert_int_equal(rc, 0);
     free(text);
 }
@@ -95,7 +95,7 @@ static void raster_to_dome_to_raster_round_trips(void **state)
     };
     uint64_t rng = 42;
     for (size_t k = 0; k < sizeof cfg / sizeof cfg[0]; k++) {
-        scene_projector sp = centred_projector(1024, 1);
+        dome_lens sp = centred_projector(1024, 1);
         memcpy(sp.pos, cfg[k].pos, sizeof sp.pos);
         sp.aim_az = cfg[k].az;
         sp.aim_el = cfg[k].el;
@@ -125,7 +125,7 @@ static void zenith_projector_maps_azimuth_to_raster_angle(void **state)
 {
     (void)state;
     /* Channel A's convention: raster right is azimuth 0, raster up 90. */
-    scene_projector sp = centred_projector(1024, 1);
+    dome_lens sp = centred_projector(1024, 1);
     dome_projector p;
     assert_int_equal(dome_projector_init(&p, &sp), 0);
     double x, y, east[3] = {1, 0, 0}, north[3] = {0, 1, 0};
@@ -134,7 +134,7 @@ static void zenith_projector_maps_azimuth_to_raster_angle(void **state)
     assert_int_equal(dome_dome_to_raster(&p, north, &x, &y), 0);
     assert_true(y < 512 - 400 && fabs(x - 512) < 1e-9);
     /* Channel B (looking down, aim az 180) is its mirror image in y. */
-    scene_projector sb = centred_projector(1024, -1);
+    dome_lens sb = centred_projector(1024, -1);
     dome_projector b;
     assert_int_equal(dome_projector_init(&b, &sb), 0);
     assert_int_equal(dome_dome_to_raster(&b, north, &x, &y), 0);
@@ -144,7 +144,7 @@ static void zenith_projector_maps_azimuth_to_raster_angle(void **state)
 static void centred_projector_puts_band_edges_on_closed_form_circles(void **state)
 {
     (void)state;
-    scene_projector sp = centred_projector(1024, 1);
+    dome_lens sp = centred_projector(1024, 1);
     dome_projector p;
     assert_int_equal(dome_projector_init(&p, &sp), 0);
     for (int e = -1; e <= 1; e += 2) {
@@ -164,15 +164,16 @@ static void reference_follows_latitude_on_known_radii(void **state)
 {
     (void)state;
     scene s;
+    dome_optics s_o;
     memset(&s, 0, sizeof s);
     s.w = s.h = 1024;
     s.kmax = 255;
     s.ramp = BLEND_RAMP_DEFAULT;
     s.nch = 1;
-    s.ch[0].proj = centred_projector(1024, 1);
+    s_o.lens[0] = centred_projector(1024, 1);
     float *k = malloc(sizeof *k * 1024 * 1024);
     assert_non_null(k);
-    assert_int_equal(dome_reference(&s, 0, k), 0);
+    assert_int_equal(dome_reference(&s, &s_o, 0, k), 0);
     double r_in = 491.52 * 88.5 / 91.5, r_out = 491.52;
     int ramp_px = 0;
     /* Along the row next to the centre, pixel centres lie at radius
@@ -193,22 +194,22 @@ static void reference_follows_latitude_on_known_radii(void **state)
     assert_true(ramp_px >= 15 && ramp_px <= 17);    /* 3 degrees of 0.186 deg/px */
     assert_true(k[0] == 0.0f);                      /* the corner misses the dome */
     /* B's reference is the complement at the same dome latitudes. */
-    s.ch[0].proj = centred_projector(1024, -1);
-    assert_int_equal(dome_reference(&s, 0, k), 0);
+    s_o.lens[0] = centred_projector(1024, -1);
+    assert_int_equal(dome_reference(&s, &s_o, 0, k), 0);
     int i = 512 + (int)(0.5 * (r_in + r_out));
     double lat = 90.0 - hypot(i + 0.5 - 512, 0.5) / 491.52 * 91.5;
     double lat_b = -lat;  /* B's theta from its axis equals A's */
     assert_true(fabs(k[512 * 1024 + i] - 255.0 * (1.5 - lat_b) / 3.0) < 1e-3);
-    s.ch[0].proj.present = 0;
-    assert_int_equal(dome_reference(&s, 0, k), -1);
-    assert_int_equal(dome_reference(&s, 1, k), -1);
+    s_o.lens[0].present = 0;
+    assert_int_equal(dome_reference(&s, &s_o, 0, k), -1);
+    assert_int_equal(dome_reference(&s, &s_o, 1, k), -1);
     free(k);
 }
 
 static void points_outside_the_field_are_reported(void **state)
 {
     (void)state;
-    scene_projector sp = centred_projector(1024, 1);
+    dome_lens sp = centred_projector(1024, 1);
     dome_projector p;
     assert_int_equal(dome_projector_init(&p, &sp), 0);
     double v[3], x, y, below[3] = {0, 0.6, -0.8};
@@ -273,6 +274,8 @@ static void error_of_no_band_is_zero(void **state)
 
 typedef struct {
     scene s;
+    dome_optics o;
+    dome_optics s_o;
     uint8_t *vmem[2];
     float *kref;
     gc_rgb pal[256];
@@ -286,7 +289,7 @@ static void seam_fixture_init_ramp(seam_fixture *f, int raster, blend_ramp r)
     dome_gen_opts o;
     dome_gen_defaults(&o);
     o.raster = raster;
-    gen_scene(&o, &f->s);
+    gen_scene(&o, &f->s, &f->o);
     f->s.ramp = r;
     size_t np = (size_t)raster * (size_t)raster;
     f->kref = malloc(sizeof *f->kref * np);
@@ -296,7 +299,7 @@ static void seam_fixture_init_ramp(seam_fixture *f, int raster, blend_ramp r)
     for (int c = 0; c < 2; c++) {
         f->vmem[c] = malloc(np);
         assert_non_null(f->vmem[c]);
-        assert_int_equal(dome_reference(&f->s, c, f->kref), 0);
+        assert_int_equal(dome_reference(&f->s, &f->o, c, f->kref), 0);
         for (size_t p = 0; p < np; p++)
             f->vmem[c][p] = (uint8_t)lround(f->kref[p]);
         f->in[c] = (dome_view_input){raster, raster, f->vmem[c], f->pal};
@@ -323,7 +326,7 @@ static void perfect_blend_has_small_seam_deviation(void **state)
     seam_fixture_init(&f, 1024);
     double dev = -1;
     char err[256] = "";
-    assert_int_equal(dome_seam(&f.s, f.in, &dev, NULL, NULL, err, sizeof err), 0);
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, err, sizeof err), 0);
     /* Measured 1.43 %, at the band edges: bilinear reconstruction rounds
      * off the linear ramp's kinks, by up to slope * pixel / 4 = 1/64 of full
      * light with 16 pixels across the band, on two differently phased grids.
@@ -342,7 +345,7 @@ static void perfect_smooth_blend_stays_under_half_a_percent(void **state)
     seam_fixture_init_ramp(&f, 1024, (blend_ramp){BLEND_RAMP_SMOOTH, 160.0, 1.0, 1.0, 0.5});
     double dev = -1;
     char err[256] = "";
-    assert_int_equal(dome_seam(&f.s, f.in, &dev, NULL, NULL, err, sizeof err), 0);
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, err, sizeof err), 0);
     assert_true(dev >= 0.0 && dev < 0.5);
     seam_fixture_free(&f);
 }
@@ -358,7 +361,7 @@ static void channel_zeroed_in_band_breaks_the_seam(void **state)
             f.vmem[1][p] = 0;
     double dev = -1;
     char err[256] = "";
-    assert_int_equal(dome_seam(&f.s, f.in, &dev, NULL, NULL, err, sizeof err), 0);
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, err, sizeof err), 0);
     assert_true(dev > 45.0);
     seam_fixture_free(&f);
 }
@@ -370,16 +373,16 @@ static void black_level_raises_the_reference(void **state)
     seam_fixture_init(&f, 512);
     double dev0, dev1;
     char err[256] = "";
-    assert_int_equal(dome_seam(&f.s, f.in, &dev0, NULL, NULL, err, sizeof err), 0);
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev0, NULL, NULL, err, sizeof err), 0);
     /* With black 0.02 the band holds two covering channels: L_ref is 1.02
      * and the linear ramp still sums to it, deviation stays small. */
-    f.s.resp_black = 0.02;
-    assert_int_equal(dome_seam(&f.s, f.in, &dev1, NULL, NULL, err, sizeof err), 0);
+    f.o.resp_black = 0.02;
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev1, NULL, NULL, err, sizeof err), 0);
     assert_true(dev1 < dev0 + 0.2);
     /* A gamma of 2.2 on a linear ramp darkens mid-band: about -50 %. */
-    f.s.resp_black = 0.0;
-    f.s.resp_gamma = 2.2;
-    assert_int_equal(dome_seam(&f.s, f.in, &dev1, NULL, NULL, err, sizeof err), 0);
+    f.o.resp_black = 0.0;
+    f.o.resp_gamma = 2.2;
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev1, NULL, NULL, err, sizeof err), 0);
     assert_true(dev1 > 40.0 && dev1 < 60.0);
     seam_fixture_free(&f);
 }
@@ -389,14 +392,14 @@ static void seam_needs_two_projector_channels(void **state)
     (void)state;
     seam_fixture f;
     seam_fixture_init(&f, 64);
-    f.s.ch[1].proj.present = 0;
+    f.o.lens[1].present = 0;
     double dev;
     char err[256] = "";
-    assert_int_equal(dome_seam(&f.s, f.in, &dev, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, err, sizeof err), -1);
     assert_non_null(strstr(err, "two or more"));
-    f.s.ch[1].proj.present = 1;
+    f.o.lens[1].present = 1;
     f.in[1].w = 63;
-    assert_int_equal(dome_seam(&f.s, f.in, &dev, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, err, sizeof err), -1);
     seam_fixture_free(&f);
 }
 
@@ -412,7 +415,7 @@ static void seam_figures_are_written(void **state)
     snprintf(seam, sizeof seam, "%s/seam.png", dir);
     double dev;
     char err[256] = "";
-    int rc = dome_seam(&f.s, f.in, &dev, dome, seam, err, sizeof err);
+    int rc = dome_seam(&f.s, &f.o, f.in, &dev, dome, seam, err, sizeof err);
     if (rc != 0)
         fprintf(stderr, "%s\n", err);
     assert_int_equal(rc, 0);
@@ -433,14 +436,15 @@ static void pattern_matches_across_the_seam(void **state)
     dome_gen_defaults(&o);
     o.raster = 512;
     scene s;
-    gen_scene(&o, &s);
+    dome_optics s_o;
+    gen_scene(&o, &s, &s_o);
     uint8_t *rgb[2];
     dome_projector p[2];
     for (int c = 0; c < 2; c++) {
         rgb[c] = malloc((size_t)512 * 512 * 3);
         assert_non_null(rgb[c]);
-        assert_int_equal(dome_pattern(&s, c, rgb[c]), 0);
-        assert_int_equal(dome_projector_init(&p[c], &s.ch[c].proj), 0);
+        assert_int_equal(dome_pattern(&s, &s_o, c, rgb[c]), 0);
+        assert_int_equal(dome_projector_init(&p[c], &s_o.lens[c]), 0);
         assert_int_equal(rgb[c][0] | rgb[c][1] | rgb[c][2], 0);  /* dark corner */
     }
     /* The same dome point seen by both channels shows the same colour,
@@ -462,13 +466,13 @@ static void pattern_matches_across_the_seam(void **state)
     free(rgb[0]);
     free(rgb[1]);
     /* Without a projector: a raster-space pattern, sky on top. */
-    s.ch[0].proj.present = 0;
+    s_o.lens[0].present = 0;
     uint8_t *r = malloc((size_t)512 * 512 * 3);
     assert_non_null(r);
-    assert_int_equal(dome_pattern(&s, 0, r), 0);
+    assert_int_equal(dome_pattern(&s, &s_o, 0, r), 0);
     const uint8_t *top = r + 3 * (5 * 512 + 5), *bottom = r + 3 * (500 * 512 + 5);
     assert_true(top[2] > top[1] && bottom[1] > bottom[2]);
-    assert_int_equal(dome_pattern(&s, 2, r), -1);
+    assert_int_equal(dome_pattern(&s, &s_o, 2, r), -1);
     free(r);
     scene_free(&s);
 }
@@ -481,7 +485,8 @@ static void gen_scene_has_two_channels_of_36_rows(void **state)
     dome_gen_opts o;
     dome_gen_defaults(&o);
     scene s;
-    gen_scene(&o, &s);
+    dome_optics s_o;
+    gen_scene(&o, &s, &s_o);
     assert_int_equal(s.w, 1024);
     assert_int_equal(s.h, 1024);
     assert_int_equal(s.kmax, 255);
@@ -491,10 +496,11 @@ static void gen_scene_has_two_channels_of_36_rows(void **state)
     for (int c = 0; c < 2; c++) {
         const scene_channel *ch = &s.ch[c];
         assert_int_equal(ch->nrows, 36);
-        assert_true(ch->proj.present);
-        assert_int_equal(ch->proj.side, c ? -1 : 1);
-        assert_true(ch->proj.fov_deg == 183.0 && ch->proj.radius_px == 491.52);
-        assert_true(ch->proj.band_deg == 3.0);
+        const dome_lens *lens = &s_o.lens[c];
+        assert_true(lens->present);
+        assert_int_equal(lens->side, c ? -1 : 1);
+        assert_true(lens->fov_deg == 183.0 && lens->radius_px == 491.52);
+        assert_true(lens->band_deg == 3.0);
         assert_true(ch->has_center && ch->cx == 512.0 && ch->cy == 512.0);
         for (int k = 0; k < 36; k++)
             assert_true(ch->rows[k].az == 10.0 * k);
@@ -516,11 +522,12 @@ static void gen_indicators_lie_on_the_band_edges(void **state)
     o.drift[1] = -4;
     o.drift[2] = 0.7;
     scene s;
-    gen_scene(&o, &s);
+    dome_optics s_o;
+    gen_scene(&o, &s, &s_o);
     for (int c = 0; c < 2; c++) {
         dome_projector p;
-        assert_int_equal(dome_projector_init(&p, &s.ch[c].proj), 0);
-        int side = s.ch[c].proj.side;
+        assert_int_equal(dome_projector_init(&p, &s_o.lens[c]), 0);
+        int side = s_o.lens[c].side;
         for (int k = 0; k < s.ch[c].nrows; k++) {
             const scene_row *r = &s.ch[c].rows[k];
             double lat_a = (k % 2 ? -1.5 : 1.5), az = s.ch[c].rows[k].az;
@@ -548,16 +555,17 @@ static void stale_indicators_ignore_the_drift(void **state)
     dome_gen_opts o;
     dome_gen_defaults(&o);
     scene plain, drifted, stale;
-    gen_scene(&o, &plain);
+    dome_optics plain_o, drifted_o, stale_o;
+    gen_scene(&o, &plain, &plain_o);
     o.drift[0] = 5;
     o.drift[1] = -3;
     o.drift[2] = 0.5;
-    gen_scene(&o, &drifted);
+    gen_scene(&o, &drifted, &drifted_o);
     o.stale = 1;
-    gen_scene(&o, &stale);
+    gen_scene(&o, &stale, &stale_o);
     /* The projector line keeps the drift in both. */
-    assert_true(stale.ch[0].proj.drift[0] == 5 && drifted.ch[0].proj.drift[2] == 0.5);
-    assert_true(stale.ch[1].proj.drift[0] == 0);
+    assert_true(stale_o.lens[0].drift[0] == 5 && drifted_o.lens[0].drift[2] == 0.5);
+    assert_true(stale_o.lens[1].drift[0] == 0);
     for (int k = 0; k < 36; k++) {
         const scene_row *a = &plain.ch[0].rows[k], *d = &drifted.ch[0].rows[k],
                         *st = &stale.ch[0].rows[k];
@@ -602,11 +610,12 @@ static void gen_command_parses_options_and_writes_atomically(void **state)
                   "--drift", "1,2,0.5", "--stale", "-o", path};
     assert_int_equal(cmd_gen(14, ok), EXIT_OK);
     scene s;
-    assert_int_equal(cli_load_scene(path, &s), EXIT_OK);
+    dome_optics s_o;
+    assert_int_equal(cli_load_scene(path, &s, &s_o), EXIT_OK);
     assert_int_equal(s.w, 256);
     assert_int_equal(s.ch[0].nrows, 12);
-    assert_true(s.ch[0].proj.pos[0] == 0.01 && s.ch[1].proj.pos[0] == -0.01);
-    assert_true(s.ch[0].proj.drift[1] == 2.0);
+    assert_true(s_o.lens[0].pos[0] == 0.01 && s_o.lens[1].pos[0] == -0.01);
+    assert_true(s_o.lens[0].drift[1] == 2.0);
     scene_free(&s);
     char *bad1[] = {"gen", "--offset", "0.1,0.2"};
     assert_int_equal(cmd_gen(3, bad1), EXIT_BAD_INPUT);
@@ -617,7 +626,7 @@ static void gen_command_parses_options_and_writes_atomically(void **state)
     char *bad4[] = {"gen", "--offset", "0.8,0.8,0", "-o", path};
     assert_int_equal(cmd_gen(5, bad4), EXIT_BAD_INPUT);
     /* The failed run left the earlier file whole. */
-    assert_int_equal(cli_load_scene(path, &s), EXIT_OK);
+    assert_int_equal(cli_load_scene(path, &s, &s_o), EXIT_OK);
     scene_free(&s);
     char *bad5[] = {"gen", "--step"};
     assert_int_equal(cmd_gen(2, bad5), EXIT_BAD_INPUT);

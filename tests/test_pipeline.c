@@ -35,7 +35,8 @@ static void gen_scene(int raster, const double drift[3], scene *s)
     if (drift)
         memcpy(g.drift, drift, sizeof g.drift);
     char err[320];
-    int rc = render_gen_scene(&g, s, err, sizeof err);
+    dome_optics op;
+    int rc = render_gen_scene(&g, s, &op, err, sizeof err);
     if (rc != 0)
         print_error("gen: %s\n", err);
     assert_int_equal(rc, 0);
@@ -121,7 +122,8 @@ static void test_paths_identical_on_default_fixture(void **state)
 {
     (void)state;
     scene s;
-    assert_int_equal(cli_load_scene("fixtures/dome-2e6.scene", &s), EXIT_OK);
+    dome_optics s_o;
+    assert_int_equal(cli_load_scene("fixtures/dome-2e6.scene", &s, &s_o), EXIT_OK);
     for (int m = BLEND_QUADRANT; m <= BLEND_NORMAL; m++) {
         s.method = (blend_method)m;
         all_paths_identical(&s, scene_method_name(s.method));

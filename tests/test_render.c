@@ -80,7 +80,8 @@ static void test_render_pngs_hold_board_memory(void **state)
     expect_status(&r, 0);
     cli_result_free(&r);
     scene s;
-    assert_int_equal(cli_load_scene(scene_path, &s), EXIT_OK);
+    dome_optics s_o;
+    assert_int_equal(cli_load_scene(scene_path, &s, &s_o), EXIT_OK);
     render_rig rig;
     render_opts o = {.poke = DRV_POKE_SPAN, .gain = GAIN_IN_PALETTE};
     char err[320];

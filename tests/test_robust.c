@@ -20,7 +20,7 @@ static blend_stats check_all_methods(blend_channel ch)
     blend_stats st = {0};
     for (int m = 2; m >= 0; m--) {
         blend_plan p;
-        blend_error err = {0};
+        db_error err = {0};
         blend_plan_init(&p);
         ch.method = (blend_method)m;
         int rc = blend_plan_build(&ch, &p, &err);
@@ -94,16 +94,16 @@ static void test_collapsed_loop_is_refused(void **state)
         in[k] = k % 2 ? (blend_pt){10, 10} : (blend_pt){20, 30};
     blend_channel ch = bt_channel(512, 512, 256, 256, N, in, out);
     blend_plan p;
-    blend_error err = {0};
+    db_error err = {0};
     blend_plan_init(&p);
-    assert_int_equal(blend_plan_build(&ch, &p, &err), -1);
+    assert_int_equal(blend_plan_build(&ch, &p, &err), DB_ERR_INPUT);
     assert_string_equal(err.field, "inner");
     assert_non_null(strstr(err.msg, "collapses"));
     /* three distinct points on a line: no area */
     for (int k = 0; k < N; k++)
         out[k] = (blend_pt){k % 3, 2 * (k % 3)};
     bt_circle(in, N, 256, 256, 190);
-    assert_int_equal(blend_plan_build(&ch, &p, &err), -1);
+    assert_int_equal(blend_plan_build(&ch, &p, &err), DB_ERR_INPUT);
     assert_string_equal(err.field, "outer");
     blend_plan_free(&p);
 }
@@ -252,8 +252,8 @@ static void test_loop_beside_its_origin_moves_the_origin(void **state)
     blend_pt ci[8] = {{10, 10}, {100, 10}, {100, 100}, {90, 100}, {90, 20}, {20, 20}, {20, 100}, {10, 100}};
     blend_pt co[8] = {{5, 5}, {105, 5}, {105, 105}, {85, 105}, {85, 25}, {25, 25}, {25, 105}, {5, 105}};
     blend_channel u = bt_channel(128, 128, 55, 60, 8, ci, co);
-    blend_error err = {0};
-    assert_int_equal(blend_plan_build(&u, &p, &err), -1);
+    db_error err = {0};
+    assert_int_equal(blend_plan_build(&u, &p, &err), DB_ERR_INPUT);
     assert_string_equal(err.field, "center");
     blend_plan_free(&p);
 }
@@ -331,10 +331,10 @@ static void test_bad_input_is_refused_with_its_field(void **state)
     blend_plan p;
     blend_plan_init(&p);
     for (int k = 0; k < 9; k++) {
-        blend_error err = {0};
+        db_error err = {0};
         blend_channel good = bt_channel(512, 512, 256, 256, N, in, out);
         assert_int_equal(blend_plan_build(&good, &p, &err), 0);
-        assert_int_equal(blend_plan_build(&cases[k].ch, &p, &err), -1);
+        assert_int_equal(blend_plan_build(&cases[k].ch, &p, &err), DB_ERR_INPUT);
         /* a refused build leaves an empty plan, not the previous one */
         assert_int_equal(p.nregions, 0);
         assert_int_equal(p.nruns, 0);
@@ -345,8 +345,8 @@ static void test_bad_input_is_refused_with_its_field(void **state)
     memcpy(bad, out, sizeof bad);
     bad[7].y = INFINITY;
     blend_channel ch = bt_channel(512, 512, 256, 256, N, in, bad);
-    blend_error err = {0};
-    assert_int_equal(blend_plan_build(&ch, &p, &err), -1);
+    db_error err = {0};
+    assert_int_equal(blend_plan_build(&ch, &p, &err), DB_ERR_INPUT);
     assert_string_equal(err.field, "outer");
     blend_plan_free(&p);
 }
@@ -393,7 +393,7 @@ static void test_random_geometry_is_planned_or_refused(void **state)
         if (it % 5 == 0)
             ch.ramp = (blend_ramp){BLEND_RAMP_POWER, 0, 0.5 + 3 * rnd(&seed), 0.5 + 2 * rnd(&seed), 0.5};
         blend_plan p;
-        blend_error err = {0};
+        db_error err = {0};
         blend_plan_init(&p);
         if (blend_plan_build(&ch, &p, &err) == 0) {
             assert_int_equal(bt_plan_check(&p), 0);

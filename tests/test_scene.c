@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 #include "blend/scene.h"
+#include "sim/optics/optics.h"
 
 #define EPS 1e-12
 
@@ -25,13 +26,18 @@
 /* Channel A on lines 3-7: whatever follows HDR CH starts on line 8. */
 #define CH "channel A\n" ROWS
 
-static int parse(const char *text, size_t len, scene *s, blend_error *err)
+/* The optics of the last parse: scenes are read as the command reads them,
+ * blend's statements and the simulator's optics (projector, response). */
+static dome_optics optics;
+
+static int parse(const char *text, size_t len, scene *s, db_error *err)
 {
     memset(s, 0x5A, sizeof *s);     /* parse must not read what it is given */
-    return scene_parse(text, len, s, err);
+    memset(&optics, 0x5A, sizeof optics);
+    return dome_optics_parse(text, len, s, &optics, err) == DB_OK ? 0 : -1;
 }
 
-static int parse_str(const char *text, scene *s, blend_error *err)
+static int parse_str(const char *text, scene *s, db_error *err)
 {
     return parse(text, strlen(text), s, err);
 }
@@ -84,7 +90,7 @@ static void test_full_scene_parses_every_statement(void **state)
 {
     (void)state;
     scene s;
-    blend_error err;
+    db_error err;
     assert_int_equal(parse(FULL, sizeof FULL - 1, &s, &err), 0);
     assert_int_equal(s.w, 640);
     assert_int_equal(s.h, 480);
@@ -94,8 +100,8 @@ static void test_full_scene_parses_every_statement(void **state)
     assert_near(s.ramp.gamma, 2.2);
     assert_near(s.ramp.a, 0.4);
     assert_int_equal(s.method, BLEND_OCTANT);
-    assert_near(s.resp_gamma, 2.4);
-    assert_near(s.resp_black, 0.02);
+    assert_near(optics.resp_gamma, 2.4);
+    assert_near(optics.resp_black, 0.02);
     assert_int_equal(s.nch, 2);
 
     const scene_channel *a = &s.ch[0];
@@ -121,7 +127,7 @@ static void test_full_scene_parses_every_statement(void **state)
     assert_pt(a->rows[3].inner, 320, 380);
     assert_pt(a->rows[3].outer, 320, 400);
     assert_int_equal(a->rows[3].line, 13);
-    const scene_projector *pa = &a->proj;
+    const dome_lens *pa = &optics.lens[0];
     assert_int_equal(pa->present, 1);
     assert_near(pa->fov_deg, 180);
     assert_near(pa->radius_px, 230);
@@ -153,7 +159,7 @@ static void test_full_scene_parses_every_statement(void **state)
     assert_pt(b->rows[2].outer, 11, 12);
     assert_pt(b->rows[3].inner, 0.5, 14);
     /* projector defaults: raster centre, pos 0, aim 0 90, roll 0, drift 0 */
-    const scene_projector *pb = &b->proj;
+    const dome_lens *pb = &optics.lens[1];
     assert_int_equal(pb->present, 1);
     assert_near(pb->fov_deg, 200);
     assert_near(pb->radius_px, 100);
@@ -175,18 +181,18 @@ static void test_optional_statements_default(void **state)
 {
     (void)state;
     scene s;
-    blend_error err;
+    db_error err;
     assert_int_equal(parse_str(HDR CH, &s, &err), 0);
     assert_int_equal(s.kmax, 255);
     assert_int_equal(s.ramp.kind, BLEND_RAMP_LINEAR);
     assert_int_equal(s.method, BLEND_QUADRANT);
-    assert_near(s.resp_gamma, 1);
-    assert_near(s.resp_black, 0);
+    assert_near(optics.resp_gamma, 1);
+    assert_near(optics.resp_black, 0);
     assert_int_equal(s.nch, 1);
     assert_int_equal(s.ch[0].port, -1);
     assert_int_equal(scene_channel_port(&s, 0), 0x300);
     assert_int_equal(s.ch[0].has_center, 0);
-    assert_int_equal(s.ch[0].proj.present, 0);
+    assert_int_equal(optics.lens[0].present, 0);
     scene_free(&s);
 }
 
@@ -210,9 +216,9 @@ static void test_every_ramp_form_parses(void **state)
         char text[512];
         snprintf(text, sizeof text, HDR "%s" CH, cases[i].line);
         scene s;
-        blend_error err;
+        db_error err;
         if (parse_str(text, &s, &err) != 0)
-            fail_msg("'%s': %d: %s: %s", cases[i].line, err.line, err.field, err.msg);
+            fail_msg("'%s': %ld: %s: %s", cases[i].line, err.line, err.field, err.msg);
         assert_int_equal(s.ramp.kind, cases[i].kind);
         assert_near(s.ramp.k0, cases[i].k0);
         assert_near(s.ramp.p, cases[i].p);
@@ -233,7 +239,7 @@ static void test_every_method_parses_and_names_round_trip(void **state)
         char text[512];
         snprintf(text, sizeof text, HDR "method %s\n" CH, scene_method_name(methods[i]));
         scene s;
-        blend_error err;
+        db_error err;
         assert_int_equal(parse_str(text, &s, &err), 0);
         assert_int_equal(s.method, methods[i]);
         scene_free(&s);
@@ -263,7 +269,7 @@ static void test_comments_crlf_and_blank_lines_are_ignored(void **state)
         "boundary 180 20 20 25 25\n"
         "\tboundary 270 10 20 5 25"; /* last line without a newline */
     scene s;
-    blend_error err;
+    db_error err;
     assert_int_equal(parse(text, sizeof text - 1, &s, &err), 0);
     assert_int_equal(s.w, 64);
     assert_int_equal(s.h, 48);
@@ -280,7 +286,7 @@ static void test_text_is_read_only_to_len(void **state)
     /* Past len lies a statement that would be an error: it must not be read. */
     static const char text[] = HDR CH "bogus statement\n";
     scene s;
-    blend_error err;
+    db_error err;
     assert_int_equal(parse(text, strlen(HDR CH), &s, &err), 0);
     assert_int_equal(s.ch[0].nrows, 4);
     scene_free(&s);
@@ -446,11 +452,11 @@ static void test_bad_scenes_report_line_and_field(void **state)
     for (size_t i = 0; i < sizeof BAD_CASES / sizeof BAD_CASES[0]; i++) {
         const bad_case *c = &BAD_CASES[i];
         scene s;
-        blend_error err;
+        db_error err;
         int rc = parse(c->text, c->len, &s, &err);
         if (rc != -1 || err.line != c->line || strcmp(err.field, c->field) != 0 ||
             !strstr(err.msg, c->msg))
-            fail_msg("case %zu: rc %d, got %d: '%s': '%s'; want %d: '%s': ...'%s'...", i, rc,
+            fail_msg("case %zu: rc %d, got %ld: '%s': '%s'; want %d: '%s': ...'%s'...", i, rc,
                      err.line, err.field, err.msg, c->line, c->field, c->msg);
         assert_failed_empty(rc, &s);
         scene_free(&s);     /* safe on the emptied scene */
@@ -469,7 +475,7 @@ static void test_line_longer_than_4096_bytes_is_rejected(void **state)
     memset(text + hl, 'x', 4095);
     memcpy(text + hl + 4095, "\r\n", 2);
     scene s;
-    blend_error err;
+    db_error err;
     assert_int_equal(parse(text, hl + 4097, &s, &err), 0);
     scene_free(&s);
     /* 4097 bytes: rejected at its line */
@@ -501,7 +507,7 @@ static void test_rows_grow_to_the_limit_and_no_further(void **state)
     size_t len;
     char *t = rows_scene(SCENE_MAX_ROWS, &len);
     scene s;
-    blend_error err;
+    db_error err;
     assert_int_equal(parse(t, len, &s, &err), 0);
     assert_int_equal(s.ch[0].nrows, SCENE_MAX_ROWS);
     assert_pt(s.ch[0].rows[SCENE_MAX_ROWS - 1].inner, SCENE_MAX_ROWS - 1, 1);
@@ -527,7 +533,7 @@ static void test_error_after_rows_frees_every_channel(void **state)
     static const char text[] =
         HDR "channel A\n" ROWS "channel B\n" ROWS "channel C\n" ROWS "center 1 nan\n";
     scene s;
-    blend_error err;
+    db_error err;
     assert_failed_empty(parse(text, sizeof text - 1, &s, &err), &s);
     assert_int_equal(err.line, 18);
     assert_string_equal(err.field, "center Y");
@@ -540,7 +546,7 @@ static void test_four_channels_with_default_ports(void **state)
     static const char text[] =
         HDR "channel A\n" ROWS "channel B\n" ROWS "channel C port 0x3A0\n" ROWS "channel D\n" ROWS;
     scene s;
-    blend_error err;
+    db_error err;
     assert_int_equal(parse(text, sizeof text - 1, &s, &err), 0);
     assert_int_equal(s.nch, 4);
     assert_int_equal(scene_channel_port(&s, 0), 0x300);
@@ -555,7 +561,7 @@ static void test_decimal_port_is_accepted(void **state)
 {
     (void)state;
     scene s;
-    blend_error err;
+    db_error err;
     assert_int_equal(parse_str(HDR "channel A port 1024\n" ROWS, &s, &err), 0);
     assert_int_equal(scene_channel_port(&s, 0), 0x400);
     scene_free(&s);
@@ -565,7 +571,7 @@ static void test_channel_input_copies_rows_and_scene_settings(void **state)
 {
     (void)state;
     scene s;
-    blend_error err;
+    db_error err;
     assert_int_equal(parse(FULL, sizeof FULL - 1, &s, &err), 0);
     blend_pt pts[8];
     blend_channel ch;
@@ -600,7 +606,7 @@ static void test_odd_raster_default_centre_is_exact_half(void **state)
 {
     (void)state;
     scene s;
-    blend_error err;
+    db_error err;
     assert_int_equal(parse_str("domeblend-scene 1\nraster 65 3\n" CH, &s, &err), 0);
     blend_pt pts[8];
     blend_channel ch;
@@ -628,17 +634,42 @@ static void test_doc_example_parses(void **state)
     const char *end = strstr(start, "```");
     assert_non_null(end);
     scene s;
-    blend_error err;
+    db_error err;
     if (parse(start, (size_t)(end - start), &s, &err) != 0)
-        fail_msg("example: %d: %s: %s", err.line, err.field, err.msg);
+        fail_msg("example: %ld: %s: %s", err.line, err.field, err.msg);
     assert_int_equal(s.nch, 2);
     assert_int_equal(s.ramp.kind, BLEND_RAMP_OFFSET);
     assert_int_equal(s.ch[0].nrows, 8);
     /* the 0-degree inner indicator mirrors to the outer boundary radius */
     assert_pt(s.ch[0].rows[0].outer, 533.5, 240);
     assert_int_equal(scene_channel_port(&s, 1), 0x310);
-    assert_int_equal(s.ch[1].proj.side, -1);
+    assert_int_equal(optics.lens[1].side, -1);
     scene_free(&s);
+}
+
+/* blend alone knows no optics: projector and response are another layer's
+ * statements, unknown keywords to scene_parse; through the optics layer
+ * they keep the placement and repetition rules of every statement. */
+static void test_blend_alone_refuses_optics_statements(void **state)
+{
+    (void)state;
+    scene s;
+    db_error err;
+    const char *proj = HDR CH "projector fov 180 radius 9 band 5 side 1\n";
+    assert_int_equal(scene_parse(proj, strlen(proj), &s, &err), DB_ERR_INPUT);
+    assert_int_equal(err.status, DB_ERR_INPUT);
+    assert_int_equal(err.line, 8);
+    assert_string_equal(err.msg, "unknown keyword 'projector'");
+    const char *resp = HDR "response gamma 2.2\n" CH;
+    assert_int_equal(scene_parse(resp, strlen(resp), &s, NULL), DB_ERR_INPUT);
+    assert_int_equal(parse_str(proj, &s, &err), 0);
+    assert_int_equal(optics.lens[0].present, 1);
+    scene_free(&s);
+    const char *twice = HDR "response gamma 2.2\nresponse gamma 2\n" CH;
+    assert_int_equal(parse_str(twice, &s, &err), -1);
+    assert_int_equal(err.line, 4);
+    assert_string_equal(err.field, "response");
+    assert_string_equal(err.msg, "given twice (first on line 3)");
 }
 
 /* Checks one fixture against its first line, "# expect: LINE: FIELD: MSG". */
@@ -660,13 +691,13 @@ static void check_bad_fixture(const char *path)
     if (!sep || !eol || sep > eol)
         fail_msg("%s: bad expect line", path);
     scene s;
-    blend_error err;
+    db_error err;
     int rc = parse(text, n, &s, &err);
     size_t flen = (size_t)(sep - fld), mlen = (size_t)(eol - sep - 2);
     if (rc != -1 || err.line != line || strlen(err.field) != flen ||
         memcmp(err.field, fld, flen) != 0 || strlen(err.msg) != mlen ||
         memcmp(err.msg, sep + 2, mlen) != 0)
-        fail_msg("%s: got %d: %s: %s", path, err.line, err.field, err.msg);
+        fail_msg("%s: got %ld: %s: %s", path, err.line, err.field, err.msg);
     assert_failed_empty(rc, &s);
 }
 
@@ -710,6 +741,7 @@ int main(void)
         cmocka_unit_test(test_channel_input_copies_rows_and_scene_settings),
         cmocka_unit_test(test_odd_raster_default_centre_is_exact_half),
         cmocka_unit_test(test_doc_example_parses),
+        cmocka_unit_test(test_blend_alone_refuses_optics_statements),
         cmocka_unit_test(test_bad_fixtures_fail_as_they_expect),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -72,6 +72,7 @@ typedef struct {
 typedef struct {
     const char *label;
     scene s;
+    dome_optics o;
     size_t npx;
     stab_expect ex;
     stab_run run[STAB_NMETHODS];
@@ -213,7 +214,7 @@ static uint8_t *stab_plan_channel(const scene *s, int c, blend_method m, const c
     scene_channel_input(s, c, pts, &ch);
     ch.method = m;
     blend_plan p;
-    blend_error err;
+    db_error err;
     blend_plan_init(&p);
     if (blend_plan_build(&ch, &p, &err) != 0)
         fail_msg("%s: plan refused: %s: %s", what, err.field, err.msg);
@@ -440,7 +441,7 @@ static void stab_fixture(const char *name, stab_case *k)
     k->label = name;
     snprintf(path, sizeof path, STAB_DIR "/%s.scene", name);
     stab_read_expect(path, &k->ex);
-    if (cli_load_scene(path, &k->s) != EXIT_OK)
+    if (cli_load_scene(path, &k->s, &k->o) != EXIT_OK)
         fail_msg("%s: does not load", path);
     stab_run_all(k);
 }
@@ -724,7 +725,7 @@ static void stab_dome(const char *label, const dome_gen_opts *g, stab_case *k)
     char err[STAB_MSG];
     memset(k, 0, sizeof *k);
     k->label = label;
-    if (render_gen_scene(g, &k->s, err, sizeof err) != 0)
+    if (render_gen_scene(g, &k->s, &k->o, err, sizeof err) != 0)
         fail_msg("%s: gen: %s", label, err);
     stab_run_all(k);
     float *kref = malloc(k->npx * sizeof *kref);
@@ -733,12 +734,12 @@ static void stab_dome(const char *label, const dome_gen_opts *g, stab_case *k)
     assert_non_null(lit);
     for (int c = 0; c < k->s.nch; c++) {
         dome_projector p;
-        assert_int_equal(dome_projector_init(&p, &k->s.ch[c].proj), 0);
+        assert_int_equal(dome_projector_init(&p, &k->o.lens[c]), 0);
         for (int j = 0; j < k->s.h; j++)
             for (int i = 0; i < k->s.w; i++)
                 lit[(size_t)j * (size_t)k->s.w + (size_t)i] =
                     (uint8_t)dome_raster_lit(&p, i + 0.5, j + 0.5);
-        assert_int_equal(dome_reference(&k->s, c, kref), 0);
+        assert_int_equal(dome_reference(&k->s, &k->o, c, kref), 0);
         for (int m = 0; m < STAB_NMETHODS; m++)
             stab_measure(k, &k->run[m], c, kref, lit);
     }
@@ -903,10 +904,11 @@ static void test_largest_raster_plans_and_fills_directly(void **state)
 {
     (void)state;
     scene s;
+    dome_optics s_o;
     stab_expect ex;
     stab_read_expect(STAB_DIR "/raster-16384.scene", &ex);
     assert_false(ex.refused);
-    if (cli_load_scene(STAB_DIR "/raster-16384.scene", &s) != EXIT_OK)
+    if (cli_load_scene(STAB_DIR "/raster-16384.scene", &s, &s_o) != EXIT_OK)
         fail_msg("raster-16384.scene does not load");
     for (int m = 0; m < STAB_NMETHODS; m++) {
         blend_stats st;

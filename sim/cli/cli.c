@@ -22,7 +22,7 @@ void cli_error(const char *fmt, ...)
     va_end(ap);
 }
 
-int cli_load_scene(const char *path, scene *s)
+int cli_load_scene(const char *path, scene *s, dome_optics *o)
 {
     char *text;
     size_t len;
@@ -31,14 +31,14 @@ int cli_load_scene(const char *path, scene *s)
         cli_error("%s: %s", path, strerror(e));
         return e == ENOENT || e == EFBIG || e == EISDIR ? EXIT_BAD_INPUT : EXIT_IO;
     }
-    blend_error err;
-    int rc = scene_parse(text, len, s, &err);
+    db_error err;
+    int rc = dome_optics_parse(text, len, s, o, &err);
     free(text);
     if (rc != 0) {
         if (err.field[0])
-            cli_error("%s:%d: %s: %s", path, err.line, err.field, err.msg);
+            cli_error("%s:%ld: %s: %s", path, err.line, err.field, err.msg);
         else
-            cli_error("%s:%d: %s", path, err.line, err.msg);
+            cli_error("%s:%ld: %s", path, err.line, err.msg);
         return EXIT_BAD_INPUT;
     }
     return EXIT_OK;

@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "blend/scene.h"
+#include "sim/optics/optics.h"
 
 enum {
     EXIT_OK = 0,
@@ -28,10 +29,10 @@ int cmd_bench(int argc, char **argv);
 /* Prints "domeblend: " + message + newline to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
-/* Reads and parses a scene file. Returns EXIT_OK; or prints
+/* Reads and parses a scene file with its optics. Returns EXIT_OK; or prints
  * "domeblend: FILE:LINE: field: message" and returns EXIT_BAD_INPUT
  * (EXIT_IO when the file cannot be read). */
-int cli_load_scene(const char *path, scene *s);
+int cli_load_scene(const char *path, scene *s, dome_optics *o);
 
 /* Parses the text of a number option: 0 on success, else prints
  * "domeblend: OPTION: ..." and returns -1. */

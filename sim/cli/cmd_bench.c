@@ -107,8 +107,9 @@ int cmd_bench(int argc, char **argv)
     dome_gen_defaults(&g);
     g.raster = (int)a.raster;
     scene s;
+    dome_optics op;
     char err[320];
-    if (render_gen_scene(&g, &s, err, sizeof err) != 0) {
+    if (render_gen_scene(&g, &s, &op, err, sizeof err) != 0) {
         cli_error("bench: %s", err);
         return EXIT_BAD_INPUT;
     }
@@ -164,7 +165,7 @@ int cmd_bench(int argc, char **argv)
     }
     for (int i = 0; i < nref && rc == EXIT_OK; i++) {
         double t0 = render_now_us();
-        dome_reference(&one, 0, kref);
+        dome_reference(&one, &op, 0, kref);
         t_ref[i] = render_now_us() - t0;
     }
     if (rc == EXIT_OK) {

@@ -145,7 +145,7 @@ static void output_error(const render_args *a, const char *stage, const char *wh
 /* Writes every output into dir (the staging folder) and measures the
  * reference figures. input: the user image, or NULL for the pattern. */
 static int write_outputs(const render_args *a, const char *dir, const uint8_t *input,
-                         const scene *s, render_rig *r, channel_ref *ref, int *has_dome,
+                         const scene *s, const dome_optics *op, render_rig *r, channel_ref *ref, int *has_dome,
                          double *seam_dev)
 {
     char path[4096], err[256];
@@ -167,7 +167,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
             if (input)
                 memcpy(rgb, input, npx * 3);
             else
-                dome_pattern(s, c, rgb);
+                dome_pattern(s, op, c, rgb);
             vmb_multiply(&r->gc[c], rgb, rgb);
             snprintf(path, sizeof path, "%s/%s.out.png", dir, s->ch[c].name);
             if (pngio_write_rgb(path, s->w, s->h, rgb, err, sizeof err) != 0) {
@@ -186,7 +186,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
     int nproj = 0;
     for (int c = 0; c < s->nch; c++) {
         ref[c].has_ref = 0;
-        if (!s->ch[c].proj.present)
+        if (!op->lens[c].present)
             continue;
         nproj++;
         if (!kref)
@@ -199,7 +199,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
             cli_error("out of memory for the reference");
             return EXIT_IO;
         }
-        if (dome_reference(s, c, kref) != 0)
+        if (dome_reference(s, op, c, kref) != 0)
             continue;
         for (size_t p = 0; p < npx; p++)
             levels[p] = lut[r->gc[c].vmem[p]];
@@ -216,7 +216,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
         char dome_png[4096], seam_png[4096];
         snprintf(dome_png, sizeof dome_png, "%s/dome.png", dir);
         snprintf(seam_png, sizeof seam_png, "%s/seam.png", dir);
-        if (dome_seam(s, in, seam_dev, dome_png, seam_png, err, sizeof err) != 0) {
+        if (dome_seam(s, op, in, seam_dev, dome_png, seam_png, err, sizeof err) != 0) {
             output_error(a, dir, "dome view: ", err);
             return EXIT_IO;
         }
@@ -323,7 +323,7 @@ static int blend_exit(int render_blend_rc)
     return render_blend_rc == RENDER_FAIL_INPUT ? EXIT_BAD_INPUT : EXIT_IO;
 }
 
-static int run(const render_args *a, const scene *s, const scene *old)
+static int run(const render_args *a, const scene *s, const dome_optics *op, const scene *old)
 {
     char err[320];
     if (cli_make_dir(a->dir) != 0)
@@ -365,7 +365,7 @@ static int run(const render_args *a, const scene *s, const scene *old)
     int has_dome = 0;
     double seam_dev = 0;
     if (rc == EXIT_OK)
-        rc = write_outputs(a, atomic_dir_stage(&stage), input, s, &r, ref, &has_dome, &seam_dev);
+        rc = write_outputs(a, atomic_dir_stage(&stage), input, s, op, &r, ref, &has_dome, &seam_dev);
     /* All or nothing: the trace and the outputs land together. */
     if (rc == EXIT_OK && a->trace && atomic_commit(&trace, err, sizeof err) != 0) {
         cli_error("%s", err);
@@ -396,11 +396,12 @@ int cmd_render(int argc, char **argv)
     if (parse_args(argc, argv, &a) != 0)
         return EXIT_BAD_INPUT;
     scene s, old;
-    int rc = cli_load_scene(a.scene, &s);
+    dome_optics op, old_op;
+    int rc = cli_load_scene(a.scene, &s, &op);
     if (rc != EXIT_OK)
         return rc;
     if (a.from) {
-        rc = cli_load_scene(a.from, &old);
+        rc = cli_load_scene(a.from, &old, &old_op);
         if (rc != EXIT_OK) {
             scene_free(&s);
             return rc;
@@ -412,7 +413,7 @@ int cmd_render(int argc, char **argv)
             return EXIT_BAD_INPUT;
         }
     }
-    rc = run(&a, &s, a.from ? &old : NULL);
+    rc = run(&a, &s, &op, a.from ? &old : NULL);
     if (a.from)
         scene_free(&old);
     scene_free(&s);

@@ -64,7 +64,7 @@ static double time_memset(uint8_t *buf, size_t n)
 }
 
 /* Blends s with method m and fills row; kref holds both channels' references. */
-static int measure(const scene *s, blend_method m, float *const kref[2], report_row *row,
+static int measure(const scene *s, const dome_optics *op, blend_method m, float *const kref[2], report_row *row,
                    char *err, size_t errlen)
 {
     render_rig r;
@@ -106,7 +106,7 @@ static int measure(const scene *s, blend_method m, float *const kref[2], report_
     dome_view_input in[SCENE_MAX_CHANNELS];
     for (int c = 0; c < s->nch; c++)
         in[c] = (dome_view_input){s->w, s->h, r.gc[c].vmem, r.gc[c].pal};
-    int rc = dome_seam(s, in, &row->seam_dev_pct, NULL, NULL, err, errlen);
+    int rc = dome_seam(s, op, in, &row->seam_dev_pct, NULL, NULL, err, errlen);
     render_rig_close(&r);
     return rc;
 }
@@ -266,7 +266,8 @@ int cmd_report(int argc, char **argv)
                 go.fov = geo->fov;
             memcpy(go.drift, geo->drift, sizeof go.drift);
             scene s;
-            if (render_gen_scene(&go, &s, err, sizeof err) != 0) {
+            dome_optics op;
+            if (render_gen_scene(&go, &s, &op, err, sizeof err) != 0) {
                 cli_error("report: %s: %s", geo->name, err);
                 rc = EXIT_IO;
                 break;
@@ -278,13 +279,13 @@ int cmd_report(int argc, char **argv)
                 rc = EXIT_IO;
             }
             for (int c = 0; c < 2 && rc == EXIT_OK; c++)
-                dome_reference(&s, c, kref[c]);
+                dome_reference(&s, &op, c, kref[c]);
             for (int m = BLEND_QUADRANT; m <= BLEND_NORMAL && rc == EXIT_OK; m++) {
                 report_row *row = &rows[n];
                 row->geom = geo->name;
                 row->method = scene_method_name((blend_method)m);
                 row->raster = rasters[ri];
-                if (measure(&s, (blend_method)m, kref, row, err, sizeof err) != 0) {
+                if (measure(&s, &op, (blend_method)m, kref, row, err, sizeof err) != 0) {
                     cli_error("report: %s %s %d: %s", geo->name, row->method, rasters[ri], err);
                     rc = EXIT_IO;
                     break;

@@ -71,12 +71,12 @@ static void raster_pattern(const scene *s, uint8_t *rgb)
     }
 }
 
-int dome_pattern(const scene *s, int c, uint8_t *rgb)
+int dome_pattern(const scene *s, const dome_optics *o, int c, uint8_t *rgb)
 {
     if (c < 0 || c >= s->nch)
         return -1;
     dome_projector p;
-    if (dome_projector_init(&p, &s->ch[c].proj) != 0) {
+    if (dome_projector_init(&p, &o->lens[c]) != 0) {
         raster_pattern(s, rgb);
         return 0;
     }

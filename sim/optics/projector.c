@@ -48,7 +48,7 @@ static void lens_frame(double az_deg, double el_deg, double roll_deg,
     }
 }
 
-int dome_projector_init(dome_projector *p, const scene_projector *sp)
+int dome_projector_init(dome_projector *p, const dome_lens *sp)
 {
     if (!sp->present || !isfinite(sp->fov_deg) || sp->fov_deg <= 0.0 ||
         sp->fov_deg >= 360.0 || !isfinite(sp->radius_px) || sp->radius_px <= 0.0 ||

@@ -13,6 +13,7 @@
 #define DOMEBLEND_SIM_OPTICS_PROJECTOR_H
 
 #include "blend/scene.h"
+#include "sim/optics/optics.h"
 
 /* Radians per degree (M_PI is not in strict C11). */
 #define DOME_PI  3.14159265358979323846
@@ -34,7 +35,7 @@ typedef struct {
 /* Builds the frame of sp. Returns 0; -1 when sp is not present or its
  * numbers make no lens (fov outside (0, 360), radius <= 0, |pos| >= 1,
  * anything not finite). */
-int dome_projector_init(dome_projector *p, const scene_projector *sp);
+int dome_projector_init(dome_projector *p, const dome_lens *sp);
 
 /* The dome point V (unit vector) lit by raster point (x, y). Returns 0; -1
  * when the point lies outside the lens field (theta > fov/2): it is dark,

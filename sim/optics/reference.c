@@ -8,11 +8,11 @@
 
 #include <math.h>
 
-int dome_reference(const scene *s, int c, float *kref)
+int dome_reference(const scene *s, const dome_optics *o, int c, float *kref)
 {
     if (c < 0 || c >= s->nch)
         return -1;
-    const scene_projector *sp = &s->ch[c].proj;
+    const dome_lens *sp = &o->lens[c];
     dome_projector p;
     if (dome_projector_init(&p, sp) != 0)
         return -1;

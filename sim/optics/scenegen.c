@@ -99,7 +99,7 @@ static void put_key(FILE *f, const char *key, const double *v, int n, char sep)
 /* Channel A looks up, B down; B is A turned over about the y axis, so the
  * tilt turns both axes the same way (toward azimuth 0 at the top) and B's
  * raster is A's mirrored in y (raster right is azimuth 0 in both). */
-static void gen_projector(const dome_gen_opts *o, int side, scene_projector *p)
+static void gen_projector(const dome_gen_opts *o, int side, dome_lens *p)
 {
     memset(p, 0, sizeof *p);
     p->present = 1;
@@ -144,7 +144,7 @@ static double off_axis_deg(const dome_projector *p, const double v[3])
 static int gen_fov_check(const dome_gen_opts *o, char *err, size_t errlen)
 {
     for (int side = 1; side >= -1; side -= 2) {
-        scene_projector sp;
+        dome_lens sp;
         dome_projector p;
         gen_projector(o, side, &sp);
         (void)dome_projector_init(&p, &sp);
@@ -178,7 +178,7 @@ int dome_gen_validate(const dome_gen_opts *o, char *err, size_t errlen)
 static int gen_channel(const dome_gen_opts *o, FILE *f, const char *name, int port, int side,
                        char *err, size_t errlen)
 {
-    scene_projector sp, seen;
+    dome_lens sp, seen;
     dome_projector meas;
     gen_projector(o, side, &sp);
     seen = sp;

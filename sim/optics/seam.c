@@ -196,17 +196,17 @@ static int write_seam_png(const seam_view *sv, double band, double dev, const ch
 }
 
 /* Collects the projector channels of s. 0, or -1 with err. */
-static int seam_view_init(seam_view *sv, const scene *s, const dome_view_input *in,
+static int seam_view_init(seam_view *sv, const scene *s, const dome_optics *o, const dome_view_input *in,
                           double *band, char *err, size_t errlen)
 {
     sv->n = 0;
-    sv->gamma = s->resp_gamma;
-    sv->black = s->resp_black;
+    sv->gamma = o->resp_gamma;
+    sv->black = o->resp_black;
     *band = 0.0;
     for (int c = 0; c < s->nch; c++) {
-        if (!s->ch[c].proj.present)
+        if (!o->lens[c].present)
             continue;
-        if (dome_projector_init(&sv->proj[sv->n], &s->ch[c].proj) != 0) {
+        if (dome_projector_init(&sv->proj[sv->n], &o->lens[c]) != 0) {
             snprintf(err, errlen, "channel %s: projector model is not a lens", s->ch[c].name);
             return -1;
         }
@@ -216,8 +216,8 @@ static int seam_view_init(seam_view *sv, const scene *s, const dome_view_input *
             return -1;
         }
         sv->in[sv->n++] = &in[c];
-        if (s->ch[c].proj.band_deg > *band)
-            *band = s->ch[c].proj.band_deg;
+        if (o->lens[c].band_deg > *band)
+            *band = o->lens[c].band_deg;
     }
     if (sv->n < 2) {
         snprintf(err, errlen, "the dome view needs two or more channels with a projector (%d)",
@@ -232,12 +232,12 @@ static int seam_view_init(seam_view *sv, const scene *s, const dome_view_input *
     return 0;
 }
 
-int dome_seam(const scene *s, const dome_view_input *in, double *seam_dev_pct,
+int dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in, double *seam_dev_pct,
               const char *dome_png, const char *seam_png, char *err, size_t errlen)
 {
     seam_view sv;
     double band;
-    if (seam_view_init(&sv, s, in, &band, err, errlen) != 0)
+    if (seam_view_init(&sv, s, o, in, &band, err, errlen) != 0)
         return -1;
     /* Dense samples: 0.05 degree of azimuth is finer than a pixel at the
      * band of a 1024 raster (about 0.19 degree), so no pixel is skipped. */

@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "blend/scene.h"
+#include "sim/optics/optics.h"
 #include "hw/gc.h"
 
 /* One channel's board as the dome view sees it: video memory and palette.
@@ -29,6 +30,6 @@ typedef struct {
  * a PNG that cannot be written). */
 #define DOME_SEAM_AZ_STEP 0.05
 #define DOME_SEAM_NLAT    33
-int dome_seam(const scene *s, const dome_view_input *in, double *seam_dev_pct,
+int dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in, double *seam_dev_pct,
               const char *dome_png, const char *seam_png, char *err, size_t errlen);
 #endif

@@ -134,7 +134,7 @@ int render_blend(render_rig *r, const scene *s, const render_opts *o, int increm
             snprintf(err, errlen, "channel %s: out of memory", s->ch[c].name);
             return RENDER_FAIL_INTERNAL;
         }
-        blend_error be;
+        db_error be;
         double t0 = render_now_us();
         int rc = blend_plan_build(&ch, &r->plan, &be);
         double t1 = render_now_us();
@@ -142,7 +142,7 @@ int render_blend(render_rig *r, const scene *s, const render_opts *o, int increm
         if (rc != 0) {
             snprintf(err, errlen, "channel %s: %s%s%s", s->ch[c].name, be.field,
                      be.field[0] ? ": " : "", be.msg);
-            return rc == BLEND_ERR_NOMEM ? RENDER_FAIL_INTERNAL : RENDER_FAIL_INPUT;
+            return rc == DB_ERR_NOMEM ? RENDER_FAIL_INTERNAL : RENDER_FAIL_INPUT;
         }
         blend_plan_rasterize(&r->plan, r->direct);
         double t2 = render_now_us();
@@ -167,7 +167,7 @@ int render_blend(render_rig *r, const scene *s, const render_opts *o, int increm
     return 0;
 }
 
-int render_gen_scene(const dome_gen_opts *g, scene *s, char *err, size_t errlen)
+int render_gen_scene(const dome_gen_opts *g, scene *s, dome_optics *o, char *err, size_t errlen)
 {
     char *buf = NULL;
     size_t len = 0;
@@ -182,9 +182,9 @@ int render_gen_scene(const dome_gen_opts *g, scene *s, char *err, size_t errlen)
         rc = -1;
     }
     if (rc == 0) {
-        blend_error be;
-        if (scene_parse(buf, len, s, &be) != 0) {
-            snprintf(err, errlen, "generated scene:%d: %s: %s", be.line, be.field, be.msg);
+        db_error be;
+        if (dome_optics_parse(buf, len, s, o, &be) != 0) {
+            snprintf(err, errlen, "generated scene:%ld: %s: %s", be.line, be.field, be.msg);
             rc = -1;
         }
     }

@@ -13,6 +13,7 @@
 #include "driver/driver.h"
 #include "hw/gc.h"
 #include "hw/isa.h"
+#include "sim/optics/optics.h"
 #include "sim/optics/scenegen.h"
 
 /* Where the gain lives (docs/driver.md, "Palette-shaped ramps"). */
@@ -73,7 +74,7 @@ void render_gain_lut(const scene *s, const render_opts *o, uint8_t lut[256]);
 
 /* Parses the scene `gen` would write for o (bench and report use it).
  * 0, or -1 with err. */
-int render_gen_scene(const dome_gen_opts *g, scene *s, char *err, size_t errlen);
+int render_gen_scene(const dome_gen_opts *g, scene *s, dome_optics *o, char *err, size_t errlen);
 
 /* Microseconds of a monotonic clock. */
 double render_now_us(void);

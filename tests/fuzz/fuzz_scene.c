@@ -1,4 +1,5 @@
-/* tests/fuzz/fuzz_scene.c — libFuzzer target: the scene parser, and the
+/* tests/fuzz/fuzz_scene.c — libFuzzer target: the scene parser (with the
+ * simulator's optics statements, as the command reads a scene), and the
  * planner on whatever it accepts (small rasters only: the planner's cost is
  * the raster's lines, which the fuzzer must not spend its time on). */
 #include <stddef.h>
@@ -7,12 +8,14 @@
 
 #include "blend/blend.h"
 #include "blend/scene.h"
+#include "sim/optics/optics.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     scene s;
-    blend_error err;
-    if (scene_parse((const char *)data, size, &s, &err) != 0)
+    dome_optics o;
+    db_error err;
+    if (dome_optics_parse((const char *)data, size, &s, &o, &err) != 0)
         return 0;
     if (s.w <= 512 && s.h <= 512) {
         blend_plan p;

@@ -1,0 +1,155 @@
+/*
+ * sim/optics/optics.c — the projector and response statements of a scene
+ * file (sim/optics/optics.h; their fields are in docs/scene-format.md).
+ */
+#include "sim/optics/optics.h"
+
+#include <string.h>
+
+static const scene_range RANGE_COORD = {-1e6, 1e6, 0, 0};
+static const scene_range RANGE_AZ = {-360.0, 720.0, 0, 0};
+static const scene_range RANGE_GAMMA = {0.0, 10.0, 1, 0};
+static const scene_range RANGE_BLACK = {0.0, 1.0, 0, 1};
+static const scene_range RANGE_FOV = {1.0, 360.0, 0, 0};
+static const scene_range RANGE_RADIUS = {0.0, 1e6, 1, 0};
+static const scene_range RANGE_POS = {-1.0, 1.0, 1, 1};
+static const scene_range RANGE_EL = {-90.0, 90.0, 0, 0};
+static const scene_range RANGE_ANGLE = {-360.0, 360.0, 0, 0};
+static const scene_range RANGE_BAND = {0.0, 90.0, 1, 1};
+
+/* response gamma G [black B] */
+static int st_response(void *ctx, scene_stmt *st)
+{
+    dome_optics *o = ctx;
+    const char *g = scene_stmt_field(st, 1, "gamma");
+    if (!g)
+        return -1;
+    if (strcmp(g, "gamma") != 0)
+        return scene_stmt_fail(st, "gamma", "expected 'gamma G'");
+    if (scene_stmt_real(st, 2, "G", &RANGE_GAMMA, &o->resp_gamma) != 0)
+        return -1;
+    int n = 3;
+    if (scene_stmt_nfields(st) > 3) {
+        if (strcmp(scene_stmt_field(st, 3, "black"), "black") != 0)
+            return scene_stmt_no_more(st, 3);
+        if (scene_stmt_real(st, 4, "B", &RANGE_BLACK, &o->resp_black) != 0)
+            return -1;
+        n = 5;
+    }
+    return scene_stmt_no_more(st, n);
+}
+
+/* One "projector" key: its name, how many values follow, and where they
+ * go. Keys come in any order, each at most once. */
+enum { PK_FOV, PK_RADIUS, PK_CENTER, PK_POS, PK_AIM, PK_ROLL, PK_DRIFT, PK_BAND,
+       PK_SIDE, PK_COUNT };
+
+static int projector_key(scene_stmt *st, int key, int i, dome_lens *pr)
+{
+    switch (key) {
+    case PK_FOV:
+        return scene_stmt_real(st, i, "fov", &RANGE_FOV, &pr->fov_deg);
+    case PK_RADIUS:
+        return scene_stmt_real(st, i, "radius", &RANGE_RADIUS, &pr->radius_px);
+    case PK_CENTER:
+        if (scene_stmt_real(st, i, "center X", &RANGE_COORD, &pr->cx) != 0)
+            return -1;
+        return scene_stmt_real(st, i + 1, "center Y", &RANGE_COORD, &pr->cy);
+    case PK_POS:
+        for (int k = 0; k < 3; k++)
+            if (scene_stmt_real(st, i + k, "pos", &RANGE_POS, &pr->pos[k]) != 0)
+                return -1;
+        /* The design eye is the dome's centre; the projector is inside. */
+        if (!(pr->pos[0] * pr->pos[0] + pr->pos[1] * pr->pos[1] +
+              pr->pos[2] * pr->pos[2] < 1.0))
+            return scene_stmt_fail(st, "pos", "must lie inside the unit dome (|pos| < 1)");
+        return 0;
+    case PK_AIM:
+        if (scene_stmt_real(st, i, "aim AZ", &RANGE_AZ, &pr->aim_az) != 0)
+            return -1;
+        return scene_stmt_real(st, i + 1, "aim EL", &RANGE_EL, &pr->aim_el);
+    case PK_ROLL:
+        return scene_stmt_real(st, i, "roll", &RANGE_ANGLE, &pr->roll_deg);
+    case PK_DRIFT:
+        if (scene_stmt_real(st, i, "drift DX", &RANGE_COORD, &pr->drift[0]) != 0 ||
+            scene_stmt_real(st, i + 1, "drift DY", &RANGE_COORD, &pr->drift[1]) != 0)
+            return -1;
+        return scene_stmt_real(st, i + 2, "drift ROT", &RANGE_ANGLE, &pr->drift[2]);
+    case PK_BAND:
+        return scene_stmt_real(st, i, "band", &RANGE_BAND, &pr->band_deg);
+    default: {
+        const char *t = scene_stmt_field(st, i, "side");
+        if (!t)
+            return -1;
+        if (strcmp(t, "+1") == 0 || strcmp(t, "1") == 0) {
+            pr->side = 1;
+            return 0;
+        }
+        if (strcmp(t, "-1") == 0) {
+            pr->side = -1;
+            return 0;
+        }
+        char q[SCENE_QUOTE_MAX + 8];
+        scene_stmt_quote(t, q, sizeof q);
+        return scene_stmt_fail(st, "side", "must be +1 or -1, got '%s'", q);
+    }
+    }
+}
+
+static int st_projector(void *ctx, scene_stmt *st)
+{
+    static const struct { const char *name; int nvals, required; } keys[PK_COUNT] = {
+        [PK_FOV] = {"fov", 1, 1},       [PK_RADIUS] = {"radius", 1, 1},
+        [PK_CENTER] = {"center", 2, 0}, [PK_POS] = {"pos", 3, 0},
+        [PK_AIM] = {"aim", 2, 0},       [PK_ROLL] = {"roll", 1, 0},
+        [PK_DRIFT] = {"drift", 3, 0},   [PK_BAND] = {"band", 1, 1},
+        [PK_SIDE] = {"side", 1, 1},
+    };
+    dome_optics *o = ctx;
+    const scene *s = scene_stmt_scene(st);
+    dome_lens pr = {0};
+    pr.cx = s->w / 2.0;
+    pr.cy = s->h / 2.0;
+    pr.aim_el = 90.0;
+    int given[PK_COUNT] = {0};
+    int nf = scene_stmt_nfields(st);
+    for (int i = 1; i < nf;) {
+        const char *name = scene_stmt_field(st, i, "key");
+        int key = 0;
+        while (key < PK_COUNT && strcmp(name, keys[key].name) != 0)
+            key++;
+        if (key == PK_COUNT) {
+            char q[SCENE_QUOTE_MAX + 8];
+            scene_stmt_quote(name, q, sizeof q);
+            return scene_stmt_fail(st, NULL, "unknown key '%s'", q);
+        }
+        if (given[key])
+            return scene_stmt_fail(st, keys[key].name, "given twice");
+        given[key] = 1;
+        if (projector_key(st, key, i + 1, &pr) != 0)
+            return -1;
+        i += 1 + keys[key].nvals;
+    }
+    for (int key = 0; key < PK_COUNT; key++)
+        if (keys[key].required && !given[key])
+            return scene_stmt_fail(st, keys[key].name, "missing (required)");
+    pr.present = 1;
+    o->lens[scene_stmt_channel(st)] = pr;
+    return 0;
+}
+
+static const scene_ext OPTICS_STATEMENTS[] = {
+    {"response", 0, 1, st_response},
+    {"projector", 1, 1, st_projector},
+};
+
+db_status dome_optics_parse(const char *text, size_t len, scene *s, dome_optics *o,
+                            db_error *err)
+{
+    memset(o, 0, sizeof *o);
+    o->resp_gamma = 1.0;
+    o->resp_black = 0.0;
+    return scene_parse_ext(text, len, OPTICS_STATEMENTS,
+                           (int)(sizeof OPTICS_STATEMENTS / sizeof OPTICS_STATEMENTS[0]), o, s,
+                           err);
+}
