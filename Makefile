@@ -84,6 +84,9 @@ $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_HELPER_OBJ) $(SIM_LIB) $(CORE_LI
 # process they start under valgrind memcheck (errors and definite leaks fail).
 E2E_TESTS := $(filter $(BUILD)/tests/test_cli $(BUILD)/tests/test_render $(BUILD)/tests/test_limits,$(TEST_BIN))
 CHECK_BIN := $(if $(filter 1,$(VALGRIND)),$(E2E_TESTS),$(TEST_BIN))
+# Shell tests (the installed library): not under valgrind, which has nothing
+# of its own to check there.
+CHECK_SH  := $(if $(filter 1,$(VALGRIND)),,$(wildcard tests/test_*.sh))
 check: deps
 	@$(MAKE) --no-print-directory check-run
 check-run: $(TEST_BIN) $(BUILD)/domeblend
@@ -93,6 +96,12 @@ check-run: $(TEST_BIN) $(BUILD)/domeblend
 	    if DOMEBLEND=$(BUILD)/domeblend DOMEBLEND_VALGRIND="$(VALGRIND)" $$t > $$t.log 2>&1; then \
 	        pass=$$((pass+1)); echo "PASS $$t"; \
 	    else fail=$$((fail+1)); echo "FAIL $$t"; cat $$t.log; fi; \
+	done; \
+	for t in $(CHECK_SH); do \
+	    log=$(BUILD)/tests/$$(basename $$t .sh).log; \
+	    if PROG_FLAGS="$(OPT)" sh $$t $(BUILD) > $$log 2>&1; then \
+	        pass=$$((pass+1)); echo "PASS $$t"; \
+	    else fail=$$((fail+1)); echo "FAIL $$t"; cat $$log; fi; \
 	done; \
 	echo "$$pass passed, $$fail failed"; [ $$fail = 0 ]
 
