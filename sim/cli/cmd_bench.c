@@ -10,6 +10,7 @@
 #include "sim/cli/cmd.h"
 #include "sim/optics/reference.h"
 #include "sim/optics/scenegen.h"
+#include "sim/rig/figures.h"
 #include "sim/rig/render.h"
 
 static const char usage[] =
@@ -169,23 +170,29 @@ int cmd_bench(int argc, char **argv)
         t_ref[i] = render_now_us() - t0;
     }
     if (rc == EXIT_OK) {
-        printf("raster=%ld\nmethod=%s\nramp=%s\nrepeat=%d\n", a.raster, scene_method_name(s.method),
-               scene_ramp_name(s.ramp.kind), n);
-        double ms = median(t_memset, n);
-        printf("memset_us=%.1f\n", ms);
-        printf("plan_us=%.1f\n", median(t_plan, n));
-        printf("fill_direct_us=%.1f\n", median(t_fill, n));
-        printf("fill_bus_us=%.1f\n", median(t_bus, n));
-        printf("band_px=%llu\neval_px=%llu\nruns=%llu\n", (unsigned long long)span.band_px,
-               (unsigned long long)span.plan.eval_px, (unsigned long long)span.plan.runs);
-        printf("bus_writes_span=%llu\n", (unsigned long long)span.cost.bus_writes);
-        printf("bus_writes_auto=%llu\n", (unsigned long long)autom.cost.bus_writes);
-        printf("bus_writes_pixel=%llu\n", (unsigned long long)pixel.cost.bus_writes);
-        printf("isa_ms_span=%.3f\n", span.cost.isa_us / 1000.0);
-        printf("isa_ms_auto=%.3f\n", autom.cost.isa_us / 1000.0);
-        printf("isa_ms_pixel=%.3f\n", pixel.cost.isa_us / 1000.0);
-        printf("reference_us=%.1f\n", median(t_ref, nref));
-        printf("direct_over_memset=%.3f\n", (median(t_plan, n) + median(t_fill, n)) / (ms > 0 ? ms : 1));
+        double ms = median(t_memset, n), plan = median(t_plan, n), fill = median(t_fill, n);
+        fig_row row;
+        fig_row_clear(&row);
+        fig_count(&row, FIG_RASTER, (uint64_t)a.raster);
+        fig_text(&row, FIG_METHOD, scene_method_name(s.method));
+        fig_text(&row, FIG_RAMP, scene_ramp_name(s.ramp.kind));
+        fig_count(&row, FIG_REPEAT, (uint64_t)n);
+        fig_real(&row, FIG_MEMSET_US, ms);
+        fig_real(&row, FIG_PLAN_US, plan);
+        fig_real(&row, FIG_FILL_DIRECT_US, fill);
+        fig_real(&row, FIG_FILL_BUS_US, median(t_bus, n));
+        fig_count(&row, FIG_BAND_PX, span.band_px);
+        fig_count(&row, FIG_EVAL_PX, span.plan.eval_px);
+        fig_count(&row, FIG_RUNS, span.plan.runs);
+        fig_count(&row, FIG_BUS_WRITES_SPAN, span.cost.bus_writes);
+        fig_count(&row, FIG_BUS_WRITES_AUTO, autom.cost.bus_writes);
+        fig_count(&row, FIG_BUS_WRITES_PIXEL, pixel.cost.bus_writes);
+        fig_real(&row, FIG_ISA_MS_SPAN, span.cost.isa_us / 1000.0);
+        fig_real(&row, FIG_ISA_MS_AUTO, autom.cost.isa_us / 1000.0);
+        fig_real(&row, FIG_ISA_MS_PIXEL, pixel.cost.isa_us / 1000.0);
+        fig_real(&row, FIG_REFERENCE_US, median(t_ref, nref));
+        fig_real(&row, FIG_DIRECT_OVER_MEMSET, (plan + fill) / (ms > 0 ? ms : 1));
+        fig_print_kv(stdout, &row, '\n');
     }
 out:
     free(t_memset);

@@ -16,6 +16,7 @@
 #include "sim/optics/seam.h"
 #include "sim/optics/pattern.h"
 #include "sim/io/png.h"
+#include "sim/rig/figures.h"
 #include "sim/rig/render.h"
 
 static const char usage[] =
@@ -230,53 +231,55 @@ static const char *poke_name(drv_poke_mode m)
     return m == DRV_POKE_PIXEL ? "pixel" : m == DRV_POKE_AUTO ? "auto" : "span";
 }
 
+/* The figures of channel c (docs/cli.md, "Figures"). */
+static void channel_figures(const render_args *a, const scene *s, const render_rig *r,
+                            const channel_ref *ref, int c, fig_row *row)
+{
+    const render_figures *f = &r->fig[c];
+    blend_method m = a->o.override_method ? a->o.method : s->method;
+    char port[16];
+    snprintf(port, sizeof port, "0x%03X", scene_channel_port(s, c));
+    fig_row_clear(row);
+    fig_text(row, FIG_CHANNEL, s->ch[c].name);
+    fig_text(row, FIG_PORT, port);
+    fig_text(row, FIG_METHOD, scene_method_name(m));
+    fig_text(row, FIG_RAMP, scene_ramp_name(s->ramp.kind));
+    fig_text(row, FIG_POKE, poke_name(a->o.poke));
+    render_apply_figures(f, row);
+    if (ref[c].has_ref) {
+        fig_real(row, FIG_MAX_ERR, ref[c].e.max_err);
+        fig_real(row, FIG_RMS_ERR, ref[c].e.rms_err);
+        fig_real(row, FIG_OVER1_PCT, ref[c].e.over1_pct);
+    }
+}
+
 static void print_figures(const render_args *a, const scene *s, const render_rig *r,
                           const channel_ref *ref, int has_dome, double seam_dev)
 {
+    fig_row row;
     if (a->json)
         printf("{\"channels\":[");
     for (int c = 0; c < s->nch; c++) {
-        const render_figures *f = &r->fig[c];
-        blend_method m = a->o.override_method ? a->o.method : s->method;
-        const char *fmt_s = a->json ? "%s\"%s\":\"%s\"" : "%s%s=%s";
-        const char *fmt_u = a->json ? "%s\"%s\":%llu" : "%s%s=%llu";
-        const char *fmt_f = a->json ? "%s\"%s\":%.3f" : "%s%s=%.3f";
-        const char *sep = a->json ? "," : " ";
-        if (a->json)
-            printf("%s{", c ? "," : "");
-        printf(fmt_s, "", "channel", s->ch[c].name);
-        char port[16];
-        snprintf(port, sizeof port, "0x%03X", scene_channel_port(s, c));
-        printf(fmt_s, sep, "port", port);
-        printf(fmt_s, sep, "method", scene_method_name(m));
-        printf(fmt_s, sep, "ramp", scene_ramp_name(s->ramp.kind));
-        printf(fmt_s, sep, "poke", poke_name(a->o.poke));
-        printf(fmt_u, sep, "band_px", (unsigned long long)f->band_px);
-        printf(fmt_u, sep, "eval_px", (unsigned long long)f->plan.eval_px);
-        printf(fmt_u, sep, "runs", (unsigned long long)f->plan.runs);
-        printf(fmt_u, sep, "runs_written", (unsigned long long)f->cost.runs_written);
-        printf(fmt_u, sep, "runs_skipped", (unsigned long long)f->cost.runs_skipped);
-        printf(fmt_u, sep, "bus_writes", (unsigned long long)f->cost.bus_writes);
-        printf(fmt_u, sep, "span_fills", (unsigned long long)f->cost.span_fills);
-        printf(fmt_u, sep, "pixels_poked", (unsigned long long)f->cost.pixels_poked);
-        printf(fmt_f, sep, "isa_ms", f->cost.isa_us / 1000.0);
-        printf(fmt_f, sep, "plan_us", f->plan_us);
-        printf(fmt_f, sep, "fill_us", f->fill_us);
-        printf(fmt_f, sep, "bus_us", f->bus_us);
-        if (ref[c].has_ref) {
-            printf(fmt_f, sep, "max_err", ref[c].e.max_err);
-            printf(fmt_f, sep, "rms_err", ref[c].e.rms_err);
-            printf(fmt_f, sep, "over1_pct", ref[c].e.over1_pct);
+        channel_figures(a, s, r, ref, c, &row);
+        if (a->json) {
+            printf("%s", c ? "," : "");
+            fig_print_json(stdout, &row);
+        } else {
+            fig_print_kv(stdout, &row, ' ');
         }
-        printf(a->json ? "}" : "\n");
     }
+    fig_row_clear(&row);
+    fig_real(&row, FIG_SEAM_DEV_PCT, seam_dev);
     if (a->json) {
         printf("]");
-        if (has_dome)
-            printf(",\"dome\":{\"seam_dev_pct\":%.3f}", seam_dev);
+        if (has_dome) {
+            printf(",\"dome\":");
+            fig_print_json(stdout, &row);
+        }
         printf("}\n");
     } else if (has_dome) {
-        printf("dome seam_dev_pct=%.3f\n", seam_dev);
+        printf("dome ");
+        fig_print_kv(stdout, &row, ' ');
     }
 }
 

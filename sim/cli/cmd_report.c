@@ -14,6 +14,7 @@
 #include "sim/optics/reference.h"
 #include "sim/optics/seam.h"
 #include "sim/optics/scenegen.h"
+#include "sim/rig/figures.h"
 #include "sim/rig/render.h"
 
 static const char usage[] =
@@ -111,37 +112,97 @@ static int measure(const scene *s, const dome_optics *op, blend_method m, float 
     return rc;
 }
 
+/* The columns of report.csv and report.md, and the figures of each stdout line. */
+static const fig_key CSV_KEYS[] = {
+    FIG_GEOMETRY, FIG_METHOD, FIG_RASTER, FIG_MAX_ERR, FIG_RMS_ERR, FIG_OVER1_PCT,
+    FIG_SEAM_DEV_PCT, FIG_PLAN_US, FIG_FILL_US, FIG_BUS_US, FIG_MEMSET_US,
+    FIG_DIRECT_OVER_MEMSET, FIG_BAND_PX, FIG_EVAL_PX, FIG_BUS_WRITES, FIG_ISA_MS,
+};
+#define NCSV ((int)(sizeof CSV_KEYS / sizeof CSV_KEYS[0]))
+static const fig_key LINE_KEYS[] = {
+    FIG_GEOMETRY, FIG_METHOD, FIG_RASTER, FIG_MAX_ERR, FIG_RMS_ERR, FIG_OVER1_PCT,
+    FIG_SEAM_DEV_PCT, FIG_PLAN_US, FIG_FILL_US, FIG_MEMSET_US, FIG_BUS_WRITES, FIG_ISA_MS,
+};
+
+/* Every figure of r, as a row of figures. */
+static void row_figures(const report_row *r, fig_row *fr)
+{
+    fig_row_clear(fr);
+    fig_text(fr, FIG_GEOMETRY, r->geom);
+    fig_text(fr, FIG_METHOD, r->method);
+    fig_count(fr, FIG_RASTER, (uint64_t)r->raster);
+    fig_real(fr, FIG_MAX_ERR, r->max_err);
+    fig_real(fr, FIG_RMS_ERR, r->rms_err);
+    fig_real(fr, FIG_OVER1_PCT, r->over1_pct);
+    fig_real(fr, FIG_SEAM_DEV_PCT, r->seam_dev_pct);
+    fig_real(fr, FIG_PLAN_US, r->plan_us);
+    fig_real(fr, FIG_FILL_US, r->fill_us);
+    fig_real(fr, FIG_BUS_US, r->bus_us);
+    fig_real(fr, FIG_MEMSET_US, r->memset_us);
+    fig_real(fr, FIG_DIRECT_OVER_MEMSET,
+             (r->plan_us + r->fill_us) / (r->memset_us > 0 ? r->memset_us : 1));
+    fig_count(fr, FIG_BAND_PX, r->band_px);
+    fig_count(fr, FIG_EVAL_PX, r->eval_px);
+    fig_count(fr, FIG_BUS_WRITES, r->bus_writes);
+    fig_real(fr, FIG_ISA_MS, r->isa_ms);
+}
+
+/* The stdout line of r: the LINE_KEYS figures, in that order. */
+static void print_row(const report_row *r)
+{
+    fig_row all, line;
+    row_figures(r, &all);
+    fig_row_clear(&line);
+    for (size_t k = 0; k < sizeof LINE_KEYS / sizeof LINE_KEYS[0]; k++)
+        for (int i = 0; i < all.n; i++)
+            if (all.v[i].key == LINE_KEYS[k])
+                line.v[line.n++] = all.v[i];
+    fig_print_kv(stdout, &line, ' ');
+}
+
 static int write_csv(FILE *f, const report_row *rows, int n)
 {
-    fprintf(f, "geometry,method,raster,max_err,rms_err,over1_pct,seam_dev_pct,plan_us,fill_us,"
-               "bus_us,memset_us,direct_over_memset,band_px,eval_px,bus_writes,isa_ms\n");
+    fig_print_csv_head(f, CSV_KEYS, NCSV);
+    fig_row fr;
     for (int i = 0; i < n; i++) {
-        const report_row *r = &rows[i];
-        fprintf(f, "%s,%s,%d,%.3f,%.4f,%.3f,%.3f,%.1f,%.1f,%.1f,%.1f,%.3f,%llu,%llu,%llu,%.3f\n",
-                r->geom, r->method, r->raster, r->max_err, r->rms_err, r->over1_pct, r->seam_dev_pct,
-                r->plan_us, r->fill_us, r->bus_us, r->memset_us,
-                (r->plan_us + r->fill_us) / (r->memset_us > 0 ? r->memset_us : 1), r->band_px,
-                r->eval_px, r->bus_writes, r->isa_ms);
+        row_figures(&rows[i], &fr);
+        fig_print_csv_row(f, &fr, CSV_KEYS, NCSV);
     }
     return ferror(f) ? -1 : 0;
 }
 
+/* report.md: one table per geometry, the CSV's columns but the geometry. */
 static int write_md(FILE *f, const report_row *rows, int n)
 {
+    fig_row fr;
     for (size_t g = 0; g < NGEOM; g++) {
-        fprintf(f, "\n#### %s — %s\n\n", geometries[g].name, geometries[g].what);
-        fprintf(f, "| method | raster | max err | RMS err | >1 level %% | seam dev %% | plan us | "
-                   "fill us | bus us | memset us | (plan+fill)/memset | bus writes | band px | ISA ms |\n");
-        fprintf(f, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+        fprintf(f, "\n#### %s — %s\n\n|", geometries[g].name, geometries[g].what);
+        for (int k = 1; k < NCSV; k++)
+            fprintf(f, " %s |", fig_def_of(CSV_KEYS[k])->key);
+        fprintf(f, "\n|");
+        for (int k = 1; k < NCSV; k++)
+            fprintf(f, "%s|", fig_def_of(CSV_KEYS[k])->kind == FIG_TEXT ? "---" : "---:");
+        fprintf(f, "\n");
         for (int i = 0; i < n; i++) {
-            const report_row *r = &rows[i];
-            if (strcmp(r->geom, geometries[g].name) != 0)
+            if (strcmp(rows[i].geom, geometries[g].name) != 0)
                 continue;
-            fprintf(f, "| %s | %d | %.2f | %.3f | %.2f | %.3f | %.0f | %.0f | %.0f | %.0f | %.2f | %llu | %llu | %.1f |\n",
-                    r->method, r->raster, r->max_err, r->rms_err, r->over1_pct, r->seam_dev_pct,
-                    r->plan_us, r->fill_us, r->bus_us, r->memset_us,
-                    (r->plan_us + r->fill_us) / (r->memset_us > 0 ? r->memset_us : 1), r->bus_writes,
-                    r->band_px, r->isa_ms);
+            row_figures(&rows[i], &fr);
+            fprintf(f, "| ");
+            /* A CSV row without its first cell, cells split on the commas. */
+            char *cells = NULL;
+            size_t len = 0;
+            FILE *m = open_memstream(&cells, &len);
+            if (!m)
+                return -1;
+            fig_print_csv_row(m, &fr, CSV_KEYS + 1, NCSV - 1);
+            if (fclose(m) != 0) {
+                free(cells);
+                return -1;
+            }
+            for (char *c = cells; *c && *c != '\n'; c++)
+                fputs(*c == ',' ? " | " : (char[2]){*c, '\0'}, f);
+            fprintf(f, " |\n");
+            free(cells);
         }
     }
     return ferror(f) ? -1 : 0;
@@ -164,12 +225,15 @@ static int write_plot(const char *dir, const char *csv)
                "set multiplot layout 1,2 title 'domeblend: error against run time (every geometry and raster)'\n",
             dir);
     static const char *const ylabel[2] = {"max error, gain levels", "RMS error, gain levels"};
-    for (int col = 4; col <= 5; col++) {
-        fprintf(p, "set ylabel '%s'\nplot ", ylabel[col - 4]);
+    const int xcol = fig_csv_column(CSV_KEYS, NCSV, FIG_DIRECT_OVER_MEMSET);
+    const int ycol[2] = {fig_csv_column(CSV_KEYS, NCSV, FIG_MAX_ERR),
+                         fig_csv_column(CSV_KEYS, NCSV, FIG_RMS_ERR)};
+    for (int y = 0; y < 2; y++) {
+        fprintf(p, "set ylabel '%s'\nplot ", ylabel[y]);
         static const char *const m[3] = {"quadrant", "octant", "normal"};
         for (int k = 0; k < 3; k++)
-            fprintf(p, "%s'%s' skip 1 using (strcol(2) eq '%s' ? $12 : 1/0):%d with points pt %d ps 1.4 title '%s'",
-                    k ? ", " : "", csv, m[k], col, 7 + 2 * k, m[k]);
+            fprintf(p, "%s'%s' skip 1 using (strcol(2) eq '%s' ? $%d : 1/0):%d with points pt %d ps 1.4 title '%s'",
+                    k ? ", " : "", csv, m[k], xcol, ycol[y], 7 + 2 * k, m[k]);
         fprintf(p, "\n");
     }
     fprintf(p, "unset multiplot\n");
@@ -290,11 +354,7 @@ int cmd_report(int argc, char **argv)
                     rc = EXIT_IO;
                     break;
                 }
-                printf("geometry=%s method=%s raster=%d max_err=%.3f rms_err=%.4f over1_pct=%.3f "
-                       "seam_dev_pct=%.3f plan_us=%.1f fill_us=%.1f memset_us=%.1f bus_writes=%llu isa_ms=%.3f\n",
-                       row->geom, row->method, row->raster, row->max_err, row->rms_err, row->over1_pct,
-                       row->seam_dev_pct, row->plan_us, row->fill_us, row->memset_us, row->bus_writes,
-                       row->isa_ms);
+                print_row(row);
                 fflush(stdout);
                 n++;
             }

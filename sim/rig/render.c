@@ -167,6 +167,22 @@ int render_blend(render_rig *r, const scene *s, const render_opts *o, int increm
     return 0;
 }
 
+void render_apply_figures(const render_figures *f, fig_row *row)
+{
+    fig_count(row, FIG_BAND_PX, f->band_px);
+    fig_count(row, FIG_EVAL_PX, f->plan.eval_px);
+    fig_count(row, FIG_RUNS, f->plan.runs);
+    fig_count(row, FIG_RUNS_WRITTEN, f->cost.runs_written);
+    fig_count(row, FIG_RUNS_SKIPPED, f->cost.runs_skipped);
+    fig_count(row, FIG_BUS_WRITES, f->cost.bus_writes);
+    fig_count(row, FIG_SPAN_FILLS, f->cost.span_fills);
+    fig_count(row, FIG_PIXELS_POKED, f->cost.pixels_poked);
+    fig_real(row, FIG_ISA_MS, f->cost.isa_us / 1000.0);
+    fig_real(row, FIG_PLAN_US, f->plan_us);
+    fig_real(row, FIG_FILL_US, f->fill_us);
+    fig_real(row, FIG_BUS_US, f->bus_us);
+}
+
 int render_gen_scene(const dome_gen_opts *g, scene *s, dome_optics *o, char *err, size_t errlen)
 {
     char *buf = NULL;

@@ -15,6 +15,7 @@
 #include "hw/isa.h"
 #include "sim/optics/optics.h"
 #include "sim/optics/scenegen.h"
+#include "sim/rig/figures.h"
 
 /* Where the gain lives (docs/driver.md, "Palette-shaped ramps"). */
 typedef enum {
@@ -75,6 +76,11 @@ void render_gain_lut(const scene *s, const render_opts *o, uint8_t lut[256]);
 /* Parses the scene `gen` would write for o (bench and report use it).
  * 0, or -1 with err. */
 int render_gen_scene(const dome_gen_opts *g, scene *s, dome_optics *o, char *err, size_t errlen);
+
+/* Appends the figures of one channel's plan and apply to row, in the
+ * order render prints them: band_px eval_px runs runs_written runs_skipped
+ * bus_writes span_fills pixels_poked isa_ms plan_us fill_us bus_us. */
+void render_apply_figures(const render_figures *f, fig_row *row);
 
 /* Microseconds of a monotonic clock. */
 double render_now_us(void);
