@@ -18,7 +18,7 @@
 typedef struct { double x, y; } blend_pt;
 
 
-/* ---- ramps (design 3.7): t in [0, 1] is the position across the band,
+/* ---- ramps (docs/algorithm.md, "Ramps"): t in [0, 1] is the position across the band,
  * 0 at the outer boundary, 1 at the inner (display) boundary. */
 typedef enum {
     BLEND_RAMP_LINEAR = 0,  /* K = Kmax t (thesis eq. (3)) */
@@ -158,7 +158,7 @@ typedef struct {
     size_t vals;            /* RAMP: first of (x1-x0+1) levels in plan->vals */
 } blend_run;
 
-/* Figures of one plan (design 5: eval_px, runs). */
+/* Figures of one plan (docs/cli.md, "Figures": eval_px, runs). */
 typedef struct {
     uint64_t eval_px;       /* pixels evaluated one by one (the band) */
     uint64_t runs;          /* runs emitted */

@@ -330,7 +330,7 @@ static int point_inside(const blend_pt *p, int n, blend_pt q)
     return in;
 }
 
-/* A region the band misses (design 3, "a band that misses a quadrant"):
+/* A region the band misses (docs/stability.md, "a band that misses a quadrant"):
  * LINE_MASKED or LINE_DISPLAY for all of it, or LINE_BAND: plan per line. */
 static int region_missed(const region_ctx *r)
 {

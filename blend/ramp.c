@@ -1,5 +1,5 @@
 /*
- * blend/ramp.c — the gain ramps of design 3.7. A ramp maps the position t
+ * blend/ramp.c — the gain ramps (docs/algorithm.md, "Ramps"). A ramp maps the position t
  * across the band (0 at the outer boundary, 1 at the inner) to a gain in
  * [0, kmax]; every kind is monotone non-decreasing in t, so a plan stays
  * monotone across the band whatever the ramp.

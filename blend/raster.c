@@ -1,6 +1,6 @@
 /*
  * blend/raster.c — the direct fill: a plan written straight into a byte
- * buffer (design 3: "rasterizable straight into a byte buffer, the fast
+ * buffer (docs/algorithm.md: "rasterizable straight into a byte buffer, the fast
  * path, and the oracle" the driver's bus paths are compared with).
  */
 #include "blend/blend.h"

@@ -1,5 +1,5 @@
 /*
- * blend/scene.c — scene files, version 1 (design section 4; the format and
+ * blend/scene.c — scene files, version 1 (the format and
  * every limit are written out in docs/scene-format.md).
  *
  * The parser works line by line on a caller's buffer: each line is copied
@@ -32,7 +32,7 @@
 #define PORT_STEP        0x10
 #define PORT_MIN         0x100
 #define PORT_MAX         0xFFF0
-#define MIN_ROWS         4      /* design 4: a channel needs at least 4 rows */
+#define MIN_ROWS         4      /* docs/scene-format.md: a channel needs at least 4 rows */
 #define QUOTE_MAX        SCENE_QUOTE_MAX
 
 /* ---- parser state */
@@ -368,7 +368,7 @@ static int check_name(parser *p, const char *name)
     return 0;
 }
 
-/* "0x" hex or decimal digits, then the board's port rules (design 2). */
+/* "0x" hex or decimal digits, then the board's port rules (docs/registers.md). */
 static int get_port(parser *p, int i, int *out)
 {
     const char *t = field(p, i, "port");

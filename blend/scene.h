@@ -1,6 +1,5 @@
 /*
- * blend/scene.h — scene files, version 1 (design section 4,
- * docs/scene-format.md). Parsed from a buffer: no I/O here.
+ * blend/scene.h — scene files, version 1 (docs/scene-format.md). Parsed from a buffer: no I/O here.
  */
 #ifndef DOMEBLEND_BLEND_SCENE_H
 #define DOMEBLEND_BLEND_SCENE_H

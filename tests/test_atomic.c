@@ -1,4 +1,4 @@
-/* tests/test_atomic.c — sim/atomic.h: output files appear whole or not at all. */
+/* tests/test_atomic.c — sim/io/atomic.h: output files appear whole or not at all. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -1,7 +1,7 @@
 /*
  * tests/test_dome.c — the dome and projector model, the reference gains,
  * the error measure, the seam deviation, the test pattern and gen
- * (sim/dome.h, docs/dome-model.md).
+ * (sim/optics/, docs/dome-model.md).
  */
 #include <math.h>
 #include <setjmp.h>

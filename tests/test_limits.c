@@ -1,5 +1,5 @@
 /*
- * tests/test_limits.c — hostile input and failure paths end to end (issue 7),
+ * tests/test_limits.c — hostile input and failure paths end to end,
  * through the domeblend binary as a user runs it:
  *   - a 16384 x 16384 raster renders end to end;
  *   - larger rasters, a fifth channel, two channels on one port are refused

@@ -1,5 +1,5 @@
 /*
- * tests/test_pipeline.c — the driver on real plans (issue 4): for fixture
+ * tests/test_pipeline.c — the driver on real plans: for fixture
  * and generated scenes, every method and ramp, the span, pixel and auto
  * paths and the direct rasterizer leave byte-identical video memory; span
  * costs a small fraction of pixel; incremental re-blends after a drift end

@@ -1,5 +1,5 @@
 /*
- * tests/test_png.c — sim/png.h: indexed and RGB PNG files, checked with
+ * tests/test_png.c — sim/io/png.h: indexed and RGB PNG files, checked with
  * libpng directly (not only through png_read), bad files refused, writes
  * whole or not at all.
  */
@@ -9,7 +9,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-/* libpng first: sim/png.h then leaves out its pngio_image aliases. */
+/* libpng first, as sim/io/png.c includes it. */
 #include <png.h>
 
 #include <errno.h>

@@ -1,4 +1,4 @@
-/* tests/test_ramp.c — the gain ramps (blend/ramp.c, design 3.7). */
+/* tests/test_ramp.c — the gain ramps (blend/ramp.c). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>

@@ -1,6 +1,6 @@
 /*
  * tests/test_render.c — `domeblend render` and `gen` end to end, as a user
- * runs them (issue 5): the PNGs hold the boards' memory and palette; render
+ * runs them: the PNGs hold the boards' memory and palette; render
  * -> replay -> diff gives no difference; span and pixel renders are the
  * same; generated scenes print finite error and seam figures; a drifted
  * projector whose indicators were not re-measured shows a worse seam; every
@@ -342,7 +342,7 @@ static void test_failed_render_leaves_older_outputs(void **state)
     free(after);
 }
 
-/* bench prints every figure of design 5 as key=value; report writes its
+/* bench prints every figure of docs/cli.md as key=value; report writes its
  * CSV (15 rows: 3 methods x 5 geometries at one raster) and markdown. */
 static void test_bench_and_report_print_their_figures(void **state)
 {

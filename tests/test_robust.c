@@ -1,4 +1,4 @@
-/* tests/test_robust.c — the stiff and extreme cases of design 3
+/* tests/test_robust.c — the stiff and extreme cases of docs/stability.md
  * ("Numerical robustness"): each builds its geometry and asserts, for
  * every method, a bounded plan (each pixel once, levels in [0, kmax],
  * monotone along each standard line) or the documented error. */

@@ -1,6 +1,6 @@
 /*
- * tests/test_stability.c — the stability suite (issue 6): every stiff and
- * extreme case of design 3 "Numerical robustness" as an end-to-end scene,
+ * tests/test_stability.c — the stability suite: every stiff and
+ * extreme case of docs/stability.md as an end-to-end scene,
  * run for every method through the real pipeline (cli_load_scene ->
  * render_rig_open -> render_blend, span then pixel). For each scene and
  * method the planner either succeeds or refuses with the exact message its
@@ -470,7 +470,7 @@ static void stab_assert_level(const stab_case *k, int c, int i, int j, int want)
                      stab_level(k, stab_methods[m], c, i, j), want);
 }
 
-/* ---- the cases of design 3 */
+/* ---- the cases of docs/stability.md */
 
 static void test_exactly_collinear_points_blend_as_straight_ramps(void **state)
 {
@@ -832,7 +832,7 @@ static void test_dome_offset_projectors(void **state)
     stab_case_free(&k);
 }
 
-/* Offset and tilted together (issue 6): the quadrant origin (the centre
+/* Offset and tilted together: the quadrant origin (the centre
  * of the seam's bounding box) lies off the outer boundary's centre, so
  * the outer arc crossing the split column has its lowest point on the far
  * side of that column. The lines between that bottom and the lowest chord

@@ -1,4 +1,4 @@
-/* sim/args.c — the option scanner of diff and replay (sim/args.h). */
+/* sim/cli/args.c — the option scanner of diff and replay (sim/args.h). */
 #include "sim/cli/args.h"
 
 #include <stdio.h>

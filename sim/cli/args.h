@@ -1,5 +1,5 @@
 /*
- * sim/args.h — the option scanner of the subcommands with a few plain
+ * sim/cli/args.h — the option scanner of the subcommands with a few plain
  * options (diff, replay): "-o VALUE"-style options, positional arguments,
  * "--help" / "-h", and "--" to end the options. Messages go out as
  * "domeblend: CMD: ...".

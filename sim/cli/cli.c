@@ -1,4 +1,4 @@
-/* sim/cli.c — what the subcommands share: messages, files, numbers. */
+/* sim/cli/cli.c — what the subcommands share: messages, files, numbers. */
 #include "sim/cli/cmd.h"
 #include "sim/io/file.h"
 

@@ -1,5 +1,5 @@
 /*
- * sim/cmd.h — the domeblend subcommands and what they share: exit codes,
+ * sim/cli/cmd.h — the domeblend subcommands and what they share: exit codes,
  * messages, loading a scene file.
  */
 #ifndef DOMEBLEND_SIM_CMD_H

@@ -1,7 +1,7 @@
 /*
- * sim/cmd_bench.c — `domeblend bench`: one channel of a generated dome at
+ * sim/cli/cmd_bench.c — `domeblend bench`: one channel of a generated dome at
  * raster N, each figure the median of repeated runs in one process, with
- * memset of the same video memory as the floor (design section 5).
+ * memset of the same video memory as the floor(docs/cli.md).
  */
 #include <stdio.h>
 #include <stdlib.h>

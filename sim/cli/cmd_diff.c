@@ -1,5 +1,5 @@
 /*
- * sim/cmd_diff.c — `domeblend diff A.png B.png [-o DIFF.png]`: compares two
+ * sim/cli/cmd_diff.c — `domeblend diff A.png B.png [-o DIFF.png]`: compares two
  * video memory dumps index by index (docs/cli.md, "diff").
  *
  * The pixel indices decide: they are what the board stores, and the golden
@@ -64,7 +64,7 @@ static int diff_palettes(const pngio_image *a, const pngio_image *b, int *first)
     return count;
 }
 
-/* The difference image (design §5): equal pixels grey at index / 4, so the
+/* The difference image (docs/cli.md, "diff"): equal pixels grey at index / 4, so the
  * blend stays faintly visible as context; differing pixels red from 128
  * (|a - b| = 1 must still stand out) to 255 (|a - b| = 255). */
 static void diff_pixel_rgb(uint8_t a, uint8_t b, uint8_t *rgb)

@@ -1,7 +1,7 @@
 /*
- * sim/cmd_render.c — `domeblend render`: blend a scene into emulated boards
+ * sim/cli/cmd_render.c — `domeblend render`: blend a scene into emulated boards
  * through the driver, dump video memory as PNG, show the multiplier output,
- * the dome and the seam, and print the figures (design section 5).
+ * the dome and the seam, and print the figures(docs/cli.md).
  */
 #include <errno.h>
 #include <stdio.h>
@@ -320,7 +320,7 @@ static int same_boards(const scene *a, const scene *b)
 }
 
 /* A scene whose geometry gives no plan is bad input; running out of memory
- * while planning is not the scene's fault (design 5: exit 3). */
+ * while planning is not the scene's fault (docs/errors.md: exit 3). */
 static int blend_exit(int render_blend_rc)
 {
     return render_blend_rc == RENDER_FAIL_INPUT ? EXIT_BAD_INPUT : EXIT_IO;

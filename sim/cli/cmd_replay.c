@@ -1,5 +1,5 @@
 /*
- * sim/cmd_replay.c — `domeblend replay TRACE [-o DIR]`: rebuilds the boards
+ * sim/cli/cmd_replay.c — `domeblend replay TRACE [-o DIR]`: rebuilds the boards
  * that a bus trace declares, replays every access into them and dumps each
  * board's video memory and palette as DIR/NAME.png (docs/cli.md, "replay").
  * Design §2: a trace replays on its own and reproduces video memory and
@@ -66,7 +66,7 @@ static int replay_load(const char *path, trace_replay *r)
             cli_error("%s:%ld: %s", path, err.line, err.msg);
         else
             cli_error("%s: %s", path, err.msg);
-        /* A board whose memory cannot be had is not a bad trace (design 5:
+        /* A board whose memory cannot be had is not a bad trace (docs/errors.md:
          * exit 3). */
         return err.nomem ? EXIT_IO : EXIT_BAD_INPUT;
     }

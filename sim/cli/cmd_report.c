@@ -1,6 +1,6 @@
 /*
- * sim/cmd_report.c — `domeblend report`: error against run time for each
- * method, raster and geometry (issue 6), as CSV, markdown and a gnuplot
+ * sim/cli/cmd_report.c — `domeblend report`: error against run time for each
+ * method, raster and geometry, as CSV, markdown and a gnuplot
  * plot, with memset of the same video memory measured in the same run.
  */
 #include <errno.h>

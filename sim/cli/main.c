@@ -1,6 +1,6 @@
 /*
- * sim/main.c — the domeblend command: picks the subcommand and hands it the
- * rest of argv (design §5, docs/cli.md). Each subcommand parses its own
+ * sim/cli/main.c — the domeblend command: picks the subcommand and hands it the
+ * rest of argv (docs/cli.md). Each subcommand parses its own
  * options, answers its own --help and returns its exit status (sim/cmd.h).
  */
 #include <errno.h>

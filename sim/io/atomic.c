@@ -1,5 +1,5 @@
 /*
- * sim/atomic.c — output files that appear whole or not at all (design §5,
+ * sim/io/atomic.c — output files that appear whole or not at all (docs/cli.md,
  * "Output files appear whole or not at all").
  *
  * The data goes to "PATH.tmp.XXXXXX" in the target's own folder (mkstemp),

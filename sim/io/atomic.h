@@ -1,5 +1,5 @@
 /*
- * sim/atomic.h — output files that appear whole or not at all: written to a
+ * sim/io/atomic.h — output files that appear whole or not at all: written to a
  * temporary name in the target folder, flushed, then renamed.
  *
  * Every err message begins with the target's path and ends with strerror

@@ -1,5 +1,5 @@
 /*
- * sim/png.c — PNG files through libpng's classic API.
+ * sim/io/png.c — PNG files through libpng's classic API.
  *
  * The simplified png_image_* API cannot write a 256-entry PLTE with one
  * stored byte per pixel nor hand back the indices of a palette file as

@@ -1,5 +1,5 @@
 /*
- * sim/pattern.c — the sky/earth test image of `render --input pattern`
+ * sim/optics/pattern.c — the sky/earth test image of `render --input pattern`
  * (docs/dome-model.md, "Test pattern"): what a CIG would feed the channel,
  * drawn in dome coordinates so the two channels agree across the seam.
  */

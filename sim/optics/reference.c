@@ -1,5 +1,5 @@
 /*
- * sim/reference.c — the oracle of design section 6: the ideal gain of every
+ * sim/optics/reference.c — the oracle of docs/dome-model.md, "Reference": the ideal gain of every
  * pixel from the dome latitude it lights, and the error of a blend's levels
  * against it (docs/dome-model.md, "Reference" and "Error").
  */

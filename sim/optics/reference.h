@@ -9,13 +9,13 @@
 #include "blend/scene.h"
 #include "sim/optics/optics.h"
 
-/* Reference gains of channel c (design 6): w*h floats into kref, each
+/* Reference gains of channel c: w*h floats into kref, each
  * blend_ramp_eval(ramp, kmax, t) at the pixel centre (i+0.5, j+0.5), 0 where
  * the pixel misses the dome. Exact and slow on purpose: the oracle.
  * Returns 0; -1 when c has no projector (or c is out of range). */
 int dome_reference(const scene *s, const dome_optics *o, int c, float *kref);
 
-/* The error of gain levels against a reference (design 6). */
+/* The error of gain levels against a reference. */
 typedef struct {
     double max_err;     /* max |K - K_ref|, levels */
     double rms_err;     /* RMS of K - K_ref, levels */

@@ -1,6 +1,6 @@
 /*
  * sim/gen.c — `domeblend gen`: a two-channel dome scene with ground-truth
- * projectors (design 5, docs/dome-model.md "The generated scene"), laid out
+ * projectors (docs/dome-model.md, "The generated scene"), laid out
  * like the 2E6: two opposite fisheyes whose 183-degree fields overlap in a
  * 3-degree band at the equator (thesis, "Blending Region Definition").
  */

@@ -9,7 +9,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
-/* Options of `gen` (design 5). radius <= 0 means 0.48 * raster. */
+/* Options of `gen` (docs/cli.md). radius <= 0 means 0.48 * raster. */
 typedef struct {
     int raster;         /* W = H, default 1024 */
     double fov;         /* lens field, degrees, default 183 */

@@ -1,7 +1,7 @@
 /*
- * sim/seam.c — what the dome shows: the light of every channel summed
+ * sim/optics/seam.c — what the dome shows: the light of every channel summed
  * through the light-valve response, the seam deviation over the band
- * (design 6), and its two figures, dome.png and seam.png
+ *, and its two figures, dome.png and seam.png
  * (docs/dome-model.md, "Seam deviation" and "Figures").
  */
 #include "sim/optics/seam.h"

@@ -20,7 +20,7 @@ typedef struct {
     const gc_rgb *pal;
 } dome_view_input;
 
-/* Seam deviation (design 6): max |L - L_ref| / L_ref * 100 over sample
+/* Seam deviation: max |L - L_ref| / L_ref * 100 over sample
  * points of the band |lat| <= band/2 (azimuth every DOME_SEAM_AZ_STEP deg x
  * DOME_SEAM_NLAT latitudes), L the light of all channels through the scene's
  * response model, L_ref = 1 + (covering channels - 1) * black. in holds one

@@ -1,4 +1,4 @@
-/* sim/render.c — one blend of a scene into emulated boards (sim/render.h). */
+/* sim/rig/render.c — one blend of a scene into emulated boards (sim/render.h). */
 #include "sim/rig/render.h"
 
 #include "hw/trace.h"

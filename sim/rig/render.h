@@ -1,5 +1,5 @@
 /*
- * sim/render.h — one blend of a scene into emulated boards, shared by
+ * sim/rig/render.h — one blend of a scene into emulated boards, shared by
  * `render`, `bench` and `report`: the boards on one bus, the driver, the
  * plans, the figures.
  */
