@@ -35,23 +35,24 @@ static void assert_file_is(const char *path, const char *want)
  * old there when not NULL; fails the test when it cannot. */
 static void open_in(tmpdir *t, const char *name, const char *old, char *path, atomic_file *a)
 {
-    char err[256] = "";
+    db_error err = {0};
     if (old)
         assert_int_equal(tmpdir_put(t, name, old, strlen(old)), 0);
     tmpdir_file(t, name, path, 1024);
-    if (atomic_open(a, path, err, sizeof err) != 0)
-        fail_msg("%s", err);
+    if (atomic_open(a, path, &err) != 0)
+        fail_msg("%s", err.msg);
 }
 
 static void test_commit_creates_the_file_whole(void **state)
 {
     tmpdir *t = *state;
-    char path[1024], err[256] = "";
+    char path[1024];
+    db_error err = {0};
     atomic_file a;
     open_in(t, "out.txt", NULL, path, &a);
     for (int i = 0; i < 1000; i++)
         fprintf(a.f, "line %d\n", i);
-    assert_int_equal(atomic_commit(&a, err, sizeof err), 0);
+    assert_int_equal(atomic_commit(&a, &err), 0);
 
     size_t want = 0;
     for (int i = 0; i < 1000; i++)
@@ -69,7 +70,8 @@ static void test_commit_creates_the_file_whole(void **state)
 static void test_target_is_absent_until_commit(void **state)
 {
     tmpdir *t = *state;
-    char path[1024], err[256] = "";
+    char path[1024];
+    db_error err = {0};
     atomic_file a;
     open_in(t, "late.txt", NULL, path, &a);
     fputs("partial", a.f);
@@ -77,7 +79,7 @@ static void test_target_is_absent_until_commit(void **state)
     struct stat st;
     assert_int_not_equal(stat(path, &st), 0);
     assert_int_equal(tmpdir_count(t, "late.txt.tmp."), 1);
-    assert_int_equal(atomic_commit(&a, err, sizeof err), 0);
+    assert_int_equal(atomic_commit(&a, &err), 0);
     assert_file_is(path, "partial");
 }
 
@@ -109,11 +111,12 @@ static void test_abort_keeps_the_older_file(void **state)
 static void test_commit_replaces_the_older_file(void **state)
 {
     tmpdir *t = *state;
-    char path[1024], err[256] = "";
+    char path[1024];
+    db_error err = {0};
     atomic_file a;
     open_in(t, "repl.txt", "old old old", path, &a);
     fputs("new", a.f);
-    assert_int_equal(atomic_commit(&a, err, sizeof err), 0);
+    assert_int_equal(atomic_commit(&a, &err), 0);
     assert_file_is(path, "new");
     assert_int_equal(tmpdir_count(t, ""), 1);
 }
@@ -121,12 +124,13 @@ static void test_commit_replaces_the_older_file(void **state)
 static void test_open_in_a_missing_folder_fails_with_message(void **state)
 {
     tmpdir *t = *state;
-    char path[1024], err[256] = "";
+    char path[1024];
+    db_error err = {0};
     tmpdir_file(t, "no/such/dir/x.png", path, sizeof path);
     atomic_file a;
-    assert_int_equal(atomic_open(&a, path, err, sizeof err), -1);
-    assert_non_null(strstr(err, path));
-    assert_non_null(strstr(err, strerror(ENOENT)));
+    assert_int_equal(atomic_open(&a, path, &err), DB_ERR_IO);
+    assert_non_null(strstr(err.msg, path));
+    assert_non_null(strstr(err.msg, strerror(ENOENT)));
     assert_int_equal(tmpdir_count(t, ""), 0);
 }
 
@@ -136,18 +140,19 @@ static void test_open_in_a_missing_folder_fails_with_message(void **state)
 static void test_open_refuses_a_target_that_is_not_a_regular_file(void **state)
 {
     tmpdir *t = *state;
-    char path[1024], err[256] = "";
+    char path[1024];
+    db_error err = {0};
     tmpdir_file(t, "adir", path, sizeof path);
     assert_int_equal(mkdir(path, 0777), 0);
     atomic_file a;
-    assert_int_equal(atomic_open(&a, path, err, sizeof err), -1);
-    assert_non_null(strstr(err, "not a regular file"));
+    assert_int_equal(atomic_open(&a, path, &err), DB_ERR_IO);
+    assert_non_null(strstr(err.msg, "not a regular file"));
     struct stat st;
     assert_int_equal(stat(path, &st), 0);
     assert_true(S_ISDIR(st.st_mode));
     assert_int_equal(tmpdir_count(t, ".tmp."), 0);
-    assert_int_equal(atomic_open(&a, "/dev/full", err, sizeof err), -1);
-    assert_non_null(strstr(err, "/dev/full: not a regular file"));
+    assert_int_equal(atomic_open(&a, "/dev/full", &err), DB_ERR_IO);
+    assert_non_null(strstr(err.msg, "/dev/full: not a regular file"));
     assert_int_equal(stat("/dev/full", &st), 0);
     assert_true(S_ISCHR(st.st_mode));
 }
@@ -157,11 +162,12 @@ static void test_open_refuses_a_target_that_is_not_a_regular_file(void **state)
 static void test_staged_set_appears_together_or_not_at_all(void **state)
 {
     tmpdir *t = *state;
-    char err[256] = "", path[1024], older[1024];
+    char path[1024], older[1024];
+    db_error err = {0};
     assert_int_equal(tmpdir_put(t, "A.png", "older", 5), 0);
     tmpdir_file(t, "A.png", older, sizeof older);
     atomic_dir d;
-    assert_int_equal(atomic_dir_open(&d, t->path, err, sizeof err), 0);
+    assert_int_equal(atomic_dir_open(&d, t->path, &err), 0);
     snprintf(path, sizeof path, "%s/A.png", atomic_dir_stage(&d));
     FILE *f = fopen(path, "wb");
     assert_non_null(f);
@@ -181,13 +187,13 @@ static void test_staged_set_appears_together_or_not_at_all(void **state)
     data = tmpdir_slurp(older, &n);
     assert_string_equal(data, "older");
     free(data);
-    assert_int_equal(atomic_dir_open(&d, t->path, err, sizeof err), 0);
+    assert_int_equal(atomic_dir_open(&d, t->path, &err), 0);
     snprintf(path, sizeof path, "%s/A.png", atomic_dir_stage(&d));
     f = fopen(path, "wb");
     assert_non_null(f);
     fputs("newer", f);
     fclose(f);
-    assert_int_equal(atomic_dir_commit(&d, err, sizeof err), 0);
+    assert_int_equal(atomic_dir_commit(&d, &err), 0);
     data = tmpdir_slurp(older, &n);
     assert_string_equal(data, "newer");
     free(data);
@@ -205,18 +211,19 @@ static void test_commit_reports_a_late_write_error(void **state)
     static char block[65536];
     memset(block, 'x', sizeof block);
     for (size_t i = 0; i < sizeof sizes / sizeof sizes[0]; i++) {
-        char path[1024], err[256] = "";
+        char path[1024];
+        db_error err = {0};
         atomic_file a;
         open_in(t, "big.bin", "older", path, &a);
         tmpdir_fsize lim;
         assert_int_equal(tmpdir_fsize_limit(&lim, 16), 0);
         fwrite(block, 1, sizes[i], a.f);
-        int rc = atomic_commit(&a, err, sizeof err);
+        int rc = atomic_commit(&a, &err);
         tmpdir_fsize_restore(&lim);
 
-        assert_int_equal(rc, -1);
-        assert_non_null(strstr(err, path));
-        assert_non_null(strstr(err, strerror(EFBIG)));
+        assert_int_equal(rc, DB_ERR_IO);
+        assert_non_null(strstr(err.msg, path));
+        assert_non_null(strstr(err.msg, strerror(EFBIG)));
         assert_file_is(path, "older");
         assert_int_equal(tmpdir_count(t, ".tmp."), 0);
     }
@@ -225,12 +232,13 @@ static void test_commit_reports_a_late_write_error(void **state)
 static void test_file_mode_follows_the_umask(void **state)
 {
     tmpdir *t = *state;
-    char path[1024], err[256] = "";
+    char path[1024];
+    db_error err = {0};
     tmpdir_file(t, "mode.txt", path, sizeof path);
     mode_t old = umask(027);
     atomic_file a;
-    assert_int_equal(atomic_open(&a, path, err, sizeof err), 0);
-    assert_int_equal(atomic_commit(&a, err, sizeof err), 0);
+    assert_int_equal(atomic_open(&a, path, &err), 0);
+    assert_int_equal(atomic_commit(&a, &err), 0);
     umask(old);
     struct stat st;
     assert_int_equal(stat(path, &st), 0);
@@ -244,10 +252,10 @@ static void test_open_refuses_a_path_too_long_for_the_temp_name(void **state)
     char path[sizeof ((atomic_file *)0)->tmp - 4];
     memset(path, 'a', sizeof path - 1);
     path[sizeof path - 1] = '\0';
-    char err[sizeof path + 256] = "";
+    db_error err = {0};
     atomic_file a;
-    assert_int_equal(atomic_open(&a, path, err, sizeof err), -1);
-    assert_non_null(strstr(err, strerror(ENAMETOOLONG)));
+    assert_int_equal(atomic_open(&a, path, &err), DB_ERR_IO);
+    assert_non_null(strstr(err.msg, strerror(ENAMETOOLONG)));
     assert_null(a.f);
 }
 

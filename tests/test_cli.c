@@ -31,9 +31,9 @@ static const char *make_png(const tmpdir *t, const char *name, int w, int h,
     gc_rgb grey[256];
     for (int i = 0; i < 256; i++)
         grey[i] = (gc_rgb){(uint8_t)i, (uint8_t)i, (uint8_t)i};
-    char err[512] = "";
+    db_error err = {0};
     tmpdir_file(t, name, buf, cap);
-    assert_int_equal(pngio_write_indexed(buf, w, h, idx, pal ? pal : grey, err, sizeof err), 0);
+    assert_int_equal(pngio_write_indexed(buf, w, h, idx, pal ? pal : grey, NULL, &err), 0);
     free(idx);
     return buf;
 }
@@ -56,9 +56,9 @@ static uint8_t ramp_changed(int x, int y)
 /* Reads path with png_read; fails the test with its message if it cannot. */
 static void read_ok(const char *path, pngio_image *img)
 {
-    char err[512] = "";
-    if (pngio_read(path, img, err, sizeof err) != 0)
-        fail_msg("%s", err);
+    db_error err = {0};
+    if (pngio_read(path, NULL, img, &err) != 0)
+        fail_msg("%s", err.msg);
 }
 
 /* ---- frame ----------------------------------------------------------------- */
@@ -226,11 +226,12 @@ static void test_diff_size_mismatch_exits_2_naming_both(void **state)
 static void test_diff_refuses_an_rgb_png(void **state)
 {
     tmpdir *t = *state;
-    char a[1024], b[1024], err[512];
+    char a[1024], b[1024];
+    db_error err;
     make_png(t, "a.png", 2, 2, ramp, NULL, a, sizeof a);
     uint8_t rgb[12] = {0};
     tmpdir_file(t, "rgb.png", b, sizeof b);
-    assert_int_equal(pngio_write_rgb(b, 2, 2, rgb, err, sizeof err), 0);
+    assert_int_equal(pngio_write_rgb(b, 2, 2, rgb, NULL, &err), 0);
     cli_result r;
     CLI_RUN(&r, "diff", a, b);
     assert_int_equal(r.status, 2);

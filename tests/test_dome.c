@@ -325,8 +325,8 @@ static void perfect_blend_has_small_seam_deviation(void **state)
     seam_fixture f;
     seam_fixture_init(&f, 1024);
     double dev = -1;
-    char err[256] = "";
-    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, err, sizeof err), 0);
+    db_error err = {0};
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, &err), 0);
     /* Measured 1.43 %, at the band edges: bilinear reconstruction rounds
      * off the linear ramp's kinks, by up to slope * pixel / 4 = 1/64 of full
      * light with 16 pixels across the band, on two differently phased grids.
@@ -344,8 +344,8 @@ static void perfect_smooth_blend_stays_under_half_a_percent(void **state)
      * Measured 0.42 %. */
     seam_fixture_init_ramp(&f, 1024, (blend_ramp){BLEND_RAMP_SMOOTH, 160.0, 1.0, 1.0, 0.5});
     double dev = -1;
-    char err[256] = "";
-    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, err, sizeof err), 0);
+    db_error err = {0};
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, &err), 0);
     assert_true(dev >= 0.0 && dev < 0.5);
     seam_fixture_free(&f);
 }
@@ -360,8 +360,8 @@ static void channel_zeroed_in_band_breaks_the_seam(void **state)
         if (f.kref[p] > 0.0f && f.kref[p] < 255.0f)
             f.vmem[1][p] = 0;
     double dev = -1;
-    char err[256] = "";
-    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, err, sizeof err), 0);
+    db_error err = {0};
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, &err), 0);
     assert_true(dev > 45.0);
     seam_fixture_free(&f);
 }
@@ -372,17 +372,17 @@ static void black_level_raises_the_reference(void **state)
     seam_fixture f;
     seam_fixture_init(&f, 512);
     double dev0, dev1;
-    char err[256] = "";
-    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev0, NULL, NULL, err, sizeof err), 0);
+    db_error err = {0};
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev0, NULL, NULL, &err), 0);
     /* With black 0.02 the band holds two covering channels: L_ref is 1.02
      * and the linear ramp still sums to it, deviation stays small. */
     f.o.resp_black = 0.02;
-    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev1, NULL, NULL, err, sizeof err), 0);
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev1, NULL, NULL, &err), 0);
     assert_true(dev1 < dev0 + 0.2);
     /* A gamma of 2.2 on a linear ramp darkens mid-band: about -50 %. */
     f.o.resp_black = 0.0;
     f.o.resp_gamma = 2.2;
-    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev1, NULL, NULL, err, sizeof err), 0);
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev1, NULL, NULL, &err), 0);
     assert_true(dev1 > 40.0 && dev1 < 60.0);
     seam_fixture_free(&f);
 }
@@ -394,12 +394,12 @@ static void seam_needs_two_projector_channels(void **state)
     seam_fixture_init(&f, 64);
     f.o.lens[1].present = 0;
     double dev;
-    char err[256] = "";
-    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, err, sizeof err), -1);
-    assert_non_null(strstr(err, "two or more"));
+    db_error err = {0};
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, &err), DB_ERR_INPUT);
+    assert_non_null(strstr(err.msg, "two or more"));
     f.o.lens[1].present = 1;
     f.in[1].w = 63;
-    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, err, sizeof err), -1);
+    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, &err), DB_ERR_INPUT);
     seam_fixture_free(&f);
 }
 
@@ -414,10 +414,10 @@ static void seam_figures_are_written(void **state)
     snprintf(dome, sizeof dome, "%s/dome.png", dir);
     snprintf(seam, sizeof seam, "%s/seam.png", dir);
     double dev;
-    char err[256] = "";
-    int rc = dome_seam(&f.s, &f.o, f.in, &dev, dome, seam, err, sizeof err);
+    db_error err = {0};
+    int rc = dome_seam(&f.s, &f.o, f.in, &dev, dome, seam, &err);
     if (rc != 0)
-        fprintf(stderr, "%s\n", err);
+        fprintf(stderr, "%s\n", err.msg);
     assert_int_equal(rc, 0);
     assert_int_equal(access(dome, R_OK), 0);
     assert_int_equal(access(seam, R_OK), 0);
@@ -584,7 +584,7 @@ static void gen_rejects_options_out_of_range(void **state)
 {
     (void)state;
     dome_gen_opts o;
-    char err[256];
+    char err[512];
     dome_gen_defaults(&o);
     o.offset[0] = 0.8;
     o.offset[1] = 0.8;

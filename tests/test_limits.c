@@ -513,9 +513,9 @@ static void replay_long(const tmpdir *t, long nlines, cli_result *r)
     assert_int_equal(r->errlen, 0);
     snprintf(png, sizeof png, "%s/A.png", out);
     pngio_image img;
-    char err[512];
-    if (pngio_read(png, &img, err, sizeof err) != 0)
-        fail_msg("%s", err);
+    db_error err;
+    if (pngio_read(png, NULL, &img, &err) != 0)
+        fail_msg("%s", err.msg);
     assert_memory_equal(img.idx, vmem, sizeof vmem);
     pngio_image_free(&img);
     remove(path);
@@ -791,7 +791,8 @@ static void png_patch(const char *path, make_kind k)
 
 static void make_input(const error_case *c, make_kind k, const char *path)
 {
-    char buf[6000], err[512];
+    char buf[6000];
+    db_error err;
     static uint8_t idx[64 * 64 * 3];
     gc_rgb pal[256];
     for (int i = 0; i < 256; i++)
@@ -826,13 +827,13 @@ static void make_input(const error_case *c, make_kind k, const char *path)
         write_two_channel_scene(path, 4096, 255);
         return;
     case MK_PNG_RGB:
-        if (pngio_write_rgb(path, 64, 64, idx, err, sizeof err) != 0)
-            fail_msg("%s", err);
+        if (pngio_write_rgb(path, 64, 64, idx, NULL, &err) != 0)
+            fail_msg("%s", err.msg);
         return;
     default:
-        if (pngio_write_indexed(path, k == MK_PNG32 ? 32 : 64, k == MK_PNG32 ? 32 : 64, idx, pal, err,
-                              sizeof err) != 0)
-            fail_msg("%s", err);
+        if (pngio_write_indexed(path, k == MK_PNG32 ? 32 : 64, k == MK_PNG32 ? 32 : 64, idx, pal,
+                                NULL, &err) != 0)
+            fail_msg("%s", err.msg);
         if (k != MK_PNG64 && k != MK_PNG32)
             png_patch(path, k);
         return;

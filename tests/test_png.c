@@ -166,26 +166,26 @@ static void write_sample_indexed(const char *path, int w, int h)
     gc_rgb pal[256];
     make_palette(pal);
     uint8_t *idx = make_indices(w, h);
-    char err[512] = "";
-    assert_int_equal(pngio_write_indexed(path, w, h, idx, pal, err, sizeof err), 0);
+    db_error err = {0};
+    assert_int_equal(pngio_write_indexed(path, w, h, idx, pal, NULL, &err), 0);
     free(idx);
 }
 
 /* Reads path with png_read; fails the test with its message if it cannot. */
 static void read_ok(const char *path, pngio_image *img)
 {
-    char err[512] = "";
-    if (pngio_read(path, img, err, sizeof err) != 0)
-        fail_msg("%s", err);
+    db_error err = {0};
+    if (pngio_read(path, NULL, img, &err) != 0)
+        fail_msg("%s", err.msg);
 }
 
 static void assert_read_fails(const char *path, const char *msg)
 {
     pngio_image img;
-    char err[512] = "";
-    assert_int_equal(pngio_read(path, &img, err, sizeof err), -1);
-    assert_non_null(strstr(err, path));
-    if (msg && !strstr(err, msg))
+    db_error err = {0};
+    assert_int_not_equal(pngio_read(path, NULL, &img, &err), DB_OK);
+    assert_non_null(strstr(err.msg, path));
+    if (msg && !strstr(err.msg, msg))
         fail_msg("'%s' does not say '%s'", err, msg);
     assert_null(img.idx);
     assert_null(img.rgb);
@@ -248,13 +248,14 @@ static void test_indexed_round_trip_through_png_read(void **state)
 static void test_rgb_round_trip(void **state)
 {
     tmpdir *t = *state;
-    char path[1024], err[512] = "";
+    char path[1024];
+    db_error err = {0};
     tmpdir_file(t, "rgb.png", path, sizeof path);
     const int w = 5, h = 7;
     uint8_t rgb[5 * 7 * 3];
     for (size_t i = 0; i < sizeof rgb; i++)
         rgb[i] = (uint8_t)(i * 29 + 3);
-    assert_int_equal(pngio_write_rgb(path, w, h, rgb, err, sizeof err), 0);
+    assert_int_equal(pngio_write_rgb(path, w, h, rgb, NULL, &err), 0);
 
     raw_png r;
     raw_read(path, &r);
@@ -276,39 +277,42 @@ static void test_rgb_round_trip(void **state)
 static void test_write_refuses_bad_sizes_and_creates_nothing(void **state)
 {
     tmpdir *t = *state;
-    char path[1024], err[512] = "";
+    char path[1024];
+    db_error err = {0};
     tmpdir_file(t, "bad.png", path, sizeof path);
     uint8_t px[3] = {0};
     gc_rgb pal[256];
     make_palette(pal);
-    assert_int_equal(pngio_write_indexed(path, 0, 1, px, pal, err, sizeof err), -1);
-    assert_non_null(strstr(err, "0x1"));
-    assert_int_equal(pngio_write_rgb(path, 1, 16385, px, err, sizeof err), -1);
-    assert_int_equal(pngio_write_rgb(path, 1, 1, NULL, err, sizeof err), -1);
+    assert_int_not_equal(pngio_write_indexed(path, 0, 1, px, pal, NULL, &err), DB_OK);
+    assert_non_null(strstr(err.msg, "0x1"));
+    assert_int_not_equal(pngio_write_rgb(path, 1, 16385, px, NULL, &err), DB_OK);
+    assert_int_not_equal(pngio_write_rgb(path, 1, 1, NULL, NULL, &err), DB_OK);
     assert_int_equal(tmpdir_count(t, ""), 0);
 }
 
 static void test_write_into_missing_folder_fails_and_leaves_no_file(void **state)
 {
     tmpdir *t = *state;
-    char path[1024], err[512] = "";
+    char path[1024];
+    db_error err = {0};
     tmpdir_file(t, "missing/vm.png", path, sizeof path);
     uint8_t idx[4] = {1, 2, 3, 4};
     gc_rgb pal[256];
     make_palette(pal);
-    assert_int_equal(pngio_write_indexed(path, 2, 2, idx, pal, err, sizeof err), -1);
-    assert_non_null(strstr(err, strerror(ENOENT)));
+    assert_int_not_equal(pngio_write_indexed(path, 2, 2, idx, pal, NULL, &err), DB_OK);
+    assert_non_null(strstr(err.msg, strerror(ENOENT)));
     assert_int_equal(tmpdir_count(t, ""), 0);
 }
 
 static void test_write_onto_a_directory_fails_and_leaves_it(void **state)
 {
     tmpdir *t = *state;
-    char path[1024], err[512] = "";
+    char path[1024];
+    db_error err = {0};
     tmpdir_file(t, "dir.png", path, sizeof path);
     assert_int_equal(mkdir(path, 0777), 0);
     uint8_t rgb[12] = {0};
-    assert_int_equal(pngio_write_rgb(path, 2, 2, rgb, err, sizeof err), -1);
+    assert_int_not_equal(pngio_write_rgb(path, 2, 2, rgb, NULL, &err), DB_OK);
     struct stat st;
     assert_int_equal(stat(path, &st), 0);
     assert_true(S_ISDIR(st.st_mode));
@@ -320,7 +324,8 @@ static void test_write_onto_a_directory_fails_and_leaves_it(void **state)
 static void test_failed_write_keeps_the_older_file_byte_identical(void **state)
 {
     tmpdir *t = *state;
-    char path[1024], err[512] = "";
+    char path[1024];
+    db_error err = {0};
     tmpdir_file(t, "old.png", path, sizeof path);
     write_sample_indexed(path, 16, 16);
     size_t oldlen;
@@ -337,12 +342,12 @@ static void test_failed_write_keeps_the_older_file_byte_identical(void **state)
     }
     tmpdir_fsize lim;
     assert_int_equal(tmpdir_fsize_limit(&lim, 8192), 0);
-    int rc = pngio_write_rgb(path, w, h, rgb, err, sizeof err);
+    int rc = pngio_write_rgb(path, w, h, rgb, NULL, &err);
     tmpdir_fsize_restore(&lim);
     free(rgb);
 
-    assert_int_equal(rc, -1);
-    assert_non_null(strstr(err, strerror(EFBIG)));
+    assert_int_equal(rc, DB_ERR_IO);
+    assert_non_null(strstr(err.msg, strerror(EFBIG)));
     size_t newlen;
     char *now = slurp(path, &newlen);
     assert_int_equal(newlen, oldlen);

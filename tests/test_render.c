@@ -84,13 +84,14 @@ static void test_render_pngs_hold_board_memory(void **state)
     assert_int_equal(cli_load_scene(scene_path, &s, &s_o), EXIT_OK);
     render_rig rig;
     render_opts o = {.poke = DRV_POKE_SPAN, .gain = GAIN_IN_PALETTE};
-    char err[320];
-    assert_int_equal(render_rig_open(&rig, &s, &o, err, sizeof err), 0);
-    assert_int_equal(render_blend(&rig, &s, &o, 0, err, sizeof err), 0);
+    char msg[320];
+    db_error err;
+    assert_int_equal(render_rig_open(&rig, &s, &o, msg, sizeof msg), 0);
+    assert_int_equal(render_blend(&rig, &s, &o, 0, msg, sizeof msg), 0);
     for (int c = 0; c < s.nch; c++) {
         snprintf(png, sizeof png, "%s/%s.png", out, s.ch[c].name);
         pngio_image img;
-        assert_int_equal(pngio_read(png, &img, err, sizeof err), 0);
+        assert_int_equal(pngio_read(png, NULL, &img, &err), 0);
         assert_int_equal(img.w, s.w);
         assert_int_equal(img.h, s.h);
         assert_non_null(img.idx);
@@ -278,9 +279,9 @@ static void test_render_errors(void **state)
     expect_status(&r, 2);
     cli_check_contains(r.err, "64x64, but the scene's raster is 128x128");
     cli_result_free(&r);
-    tmpdir o;
-    tmpdir_file(t, "out", o.path, sizeof o.path);
-    assert_int_equal(tmpdir_count(&o, ""), 0);
+    /* ... and the folder that failed run made is gone again. */
+    struct stat st;
+    assert_int_not_equal(stat(out, &st), 0);
     /* The trace may not replace a device. */
     CLI_RUN(&r, "render", s, "-o", out, "--trace", "/dev/full");
     expect_status(&r, 3);

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #define SCENE_FILE_MAX (64u << 20)  /* a scene is text; 64 MiB is absurd */
 
@@ -20,6 +21,26 @@ void cli_error(const char *fmt, ...)
     vfprintf(stderr, fmt, ap);
     fputc('\n', stderr);
     va_end(ap);
+}
+
+int cli_exit(db_status st)
+{
+    switch (st) {
+    case DB_OK: return EXIT_OK;
+    case DB_ERR_INPUT: return EXIT_BAD_INPUT;
+    case DB_ERR_NOMEM:
+    case DB_ERR_IO: return EXIT_IO;
+    }
+    return EXIT_IO;
+}
+
+int cli_fail(const char *prefix, const db_error *err)
+{
+    if (prefix && *prefix)
+        cli_error("%s: %s", prefix, err->msg);
+    else
+        cli_error("%s", err->msg);
+    return cli_exit(err->status != DB_OK ? err->status : DB_ERR_IO);
 }
 
 int cli_load_scene(const char *path, scene *s, dome_optics *o)
@@ -34,6 +55,10 @@ int cli_load_scene(const char *path, scene *s, dome_optics *o)
     db_error err;
     int rc = dome_optics_parse(text, len, s, o, &err);
     free(text);
+    if (rc != 0 && err.status == DB_ERR_NOMEM) {
+        cli_error("%s: out of memory", path);
+        return EXIT_IO;
+    }
     if (rc != 0) {
         if (err.field[0])
             cli_error("%s:%ld: %s: %s", path, err.line, err.field, err.msg);
@@ -78,20 +103,72 @@ int cli_parse_double(const char *opt, const char *text, double lo, double hi, do
     return 0;
 }
 
-int cli_make_dir(const char *dir)
+int cli_make_dir_created(const char *dir, int parents, int *created)
 {
-    struct stat st;
-    if (stat(dir, &st) == 0) {
-        if (S_ISDIR(st.st_mode))
-            return 0;
-        cli_error("%s: not a directory", dir);
+    *created = 0;
+    char path[4096];
+    if (!*dir) {
+        cli_error("(empty folder name): %s", strerror(ENOENT));
         return -1;
     }
-    if (mkdir(dir, 0777) != 0) {
-        cli_error("%s: %s", dir, strerror(errno));
+    if (snprintf(path, sizeof path, "%s", dir) >= (int)sizeof path) {
+        cli_error("%s: %s", dir, strerror(ENAMETOOLONG));
         return -1;
+    }
+    /* Each prefix ending before a '/', then the whole path: mkdir -p. */
+    size_t n = strlen(path);
+    size_t first = n;   /* one level: only the whole path */
+    if (parents)
+        first = 1;
+    for (size_t i = first; i <= n; i++) {
+        if (i < n && path[i] != '/')
+            continue;
+        char keep = path[i];
+        path[i] = '\0';
+        struct stat st;
+        if (stat(path, &st) == 0) {
+            if (!S_ISDIR(st.st_mode)) {
+                cli_error("%s: not a directory", path);
+                path[i] = keep;
+                cli_remove_made_dir(dir, *created);
+                *created = 0;
+                return -1;
+            }
+        } else if (mkdir(path, 0777) == 0) {
+            (*created)++;
+        } else {
+            cli_error("%s: %s", path, strerror(errno));
+            path[i] = keep;
+            cli_remove_made_dir(dir, *created);
+            *created = 0;
+            return -1;
+        }
+        path[i] = keep;
     }
     return 0;
+}
+
+void cli_remove_made_dir(const char *dir, int created)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s", dir);
+    for (int k = 0; k < created; k++) {
+        size_t n = strlen(path);
+        while (n > 1 && path[n - 1] == '/')
+            path[--n] = '\0';
+        if (rmdir(path) != 0)
+            return;
+        char *slash = strrchr(path, '/');
+        if (!slash)
+            return;
+        *slash = '\0';
+    }
+}
+
+int cli_make_dir(const char *dir, int parents)
+{
+    int created;
+    return cli_make_dir_created(dir, parents, &created);
 }
 
 int cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n,

@@ -29,6 +29,14 @@ int cmd_bench(int argc, char **argv);
 /* Prints "domeblend: " + message + newline to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
+/* The exit status of a status: the one place they are mapped
+ * (docs/errors.md): DB_OK 0, DB_ERR_INPUT 2, DB_ERR_NOMEM and DB_ERR_IO 3. */
+int cli_exit(db_status st);
+
+/* Prints err's message as "domeblend: [PREFIX: ]MESSAGE" and returns
+ * cli_exit(err->status) (an unset status counts as DB_ERR_IO). */
+int cli_fail(const char *prefix, const db_error *err);
+
 /* Reads and parses a scene file with its optics. Returns EXIT_OK; or prints
  * "domeblend: FILE:LINE: field: message" and returns EXIT_BAD_INPUT
  * (EXIT_IO when the file cannot be read). */
@@ -49,7 +57,14 @@ int cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n,
  * "domeblend: OPTION: ..." and returns -1. */
 int cli_parse_method(const char *opt, const char *text, blend_method *m);
 
-/* Creates dir if missing (one level). 0, or -1 with a message printed. */
-int cli_make_dir(const char *dir);
+/* Creates dir when missing: its parent must exist, or with parents set any
+ * missing parents are made too (mkdir -p; the commands' default folders).
+ * 0, or -1 with a message printed (what it made then removed again). */
+int cli_make_dir(const char *dir, int parents);
+/* The same, counting in *created the folders it made (the deepest ones). */
+int cli_make_dir_created(const char *dir, int parents, int *created);
+/* Removes the created deepest folders of dir that cli_make_dir_created
+ * made, while they are empty. */
+void cli_remove_made_dir(const char *dir, int created);
 
 #endif

@@ -36,16 +36,10 @@ static const char diff_usage[] =
 /* Reads path and checks that it is an indexed PNG. EXIT_OK or EXIT_BAD_INPUT. */
 static int diff_load(const char *path, pngio_image *img)
 {
-    char err[512];
-    if (pngio_read(path, img, err, sizeof err) != 0) {
-        cli_error("%s", err);
-        return EXIT_BAD_INPUT;
-    }
-    if (!img->idx) {
-        cli_error("%s: not an indexed PNG", path);
-        pngio_image_free(img);
-        return EXIT_BAD_INPUT;
-    }
+    db_error err;
+    pngio_want want = {.indexed = 1};
+    if (pngio_read(path, &want, img, &err) != DB_OK)
+        return cli_fail(NULL, &err);
     return EXIT_OK;
 }
 
@@ -89,14 +83,10 @@ static int diff_write_image(const char *path, const pngio_image *a, const pngio_
     }
     for (size_t i = 0; i < npx; i++)
         diff_pixel_rgb(a->idx[i], b->idx[i], rgb + 3 * i);
-    char err[512];
-    int rc = pngio_write_rgb(path, a->w, a->h, rgb, err, sizeof err);
+    db_error err;
+    db_status st = pngio_write_rgb(path, a->w, a->h, rgb, NULL, &err);
     free(rgb);
-    if (rc != 0) {
-        cli_error("%s", err);
-        return EXIT_IO;
-    }
-    return EXIT_OK;
+    return st == DB_OK ? EXIT_OK : cli_fail(NULL, &err);
 }
 
 /* Prints the report of two same-size images; returns the number of

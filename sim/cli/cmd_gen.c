@@ -110,18 +110,15 @@ int cmd_gen(int argc, char **argv)
         return EXIT_OK;
     }
     atomic_file af;
-    if (atomic_open(&af, out, err, sizeof err) != 0) {
-        cli_error("gen: %s", err);
-        return EXIT_IO;
-    }
+    db_error e;
+    if (atomic_open(&af, out, &e) != DB_OK)
+        return cli_fail("gen", &e);
     if (dome_gen_write(&o, af.f, err, sizeof err) != 0) {
         atomic_abort(&af);
         cli_error("gen: %s: %s", out, err);
         return EXIT_IO;
     }
-    if (atomic_commit(&af, err, sizeof err) != 0) {
-        cli_error("gen: %s", err);
-        return EXIT_IO;
-    }
+    if (atomic_commit(&af, &e) != DB_OK)
+        return cli_fail("gen", &e);
     return EXIT_OK;
 }

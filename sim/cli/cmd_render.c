@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "hw/trace.h"
 #include "hw/vmb.h"
@@ -28,6 +29,9 @@ static const char usage[] =
     "DIR/seam.png when two or more channels carry projector models. DIR (default out)\n"
     "is created if its parent exists. Prints one line of figures per channel (docs/cli.md).\n";
 
+/* The default output folder (its parents are made; a given -o needs its parent). */
+static const char default_dir[] = "out";
+
 typedef struct {
     const char *scene, *dir, *trace, *input, *from;
     int json;
@@ -37,7 +41,7 @@ typedef struct {
 static int parse_args(int argc, char **argv, render_args *a)
 {
     memset(a, 0, sizeof *a);
-    a->dir = "out";
+    a->dir = default_dir;
     a->o.poke = DRV_POKE_SPAN;
     for (int i = 1; i < argc; i++) {
         const char *k = argv[i];
@@ -95,32 +99,21 @@ static int parse_args(int argc, char **argv, render_args *a)
 }
 
 /* Reads a user image for --input and checks it against the raster, before
- * any work: rgb gets w*h*3 bytes (free()). */
+ * any work (from its header: a wrong size is refused undecoded): rgb gets
+ * w*h*3 bytes (free()). */
 static int read_input(const char *path, const scene *s, uint8_t **rgb)
 {
     pngio_image img;
-    char err[320];
-    if (pngio_read(path, &img, err, sizeof err) != 0) {
-        cli_error("%s", err);
-        return EXIT_BAD_INPUT;
-    }
+    db_error err;
+    pngio_want want = {.w = s->w, .h = s->h, .what = "the scene's raster"};
+    if (pngio_read(path, &want, &img, &err) != DB_OK)
+        return cli_fail(NULL, &err);
     int rc = EXIT_OK;
-    size_t npx = (size_t)s->w * (size_t)s->h;
-    if (img.w != s->w || img.h != s->h) {
-        cli_error("%s: %dx%d, but the scene's raster is %dx%d", path, img.w, img.h, s->w, s->h);
-        rc = EXIT_BAD_INPUT;
-    } else if (!(*rgb = malloc(npx * 3))) {
+    if (!(*rgb = malloc((size_t)s->w * (size_t)s->h * 3))) {
         cli_error("%s: out of memory", path);
         rc = EXIT_IO;
-    } else if (img.rgb) {
-        memcpy(*rgb, img.rgb, npx * 3);
     } else {
-        for (size_t p = 0; p < npx; p++) {
-            gc_rgb q = img.pal[img.idx[p]];
-            (*rgb)[3 * p] = q.r;
-            (*rgb)[3 * p + 1] = q.g;
-            (*rgb)[3 * p + 2] = q.b;
-        }
+        pngio_to_rgb(&img, *rgb);
     }
     pngio_image_free(&img);
     return rc;
@@ -132,31 +125,33 @@ typedef struct {
 } channel_ref;
 
 /* Prints a write error of a file in the staging folder under the name the
- * user asked for: "out/A.png: ...", not "out/.domeblend-stage.XXXXXX/A.png". */
-static void output_error(const render_args *a, const char *stage, const char *what,
-                         const char *err)
+ * user asked for: "out/A.png: ...", not "out/.domeblend-stage.N.XXXXXX/A.png";
+ * returns the exit status of err. */
+static int output_error(const render_args *a, const char *stage, const char *what,
+                        const db_error *err)
 {
     size_t n = strlen(stage);
-    if (strncmp(err, stage, n) == 0 && err[n] == '/')
-        cli_error("%s%s%s", what, a->dir, err + n);
+    if (strncmp(err->msg, stage, n) == 0 && err->msg[n] == '/')
+        cli_error("%s%s%s", what, a->dir, err->msg + n);
     else
-        cli_error("%s%s", what, err);
+        cli_error("%s%s", what, err->msg);
+    return cli_exit(err->status);
 }
 
 /* Writes every output into dir (the staging folder) and measures the
  * reference figures. input: the user image, or NULL for the pattern. */
 static int write_outputs(const render_args *a, const char *dir, const uint8_t *input,
-                         const scene *s, const dome_optics *op, render_rig *r, channel_ref *ref, int *has_dome,
-                         double *seam_dev)
+                         const scene *s, const dome_optics *op, render_rig *r, channel_ref *ref,
+                         int *has_dome, double *seam_dev)
 {
-    char path[4096], err[256];
+    char path[4096];
+    db_error err;
     size_t npx = (size_t)s->w * (size_t)s->h;
     for (int c = 0; c < s->nch; c++) {
         snprintf(path, sizeof path, "%s/%s.png", dir, s->ch[c].name);
-        if (pngio_write_indexed(path, s->w, s->h, r->gc[c].vmem, r->gc[c].pal, err, sizeof err) != 0) {
-            output_error(a, dir, "", err);
-            return EXIT_IO;
-        }
+        if (pngio_write_indexed(path, s->w, s->h, r->gc[c].vmem, r->gc[c].pal, NULL, &err) !=
+            DB_OK)
+            return output_error(a, dir, "", &err);
     }
     if (a->input) {
         uint8_t *rgb = malloc(npx * 3);
@@ -171,10 +166,9 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
                 dome_pattern(s, op, c, rgb);
             vmb_multiply(&r->gc[c], rgb, rgb);
             snprintf(path, sizeof path, "%s/%s.out.png", dir, s->ch[c].name);
-            if (pngio_write_rgb(path, s->w, s->h, rgb, err, sizeof err) != 0) {
-                output_error(a, dir, "", err);
+            if (pngio_write_rgb(path, s->w, s->h, rgb, NULL, &err) != DB_OK) {
                 free(rgb);
-                return EXIT_IO;
+                return output_error(a, dir, "", &err);
             }
         }
         free(rgb);
@@ -217,10 +211,8 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
         char dome_png[4096], seam_png[4096];
         snprintf(dome_png, sizeof dome_png, "%s/dome.png", dir);
         snprintf(seam_png, sizeof seam_png, "%s/seam.png", dir);
-        if (dome_seam(s, op, in, seam_dev, dome_png, seam_png, err, sizeof err) != 0) {
-            output_error(a, dir, "dome view: ", err);
-            return EXIT_IO;
-        }
+        if (dome_seam(s, op, in, seam_dev, dome_png, seam_png, &err) != DB_OK)
+            return output_error(a, dir, "dome view: ", &err);
         *has_dome = 1;
     }
     return EXIT_OK;
@@ -254,43 +246,38 @@ static void channel_figures(const render_args *a, const scene *s, const render_r
 }
 
 static void print_figures(const render_args *a, const scene *s, const render_rig *r,
-                          const channel_ref *ref, int has_dome, double seam_dev)
+                          const channel_ref *ref, int has_dome, double seam_dev, FILE *out)
 {
     fig_row row;
     if (a->json)
-        printf("{\"channels\":[");
+        fprintf(out, "{\"channels\":[");
     for (int c = 0; c < s->nch; c++) {
         channel_figures(a, s, r, ref, c, &row);
         if (a->json) {
-            printf("%s", c ? "," : "");
-            fig_print_json(stdout, &row);
+            fprintf(out, "%s", c ? "," : "");
+            fig_print_json(out, &row);
         } else {
-            fig_print_kv(stdout, &row, ' ');
+            fig_print_kv(out, &row, ' ');
         }
     }
     fig_row_clear(&row);
     fig_real(&row, FIG_SEAM_DEV_PCT, seam_dev);
     if (a->json) {
-        printf("]");
+        fprintf(out, "]");
         if (has_dome) {
-            printf(",\"dome\":");
-            fig_print_json(stdout, &row);
+            fprintf(out, ",\"dome\":");
+            fig_print_json(out, &row);
         }
-        printf("}\n");
+        fprintf(out, "}\n");
     } else if (has_dome) {
-        printf("dome ");
-        fig_print_kv(stdout, &row, ' ');
+        fprintf(out, "dome ");
+        fig_print_kv(out, &row, ' ');
     }
 }
 
-/* Opens the trace (atomically) and writes its head. */
-static int open_trace(const render_args *a, const scene *s, atomic_file *af)
+/* Writes the trace's head into f. EXIT_OK, or EXIT_IO after a message. */
+static int write_trace_head(const render_args *a, const scene *s, FILE *f)
 {
-    char err[256];
-    if (atomic_open(af, a->trace, err, sizeof err) != 0) {
-        cli_error("%s", err);
-        return EXIT_IO;
-    }
     trace_board_decl decl[SCENE_MAX_CHANNELS];
     for (int c = 0; c < s->nch; c++) {
         memset(&decl[c], 0, sizeof decl[c]);
@@ -299,8 +286,7 @@ static int open_trace(const render_args *a, const scene *s, atomic_file *af)
         decl[c].w = s->w;
         decl[c].h = s->h;
     }
-    if (trace_write_head(af->f, decl, s->nch) != 0) {
-        atomic_abort(af);
+    if (trace_write_head(f, decl, s->nch) != 0) {
         cli_error("%s: %s", a->trace, strerror(errno));
         return EXIT_IO;
     }
@@ -326,64 +312,87 @@ static int blend_exit(int render_blend_rc)
     return render_blend_rc == RENDER_FAIL_INPUT ? EXIT_BAD_INPUT : EXIT_IO;
 }
 
-static int run(const render_args *a, const scene *s, const dome_optics *op, const scene *old)
+/* 1 when the trace goes to standard output ("--trace -"). */
+static int trace_to_stdout(const render_args *a)
 {
-    char err[320];
-    if (cli_make_dir(a->dir) != 0)
-        return EXIT_IO;
-    uint8_t *input = NULL;
-    if (a->input && strcmp(a->input, "pattern") != 0) {
-        int rc = read_input(a->input, s, &input);
-        if (rc != EXIT_OK)
-            return rc;
-    }
-    atomic_file trace;
+    return a->trace && strcmp(a->trace, "-") == 0;
+}
+
+/* Blends, writes every output into the stage, then commits the set (the
+ * trace with it): all of them land, or none and the old ones stay. */
+static int run_staged(const render_args *a, const scene *s, const dome_optics *op,
+                      const scene *old, const uint8_t *input, atomic_dir *set)
+{
+    char msg[320];
+    db_error err;
+    atomic_file trace = {0};
     render_opts o = a->o;
-    if (a->trace) {
-        int rc = open_trace(a, s, &trace);
-        if (rc != EXIT_OK) {
-            free(input);
-            return rc;
-        }
+    int rc = EXIT_OK;
+    if (atomic_dir_open(set, a->dir, &err) != DB_OK)
+        return cli_fail(NULL, &err);
+    if (trace_to_stdout(a)) {
+        o.trace = stdout;
+    } else if (a->trace) {
+        if (atomic_open(&trace, a->trace, &err) != DB_OK)
+            return cli_fail(NULL, &err);
         o.trace = trace.f;
     }
+    if (o.trace)
+        rc = write_trace_head(a, s, o.trace);
     render_rig r;
-    atomic_dir stage;
-    stage.stage[0] = '\0';
-    int rc = EXIT_OK, brc;
-    if (render_rig_open(&r, s, &o, err, sizeof err) != 0) {
-        cli_error("%s", err);
+    int brc, rig_open = 0;
+    if (rc == EXIT_OK && render_rig_open(&r, s, &o, msg, sizeof msg) != 0) {
+        cli_error("%s", msg);
         rc = EXIT_IO;
-    } else if (old && (brc = render_blend(&r, old, &o, 0, err, sizeof err)) != 0) {
-        cli_error("%s: %s", a->from, err);
-        rc = blend_exit(brc);
-    } else if ((brc = render_blend(&r, s, &o, old != NULL, err, sizeof err)) != 0) {
-        cli_error("%s: %s", a->scene, err);
-        rc = blend_exit(brc);
-    } else if (atomic_dir_open(&stage, a->dir, err, sizeof err) != 0) {
-        cli_error("%s", err);
-        rc = EXIT_IO;
+    } else if (rc == EXIT_OK) {
+        rig_open = 1;
+        if (old && (brc = render_blend(&r, old, &o, 0, msg, sizeof msg)) != 0) {
+            cli_error("%s: %s", a->from, msg);
+            rc = blend_exit(brc);
+        } else if ((brc = render_blend(&r, s, &o, old != NULL, msg, sizeof msg)) != 0) {
+            cli_error("%s: %s", a->scene, msg);
+            rc = blend_exit(brc);
+        }
     }
     channel_ref ref[SCENE_MAX_CHANNELS];
     int has_dome = 0;
     double seam_dev = 0;
     if (rc == EXIT_OK)
-        rc = write_outputs(a, atomic_dir_stage(&stage), input, s, op, &r, ref, &has_dome, &seam_dev);
-    /* All or nothing: the trace and the outputs land together. */
-    if (rc == EXIT_OK && a->trace && atomic_commit(&trace, err, sizeof err) != 0) {
-        cli_error("%s", err);
-        rc = EXIT_IO;
-    } else if (rc != EXIT_OK && a->trace) {
-        atomic_abort(&trace);
-    }
-    if (rc == EXIT_OK && atomic_dir_commit(&stage, err, sizeof err) != 0) {
-        cli_error("%s", err);
+        rc = write_outputs(a, atomic_dir_stage(set), input, s, op, &r, ref, &has_dome, &seam_dev);
+    if (rc == EXIT_OK && trace.f && atomic_dir_adopt(set, &trace, &err) != DB_OK)
+        rc = cli_fail(NULL, &err);
+    if (rc == EXIT_OK && trace_to_stdout(a) && (fflush(stdout) != 0 || ferror(stdout))) {
+        cli_error("stdout: %s", strerror(errno ? errno : EIO));
         rc = EXIT_IO;
     }
-    atomic_dir_abort(&stage);
+    if (rc == EXIT_OK && atomic_dir_commit(set, &err) != DB_OK)
+        rc = output_error(a, atomic_dir_stage(set), "", &err);
+    atomic_abort(&trace);
+    /* Figures once the outputs are there; beside a trace on stdout they go
+     * to stderr, so that stdout is the trace alone. */
     if (rc == EXIT_OK)
-        print_figures(a, s, &r, ref, has_dome, seam_dev);
-    render_rig_close(&r);
+        print_figures(a, s, &r, ref, has_dome, seam_dev, trace_to_stdout(a) ? stderr : stdout);
+    if (rig_open)
+        render_rig_close(&r);
+    return rc;
+}
+
+static int run(const render_args *a, const scene *s, const dome_optics *op, const scene *old)
+{
+    int created;
+    if (cli_make_dir_created(a->dir, a->dir == default_dir, &created) != 0)
+        return EXIT_IO;
+    uint8_t *input = NULL;
+    int rc = EXIT_OK;
+    if (a->input && strcmp(a->input, "pattern") != 0)
+        rc = read_input(a->input, s, &input);
+    atomic_dir set = {0};
+    if (rc == EXIT_OK)
+        rc = run_staged(a, s, op, old, input, &set);
+    atomic_dir_abort(&set);
+    /* A failed run leaves no folder it made. */
+    if (rc != EXIT_OK)
+        cli_remove_made_dir(a->dir, created);
     free(input);
     return rc;
 }

@@ -20,6 +20,7 @@
 
 #include "hw/trace.h"
 #include "sim/cli/args.h"
+#include "sim/io/atomic.h"
 #include "sim/io/png.h"
 
 #define REPLAY_DEFAULT_DIR "out"
@@ -73,30 +74,41 @@ static int replay_load(const char *path, trace_replay *r)
     return EXIT_OK;
 }
 
-/* Writes DIR/NAME.png for board i and prints its line. EXIT_OK or EXIT_IO. */
-static int replay_dump_board(const trace_replay *r, int i, const char *dir)
+/* Writes board i as NAME.png into the stage. EXIT_OK, or the exit status
+ * after a message naming the output in dir. */
+static int replay_dump_board(const trace_replay *r, int i, const char *stage, const char *dir)
 {
     const trace_board_decl *d = &r->decl[i];
     const gc_board *gc = &r->gc[i];
-    char path[4096], err[512];
-    if (snprintf(path, sizeof path, "%s/%s.png", dir, d->name) >= (int)sizeof path) {
+    char path[4096];
+    if (snprintf(path, sizeof path, "%s/%s.png", stage, d->name) >= (int)sizeof path) {
         cli_error("%s/%s.png: %s", dir, d->name, strerror(ENAMETOOLONG));
         return EXIT_IO;
     }
-    if (pngio_write_indexed(path, gc->w, gc->h, gc->vmem, gc->pal, err, sizeof err) != 0) {
-        cli_error("%s", err);
-        return EXIT_IO;
+    db_error err;
+    if (pngio_write_indexed(path, gc->w, gc->h, gc->vmem, gc->pal, NULL, &err) != DB_OK) {
+        cli_error("%s/%s.png: %s", dir, d->name, strchr(err.msg, ':') ? strchr(err.msg, ':') + 2
+                                                                       : err.msg);
+        return cli_exit(err.status);
     }
+    return EXIT_OK;
+}
+
+/* The line of board i. */
+static void replay_print_board(const trace_replay *r, int i)
+{
+    const trace_board_decl *d = &r->decl[i];
+    const gc_board *gc = &r->gc[i];
     printf("board=%s port=0x%03X raster=%dx%d accesses=%llu read_mismatches=%llu errors=%llu\n",
            d->name, (unsigned)d->base, gc->w, gc->h,
            (unsigned long long)(gc->stats.writes + gc->stats.reads),
            (unsigned long long)r->board_mismatches[i], (unsigned long long)gc->stats.errors);
-    return EXIT_OK;
 }
 
 int cmd_replay(int argc, char **argv)
 {
-    const char *trace = NULL, *dir = REPLAY_DEFAULT_DIR;
+    static const char default_dir[] = REPLAY_DEFAULT_DIR;
+    const char *trace = NULL, *dir = default_dir;
     const args_opt opts[] = {{"-o", &dir, "a folder"}};
     int n, rc = args_scan(argc, argv, replay_usage, opts, 1, &trace, 1, 1, &n);
     if (rc != ARGS_GO_ON)
@@ -104,12 +116,22 @@ int cmd_replay(int argc, char **argv)
     trace_replay r;
     if ((rc = replay_load(trace, &r)) != EXIT_OK)
         return rc;
-    if (cli_make_dir(dir) != 0) {
+    if (cli_make_dir(dir, dir == default_dir) != 0) {
         trace_replay_free(&r);
         return EXIT_IO;
     }
+    /* Every board's dump lands together or none does; figures after. */
+    atomic_dir set;
+    db_error err;
+    if (atomic_dir_open(&set, dir, &err) != DB_OK)
+        rc = cli_fail(NULL, &err);
     for (int i = 0; i < r.nboards && rc == EXIT_OK; i++)
-        rc = replay_dump_board(&r, i, dir);
+        rc = replay_dump_board(&r, i, atomic_dir_stage(&set), dir);
+    if (rc == EXIT_OK && atomic_dir_commit(&set, &err) != DB_OK)
+        rc = cli_fail(NULL, &err);
+    atomic_dir_abort(&set);
+    for (int i = 0; i < r.nboards && rc == EXIT_OK; i++)
+        replay_print_board(&r, i);
     if (rc == EXIT_OK && r.read_mismatches > 0)
         cli_error("warning: %s: %llu read(s) differ from the model, the first at line %ld",
                   trace, (unsigned long long)r.read_mismatches, r.first_mismatch_line);

@@ -107,7 +107,10 @@ static int measure(const scene *s, const dome_optics *op, blend_method m, float 
     dome_view_input in[SCENE_MAX_CHANNELS];
     for (int c = 0; c < s->nch; c++)
         in[c] = (dome_view_input){s->w, s->h, r.gc[c].vmem, r.gc[c].pal};
-    int rc = dome_seam(s, op, in, &row->seam_dev_pct, NULL, NULL, err, errlen);
+    db_error e;
+    int rc = dome_seam(s, op, in, &row->seam_dev_pct, NULL, NULL, &e) == DB_OK ? 0 : -1;
+    if (rc != 0)
+        snprintf(err, errlen, "%s", e.msg);
     render_rig_close(&r);
     return rc;
 }
@@ -268,9 +271,9 @@ static int write_file(const char *path, int (*fn)(FILE *, const report_row *, in
                       const report_row *rows, int n)
 {
     atomic_file af;
-    char err[320];
-    if (atomic_open(&af, path, err, sizeof err) != 0) {
-        cli_error("%s: %s", path, err);
+    db_error err;
+    if (atomic_open(&af, path, &err) != DB_OK) {
+        cli_fail(NULL, &err);
         return -1;
     }
     if (fn(af.f, rows, n) != 0) {
@@ -278,8 +281,8 @@ static int write_file(const char *path, int (*fn)(FILE *, const report_row *, in
         cli_error("%s: write failed", path);
         return -1;
     }
-    if (atomic_commit(&af, err, sizeof err) != 0) {
-        cli_error("%s: %s", path, err);
+    if (atomic_commit(&af, &err) != DB_OK) {
+        cli_fail(NULL, &err);
         return -1;
     }
     return 0;
@@ -287,7 +290,8 @@ static int write_file(const char *path, int (*fn)(FILE *, const report_row *, in
 
 int cmd_report(int argc, char **argv)
 {
-    const char *dir = "out/report";
+    static const char default_dir[] = "out/report";
+    const char *dir = default_dir;
     int rasters[8] = {1024, 2048, 4096}, nr = 3;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0) {
@@ -308,7 +312,7 @@ int cmd_report(int argc, char **argv)
         }
         i++;
     }
-    if (cli_make_dir(dir) != 0)
+    if (cli_make_dir(dir, dir == default_dir) != 0)
         return EXIT_IO;
     report_row *rows = calloc(NGEOM * 3 * 8, sizeof *rows);
     if (!rows) {

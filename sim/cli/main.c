@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "sim/cli/cmd.h"
+#include "sim/io/atomic.h"
 
 #ifndef DOMEBLEND_VERSION
 #define DOMEBLEND_VERSION "unknown"
@@ -93,6 +94,8 @@ static int main_dispatch(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    /* An interrupted run removes what it staged (docs/cli.md, "Outputs"). */
+    atomic_cleanup_on_signals();
     int rc = main_dispatch(argc, argv);
     /* Output that never reached its file (a full disk, a closed pipe) is a
      * failure even when the command itself succeeded. */

@@ -1,47 +1,76 @@
 /*
- * sim/io/atomic.h — output files that appear whole or not at all: written to a
- * temporary name in the target folder, flushed, then renamed.
+ * sim/io/atomic.h — output files that appear whole or not at all
+ * (docs/cli.md, "Outputs"), alone or as a set.
  *
- * Every err message begins with the target's path and ends with strerror
- * ("out/A.png: rename: Is a directory"), ready for cli_error("%s", err).
+ * A file is written to a temporary name beside its target
+ * ("PATH.tmp.PID.XXXXXX"), flushed and synced, then renamed. A set (the
+ * outputs of one render or replay, and files elsewhere such as the trace)
+ * is staged in DIR/.domeblend-stage.PID.XXXXXX and committed together:
+ * every target is checked before the first rename, and a rename that fails
+ * rolls back the ones before it from kept copies.
+ *
+ * Every temporary file and stage is registered so that SIGINT, SIGTERM or
+ * SIGHUP removes what this process staged (atomic_cleanup_on_signals); a
+ * later run removes the stages and temporary files of processes that no
+ * longer exist. Every message begins with the target's path and ends with
+ * strerror ("out/A.png: rename: Is a directory").
  */
-#ifndef DOMEBLEND_SIM_ATOMIC_H
-#define DOMEBLEND_SIM_ATOMIC_H
+#ifndef DOMEBLEND_SIM_IO_ATOMIC_H
+#define DOMEBLEND_SIM_IO_ATOMIC_H
 
 #include <stddef.h>
 #include <stdio.h>
 
+#include "base/status.h"
+
+#define ATOMIC_PATH_MAX 4096
+#define ATOMIC_SET_MAX  64      /* files of one set */
+
 typedef struct {
     FILE *f;
-    char path[4096];
-    char tmp[4096];
+    char path[ATOMIC_PATH_MAX];
+    char tmp[ATOMIC_PATH_MAX];
 } atomic_file;
 
-/* Opens a temporary file beside path. 0, or -1 with err. */
-int atomic_open(atomic_file *a, const char *path, char *err, size_t errlen);
-/* Flushes, closes and renames onto path. 0, or -1 with err (the temporary
- * is then removed and path untouched). */
-int atomic_commit(atomic_file *a, char *err, size_t errlen);
-/* Closes and removes the temporary; path untouched. */
+/* Opens a temporary file beside path; refuses a target that exists and is
+ * not a regular file (a folder, a device). DB_OK, or DB_ERR_IO with err. */
+db_status atomic_open(atomic_file *a, const char *path, db_error *err);
+/* Flushes, syncs, closes and renames onto path. DB_OK, or DB_ERR_IO with
+ * err (the temporary is then removed and path untouched). */
+db_status atomic_commit(atomic_file *a, db_error *err);
+/* Closes and removes the temporary; path untouched. Safe on a closed file. */
 void atomic_abort(atomic_file *a);
 
-/* A set of outputs that appear together or not at all: written into a
- * staging folder DIR/.domeblend-stage.XXXXXX, then renamed into DIR one by
- * one at commit (each rename atomic; the set is as good as the file system
- * makes a run of renames). Older outputs in DIR stay untouched until then. */
+/* A set of outputs that appear together or not at all. */
 typedef struct {
-    char dir[4096];
-    char stage[4096];
+    char dir[ATOMIC_PATH_MAX];
+    char stage[ATOMIC_PATH_MAX];
+    int nextra;
+    atomic_file extra[4];   /* files outside dir, closed, waiting for the commit */
 } atomic_dir;
 
-/* Creates the staging folder inside dir (which must exist). 0, or -1 with err. */
-int atomic_dir_open(atomic_dir *d, const char *dir, char *err, size_t errlen);
-/* The staging folder: write the outputs here. */
+/* Creates the staging folder inside dir (which must exist), after removing
+ * stages left there by processes that no longer exist. DB_OK, or DB_ERR_IO. */
+db_status atomic_dir_open(atomic_dir *d, const char *dir, db_error *err);
+/* The staging folder: write the set's files here (each through
+ * atomic_open, or any writer whose file is whole once written). */
 const char *atomic_dir_stage(const atomic_dir *d);
-/* Renames every file of the stage into dir and removes the stage. 0, or -1
- * with err. */
-int atomic_dir_commit(atomic_dir *d, char *err, size_t errlen);
-/* Removes the stage and everything in it; dir untouched. */
+/* Takes a file opened elsewhere (atomic_open) into the set: flushed,
+ * synced and closed now, renamed at the commit. DB_OK, or DB_ERR_IO (f is
+ * then aborted). */
+db_status atomic_dir_adopt(atomic_dir *d, atomic_file *f, db_error *err);
+/* Renames every file of the set onto its target, all or nothing: each
+ * target is checked first (absent, or a regular file); a failed rename puts
+ * back the ones already made. The stage is removed either way. DB_OK, or
+ * DB_ERR_IO with err naming the target (outputs as they were). */
+db_status atomic_dir_commit(atomic_dir *d, db_error *err);
+/* Removes the stage, everything in it and every adopted file; targets
+ * untouched. Safe to call twice. */
 void atomic_dir_abort(atomic_dir *d);
+
+/* Installs handlers for SIGINT, SIGTERM and SIGHUP that remove every
+ * temporary file and stage this process has open, then end the process by
+ * the same signal (exit status 128 + N, as a shell expects). */
+void atomic_cleanup_on_signals(void);
 
 #endif

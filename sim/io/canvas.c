@@ -96,22 +96,20 @@ void canvas_bar(canvas *cv, int x0, int y0, int bw, double lo, double hi,
     }
 }
 
-int canvas_new(canvas *cv, int w, int h, canvas_colour bg, char *err, size_t errlen)
+db_status canvas_new(canvas *cv, int w, int h, canvas_colour bg, db_error *err)
 {
     cv->w = w;
     cv->h = h;
     cv->rgb = malloc((size_t)w * (size_t)h * 3);
-    if (!cv->rgb) {
-        snprintf(err, errlen, "out of memory for a %dx%d figure", w, h);
-        return -1;
-    }
+    if (!cv->rgb)
+        return db_fail(err, DB_ERR_NOMEM, 0, NULL, "out of memory for a %dx%d figure", w, h);
     canvas_fill_rect(cv, 0, 0, w, h, bg);
-    return 0;
+    return DB_OK;
 }
 
-int canvas_write(canvas *cv, const char *path, char *err, size_t errlen)
+db_status canvas_write(canvas *cv, const char *path, db_error *err)
 {
-    int rc = path ? pngio_write_rgb(path, cv->w, cv->h, cv->rgb, err, errlen) : 0;
+    db_status rc = path ? pngio_write_rgb(path, cv->w, cv->h, cv->rgb, NULL, err) : DB_OK;
     free(cv->rgb);
     cv->rgb = NULL;
     return rc;

@@ -9,6 +9,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "base/status.h"
+
 typedef struct {
     int w, h;
     uint8_t *rgb;       /* w*h*3 */
@@ -25,12 +27,12 @@ typedef struct {
 #define CANVAS_TEXT_SCALE   2
 #define CANVAS_TEXT_ADVANCE (6 * CANVAS_TEXT_SCALE)     /* px per character */
 
-/* Allocates a w x h canvas filled with bg. 0, or -1 with err (out of memory). */
-int canvas_new(canvas *cv, int w, int h, canvas_colour bg, char *err, size_t errlen);
+/* Allocates a w x h canvas filled with bg. DB_OK, or DB_ERR_NOMEM with err. */
+db_status canvas_new(canvas *cv, int w, int h, canvas_colour bg, db_error *err);
 
 /* Writes the canvas to path as an RGB PNG (none when path is NULL) and
- * frees it either way. 0, or -1 with err. */
-int canvas_write(canvas *cv, const char *path, char *err, size_t errlen);
+ * frees it either way. DB_OK, or the status with err. */
+db_status canvas_write(canvas *cv, const char *path, db_error *err);
 
 /* One pixel; outside the canvas nothing happens. */
 void canvas_put(canvas *cv, int x, int y, canvas_colour c);

@@ -29,8 +29,7 @@ _Static_assert(PNG_DIM_MAX == GC_MAX_DIM, "a PNG must hold any video memory");
 
 /* What libpng's error callback needs: where the message goes. */
 typedef struct {
-    char *err;
-    size_t errlen;
+    db_error *err;
     const char *path;
 } png_errctx;
 
@@ -40,10 +39,13 @@ static void png_on_error(png_structp png, png_const_charp msg)
     /* libpng says "Out of memory" for its own allocations and passes on
      * zlib's "insufficient memory" (Z_MEM_ERROR); the user sees one wording
      * for a failed allocation everywhere (docs/errors.md). */
-    if (!strcmp(msg, "Out of memory") || !strcmp(msg, "insufficient memory"))
+    db_status st = DB_ERR_INPUT;
+    if (!strcmp(msg, "Out of memory") || !strcmp(msg, "insufficient memory") ||
+        !strcmp(msg, "out of memory")) {
         msg = "out of memory";
-    if (c->err && c->errlen)
-        snprintf(c->err, c->errlen, "%s: %s", c->path, msg);
+        st = DB_ERR_NOMEM;
+    }
+    db_fail(c->err, st, 0, NULL, "%s: %s", c->path, msg);
     png_longjmp(png, 1);
 }
 
@@ -55,10 +57,9 @@ static void png_on_warning(png_structp png, png_const_charp msg)
     (void)msg;
 }
 
-static void png_set_err(char *err, size_t errlen, const char *path, const char *msg)
+static db_status png_set_err(db_error *err, db_status st, const char *path, const char *msg)
 {
-    if (err && errlen)
-        snprintf(err, errlen, "%s: %s", path, msg);
+    return db_fail(err, st, 0, NULL, "%s: %s", path, msg);
 }
 
 /* ---- writing ---------------------------------------------------------- */
@@ -69,6 +70,7 @@ typedef struct {
     int bpp;                /* bytes per pixel in data: 1 or 3 */
     const uint8_t *data;
     const gc_rgb *pal;      /* 256 entries for PALETTE */
+    const pngio_meta *meta; /* tEXt chunks, or NULL */
 } png_wjob;
 
 /* libpng's default writer reports any failure as "Write Error"; a full disk
@@ -76,8 +78,11 @@ typedef struct {
 static void png_write_fn(png_structp png, png_bytep data, size_t len)
 {
     FILE *f = png_get_io_ptr(png);
-    if (fwrite(data, 1, len, f) != len)
-        png_error(png, strerror(errno ? errno : EIO));
+    if (fwrite(data, 1, len, f) != len) {
+        png_errctx *c = png_get_error_ptr(png);
+        db_fail(c->err, DB_ERR_IO, 0, NULL, "%s: %s", c->path, strerror(errno ? errno : EIO));
+        png_longjmp(png, 1);
+    }
 }
 
 /* Flushing is atomic_commit's job, where its error is checked. */
@@ -86,24 +91,21 @@ static void png_flush_fn(png_structp png)
     (void)png;
 }
 
-/* Encodes job into f. 0, or -1 with err (libpng's message). */
-static int png_encode(FILE *f, const png_wjob *job, png_errctx *ec)
+/* Encodes job into f. DB_OK, or the status of libpng's message. */
+static db_status png_encode(FILE *f, const png_wjob *job, png_errctx *ec)
 {
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, ec,
                                               png_on_error, png_on_warning);
-    if (!png) {
-        png_set_err(ec->err, ec->errlen, ec->path, "out of memory");
-        return -1;
-    }
+    if (!png)
+        return png_set_err(ec->err, DB_ERR_NOMEM, ec->path, "out of memory");
     png_infop info = png_create_info_struct(png);
     if (!info) {
         png_destroy_write_struct(&png, NULL);
-        png_set_err(ec->err, ec->errlen, ec->path, "out of memory");
-        return -1;
+        return png_set_err(ec->err, DB_ERR_NOMEM, ec->path, "out of memory");
     }
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
-        return -1;
+        return ec->err && ec->err->status != DB_OK ? ec->err->status : DB_ERR_IO;
     }
     png_set_write_fn(png, f, png_write_fn, png_flush_fn);
     png_set_IHDR(png, info, (png_uint_32)job->w, (png_uint_32)job->h, 8, job->color_type,
@@ -120,51 +122,61 @@ static int png_encode(FILE *f, const png_wjob *job, png_errctx *ec)
          * time on 16384-wide video memory dumps. */
         png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
     }
+    png_text text[PNGIO_META_MAX];
+    int ntext = 0;
+    for (int i = 0; job->meta && i < job->meta->n && i < PNGIO_META_MAX; i++) {
+        memset(&text[ntext], 0, sizeof text[ntext]);
+        text[ntext].compression = PNG_TEXT_COMPRESSION_NONE;
+        text[ntext].key = (png_charp)job->meta->key[i];
+        text[ntext].text = (png_charp)job->meta->value[i];
+        ntext++;
+    }
+    if (ntext)
+        png_set_text(png, info, text, ntext);
     png_write_info(png, info);
     size_t stride = (size_t)job->w * (size_t)job->bpp;
     for (int y = 0; y < job->h; y++)
         png_write_row(png, job->data + (size_t)y * stride);
     png_write_end(png, info);
     png_destroy_write_struct(&png, &info);
-    return 0;
+    return DB_OK;
 }
 
 /* Checks the arguments, encodes through an atomic file. */
-static int png_write_job(const char *path, const png_wjob *job, char *err, size_t errlen)
+static db_status png_write_job(const char *path, const png_wjob *job, db_error *err)
 {
-    if (job->w < 1 || job->h < 1 || job->w > PNG_DIM_MAX || job->h > PNG_DIM_MAX) {
-        if (err && errlen)
-            snprintf(err, errlen, "%s: %dx%d is not a size of 1..%d", path, job->w, job->h,
-                     PNG_DIM_MAX);
-        return -1;
-    }
-    if (!job->data || (job->color_type == PNG_COLOR_TYPE_PALETTE && !job->pal)) {
-        png_set_err(err, errlen, path, "no image data");
-        return -1;
-    }
+    if (job->w < 1 || job->h < 1 || job->w > PNG_DIM_MAX || job->h > PNG_DIM_MAX)
+        return db_fail(err, DB_ERR_INPUT, 0, NULL, "%s: %dx%d is not a size of 1..%d", path,
+                       job->w, job->h, PNG_DIM_MAX);
+    if (!job->data || (job->color_type == PNG_COLOR_TYPE_PALETTE && !job->pal))
+        return png_set_err(err, DB_ERR_INPUT, path, "no image data");
     atomic_file a;
-    if (atomic_open(&a, path, err, errlen) != 0)
-        return -1;
-    png_errctx ec = {err, errlen, path};
-    if (png_encode(a.f, job, &ec) != 0) {
+    db_status st = atomic_open(&a, path, err);
+    if (st != DB_OK)
+        return st;
+    db_error local;
+    png_errctx ec = {err ? err : &local, path};
+    db_error_clear(ec.err);
+    st = png_encode(a.f, job, &ec);
+    if (st != DB_OK) {
         atomic_abort(&a);
-        return -1;
+        return st;
     }
-    return atomic_commit(&a, err, errlen);
+    return atomic_commit(&a, err);
 }
 
-int pngio_write_indexed(const char *path, int w, int h, const uint8_t *idx,
-                      const gc_rgb pal[256], char *err, size_t errlen)
+db_status pngio_write_indexed(const char *path, int w, int h, const uint8_t *idx,
+                              const gc_rgb pal[256], const pngio_meta *meta, db_error *err)
 {
-    png_wjob job = {w, h, PNG_COLOR_TYPE_PALETTE, 1, idx, pal};
-    return png_write_job(path, &job, err, errlen);
+    png_wjob job = {w, h, PNG_COLOR_TYPE_PALETTE, 1, idx, pal, meta};
+    return png_write_job(path, &job, err);
 }
 
-int pngio_write_rgb(const char *path, int w, int h, const uint8_t *rgb,
-                  char *err, size_t errlen)
+db_status pngio_write_rgb(const char *path, int w, int h, const uint8_t *rgb,
+                          const pngio_meta *meta, db_error *err)
 {
-    png_wjob job = {w, h, PNG_COLOR_TYPE_RGB, 3, rgb, NULL};
-    return png_write_job(path, &job, err, errlen);
+    png_wjob job = {w, h, PNG_COLOR_TYPE_RGB, 3, rgb, NULL, meta};
+    return png_write_job(path, &job, err);
 }
 
 /* ---- reading ---------------------------------------------------------- */
@@ -183,6 +195,7 @@ typedef struct {
     uint8_t *rgba;          /* rows with alpha, composited into out */
     uint8_t head[PNG_HEAD_LEN]; /* signature and IHDR, read ahead */
     size_t headpos;         /* bytes of head already given to libpng */
+    int head_w, head_h, head_palette;   /* from the IHDR read ahead */
 } png_reader;
 
 /* libpng's default reader says "Read Error" for a short file; a user wants
@@ -243,15 +256,15 @@ static int png_check_head(png_reader *r)
 {
     size_t n = fread(r->head, 1, PNG_HEAD_LEN, r->f);
     if (ferror(r->f)) {
-        png_set_err(r->ec.err, r->ec.errlen, r->ec.path, strerror(errno ? errno : EIO));
+        png_set_err(r->ec.err, DB_ERR_IO, r->ec.path, strerror(errno ? errno : EIO));
         return -1;
     }
     if (n < 8 || png_sig_cmp(r->head, 0, 8) != 0) {
-        png_set_err(r->ec.err, r->ec.errlen, r->ec.path, "not a PNG file");
+        png_set_err(r->ec.err, DB_ERR_INPUT, r->ec.path, "not a PNG file");
         return -1;
     }
     if (n < PNG_HEAD_LEN) {
-        png_set_err(r->ec.err, r->ec.errlen, r->ec.path, "truncated");
+        png_set_err(r->ec.err, DB_ERR_INPUT, r->ec.path, "truncated");
         return -1;
     }
     /* Anything but IHDR here is libpng's to refuse, with its own message. */
@@ -259,11 +272,13 @@ static int png_check_head(png_reader *r)
         return 0;
     uint32_t w = png_be32(r->head + 16), h = png_be32(r->head + 20);
     if (w > PNG_DIM_MAX || h > PNG_DIM_MAX) {
-        if (r->ec.err && r->ec.errlen)
-            snprintf(r->ec.err, r->ec.errlen, "%s: %lux%lu is over the %dx%d limit", r->ec.path,
-                     (unsigned long)w, (unsigned long)h, PNG_DIM_MAX, PNG_DIM_MAX);
+        db_fail(r->ec.err, DB_ERR_INPUT, 0, NULL, "%s: %lux%lu is over the %dx%d limit",
+                r->ec.path, (unsigned long)w, (unsigned long)h, PNG_DIM_MAX, PNG_DIM_MAX);
         return -1;
     }
+    r->head_w = (int)w;
+    r->head_h = (int)h;
+    r->head_palette = r->head[25] == PNG_COLOR_TYPE_PALETTE;
     return 0;
 }
 
@@ -300,6 +315,12 @@ static int png_decode(png_reader *r, pngio_image *img)
                 img->pal[i] = (gc_rgb){plte[i].red, plte[i].green, plte[i].blue};
             img->npal = n;
         }
+        memset(img->alpha, 255, sizeof img->alpha);
+        png_bytep trns = NULL;
+        int ntrns = 0;
+        if (png_get_tRNS(png, info, &trns, &ntrns, NULL) == PNG_INFO_tRNS && trns)
+            for (int i = 0; i < ntrns && i < 256; i++)
+                img->alpha[i] = trns[i];
     } else {
         channels = png_to_rgb8(png, info);
     }
@@ -341,36 +362,72 @@ static int png_decode(png_reader *r, pngio_image *img)
     return 0;
 }
 
-int pngio_read(const char *path, pngio_image *img, char *err, size_t errlen)
+db_status pngio_read(const char *path, const pngio_want *want, pngio_image *img, db_error *err)
 {
     memset(img, 0, sizeof *img);
-    png_reader r = {.ec = {err, errlen, path}};
+    db_error local;
+    png_reader r = {.ec = {err ? err : &local, path}};
+    db_error_clear(r.ec.err);
     r.f = fopen(path, "rb");
     if (!r.f) {
-        png_set_err(err, errlen, path, strerror(errno));
-        return -1;
+        int e = errno;
+        return png_set_err(err, e == ENOENT || e == EISDIR || e == ENOTDIR ? DB_ERR_INPUT
+                                                                            : DB_ERR_IO,
+                           path, strerror(e));
     }
-    int rc = -1;
-    if (png_check_head(&r) != 0)
+    db_status st = DB_ERR_INPUT;
+    if (png_check_head(&r) != 0) {
+        st = r.ec.err->status;
         goto done;
+    }
+    /* What the caller cannot use is refused from the header, before the
+     * image is decoded (a large file costs nothing to refuse). */
+    if (want && want->indexed && !r.head_palette) {
+        png_set_err(r.ec.err, DB_ERR_INPUT, path, "not an indexed PNG");
+        goto done;
+    }
+    if (want && want->w > 0 && (r.head_w != want->w || r.head_h != want->h)) {
+        db_fail(r.ec.err, DB_ERR_INPUT, 0, NULL, "%s: %dx%d, but %s is %dx%d", path, r.head_w,
+                r.head_h, want->what ? want->what : "the raster", want->w, want->h);
+        goto done;
+    }
     r.headpos = 8;
     r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &r.ec, png_on_error, png_on_warning);
     if (r.png)
         r.info = png_create_info_struct(r.png);
     if (!r.png || !r.info) {
-        png_set_err(err, errlen, path, "out of memory");
+        st = png_set_err(r.ec.err, DB_ERR_NOMEM, path, "out of memory");
         goto done;
     }
-    rc = png_decode(&r, img);
+    st = png_decode(&r, img) == 0 ? DB_OK : r.ec.err->status;
 done:
     if (r.png)
         png_destroy_read_struct(&r.png, r.info ? &r.info : NULL, NULL);
     free(r.out);
     free(r.rgba);
     fclose(r.f);
-    if (rc != 0)
+    if (st != DB_OK)
         memset(img, 0, sizeof *img);
-    return rc;
+    return st;
+}
+
+void pngio_to_rgb(const pngio_image *img, uint8_t *rgb)
+{
+    size_t npx = (size_t)img->w * (size_t)img->h;
+    if (img->rgb) {
+        memcpy(rgb, img->rgb, npx * 3);
+        return;
+    }
+    /* The palette's tRNS alpha over black, as an RGBA image's (docs/cli.md). */
+    uint8_t lut[256][3];
+    for (int i = 0; i < 256; i++) {
+        unsigned a = img->alpha[i];
+        lut[i][0] = (uint8_t)((img->pal[i].r * a + 127) / 255);
+        lut[i][1] = (uint8_t)((img->pal[i].g * a + 127) / 255);
+        lut[i][2] = (uint8_t)((img->pal[i].b * a + 127) / 255);
+    }
+    for (size_t p = 0; p < npx; p++)
+        memcpy(rgb + 3 * p, lut[img->idx[p]], 3);
 }
 
 void pngio_image_free(pngio_image *img)

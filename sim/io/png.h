@@ -12,30 +12,54 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "base/status.h"
 #include "hw/gc.h"
 
-/* Writes an indexed PNG: w x h indices, PLTE = pal (256 entries). Returns 0,
- * or -1 with err (the file is then not created, an older one untouched). */
-int pngio_write_indexed(const char *path, int w, int h, const uint8_t *idx,
-                      const gc_rgb pal[256], char *err, size_t errlen);
+/* Text chunks (tEXt) written into a PNG: what made it. */
+#define PNGIO_META_MAX 4
+typedef struct {
+    int n;
+    const char *key[PNGIO_META_MAX];    /* 1..79 Latin-1 characters */
+    const char *value[PNGIO_META_MAX];
+} pngio_meta;
+
+/* Writes an indexed PNG: w x h indices, PLTE = pal (256 entries), meta's
+ * text chunks (meta may be NULL). DB_OK, or the status with err (the file is
+ * then not created, an older one untouched). */
+db_status pngio_write_indexed(const char *path, int w, int h, const uint8_t *idx,
+                              const gc_rgb pal[256], const pngio_meta *meta, db_error *err);
 
 /* Writes an RGB PNG from w*h*3 bytes. Same contract. */
-int pngio_write_rgb(const char *path, int w, int h, const uint8_t *rgb,
-                  char *err, size_t errlen);
+db_status pngio_write_rgb(const char *path, int w, int h, const uint8_t *rgb,
+                          const pngio_meta *meta, db_error *err);
 
-/* An image read back. For an indexed file: idx (w*h) and pal (npal entries);
- * rgb NULL. For any other colour type: rgb (w*h*3, converted), idx NULL. */
+/* An image read back. For an indexed file: idx (w*h), pal (npal entries)
+ * and alpha (tRNS, 255 where absent); rgb NULL. For any other colour type:
+ * rgb (w*h*3, converted, alpha composited over black), idx NULL. */
 typedef struct {
     int w, h;
     uint8_t *idx;
     gc_rgb pal[256];
+    uint8_t alpha[256];
     int npal;
     uint8_t *rgb;
 } pngio_image;
 
-/* Reads path. Returns 0; -1 on a bad or unreadable file (err says which),
- * *img then owning nothing. Refuses images over 16384 x 16384. */
-int pngio_read(const char *path, pngio_image *img, char *err, size_t errlen);
+/* What a caller can use, checked from the header before any decoding. */
+typedef struct {
+    int indexed;            /* 1: only a palette PNG */
+    int w, h;               /* > 0: only this size */
+    const char *what;       /* names the size in the message: "the scene's raster" */
+} pngio_want;
+
+/* Reads path (want may be NULL). DB_OK; or DB_ERR_INPUT (not a PNG, bad,
+ * unwanted, over 16384 x 16384), DB_ERR_NOMEM or DB_ERR_IO with err, *img
+ * then owning nothing. */
+db_status pngio_read(const char *path, const pngio_want *want, pngio_image *img, db_error *err);
 void pngio_image_free(pngio_image *img);
+
+/* The image as w*h*3 RGB: a palette image through its palette, its tRNS
+ * alpha composited over black as for an RGBA file. */
+void pngio_to_rgb(const pngio_image *img, uint8_t *rgb);
 
 #endif

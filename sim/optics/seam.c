@@ -124,12 +124,12 @@ static canvas_colour seam_colour(double dev_pct)
 
 /* dome.png: equirectangular, azimuth 0..360 left to right, latitude +90 at
  * the top to -90 at the bottom. */
-static int write_dome_png(const seam_view *sv, double dev, const char *path, char *err,
-                          size_t errlen)
+static db_status write_dome_png(const seam_view *sv, double dev, const char *path, db_error *err)
 {
     canvas cv;
-    if (canvas_new(&cv, DOME_FIG_W, DOME_FIG_H + LEGEND_H, C_BG, err, errlen) != 0)
-        return -1;
+    db_status st = canvas_new(&cv, DOME_FIG_W, DOME_FIG_H + LEGEND_H, C_BG, err);
+    if (st != DB_OK)
+        return st;
     for (int j = 0; j < DOME_FIG_H; j++) {
         double lat = 90.0 - (j + 0.5) * 180.0 / DOME_FIG_H;
         for (int i = 0; i < DOME_FIG_W; i++) {
@@ -156,17 +156,18 @@ static int write_dome_png(const seam_view *sv, double dev, const char *path, cha
     char cap[128];
     snprintf(cap, sizeof cap, "DOME L/LREF (WHITE: WITHIN 1%%)  AZ 0-360, LAT +90 TOP, GRID 30  SEAM DEV %.2f%%", dev);
     canvas_text(&cv, 20, y0 + 56, cap, C_TEXT);
-    return canvas_write(&cv, path, err, errlen);
+    return canvas_write(&cv, path, err);
 }
 
 /* seam.png: the band magnified, latitude +band at the top to -band at the
  * bottom (twice the band, so its edges show), dashes at lat = +-band/2. */
-static int write_seam_png(const seam_view *sv, double band, double dev, const char *path,
-                          char *err, size_t errlen)
+static db_status write_seam_png(const seam_view *sv, double band, double dev, const char *path,
+                          db_error *err)
 {
     canvas cv;
-    if (canvas_new(&cv, DOME_FIG_W, SEAM_FIG_H + LEGEND_H, C_BG, err, errlen) != 0)
-        return -1;
+    db_status st = canvas_new(&cv, DOME_FIG_W, SEAM_FIG_H + LEGEND_H, C_BG, err);
+    if (st != DB_OK)
+        return st;
     double span = band > 0.0 ? band : 1.0;
     for (int j = 0; j < SEAM_FIG_H; j++) {
         double lat = span - (j + 0.5) * 2.0 * span / SEAM_FIG_H;
@@ -192,12 +193,12 @@ static int write_seam_png(const seam_view *sv, double band, double dev, const ch
     snprintf(cap, sizeof cap, "SEAM (L-LREF)/LREF  LAT %+.2f TO %+.2f  DASHES: BAND  MAX %.2f%%",
              span, -span, dev);
     canvas_text(&cv, 20, y0 + 56, cap, C_TEXT);
-    return canvas_write(&cv, path, err, errlen);
+    return canvas_write(&cv, path, err);
 }
 
 /* Collects the projector channels of s. 0, or -1 with err. */
 static int seam_view_init(seam_view *sv, const scene *s, const dome_optics *o, const dome_view_input *in,
-                          double *band, char *err, size_t errlen)
+                          double *band, db_error *err)
 {
     sv->n = 0;
     sv->gamma = o->resp_gamma;
@@ -207,11 +208,11 @@ static int seam_view_init(seam_view *sv, const scene *s, const dome_optics *o, c
         if (!o->lens[c].present)
             continue;
         if (dome_projector_init(&sv->proj[sv->n], &o->lens[c]) != 0) {
-            snprintf(err, errlen, "channel %s: projector model is not a lens", s->ch[c].name);
+            db_fail(err, DB_ERR_INPUT, 0, NULL, "channel %s: projector model is not a lens", s->ch[c].name);
             return -1;
         }
         if (!in[c].vmem || !in[c].pal || in[c].w != s->w || in[c].h != s->h) {
-            snprintf(err, errlen, "channel %s: dome view input is not a %dx%d raster",
+            db_fail(err, DB_ERR_INPUT, 0, NULL, "channel %s: dome view input is not a %dx%d raster",
                      s->ch[c].name, s->w, s->h);
             return -1;
         }
@@ -220,25 +221,25 @@ static int seam_view_init(seam_view *sv, const scene *s, const dome_optics *o, c
             *band = o->lens[c].band_deg;
     }
     if (sv->n < 2) {
-        snprintf(err, errlen, "the dome view needs two or more channels with a projector (%d)",
+        db_fail(err, DB_ERR_INPUT, 0, NULL, "the dome view needs two or more channels with a projector (%d)",
                  sv->n);
         return -1;
     }
     if (!(sv->gamma > 0.0) || !(sv->black >= 0.0 && sv->black < 1.0)) {
-        snprintf(err, errlen, "response gamma %g black %g is not a light valve", sv->gamma,
+        db_fail(err, DB_ERR_INPUT, 0, NULL, "response gamma %g black %g is not a light valve", sv->gamma,
                  sv->black);
         return -1;
     }
     return 0;
 }
 
-int dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in, double *seam_dev_pct,
-              const char *dome_png, const char *seam_png, char *err, size_t errlen)
+db_status dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in, double *seam_dev_pct,
+              const char *dome_png, const char *seam_png, db_error *err)
 {
     seam_view sv;
     double band;
-    if (seam_view_init(&sv, s, o, in, &band, err, errlen) != 0)
-        return -1;
+    if (seam_view_init(&sv, s, o, in, &band, err) != 0)
+        return DB_ERR_INPUT;
     /* Dense samples: 0.05 degree of azimuth is finer than a pixel at the
      * band of a 1024 raster (about 0.19 degree), so no pixel is skipped. */
     int naz = (int)lround(360.0 / DOME_SEAM_AZ_STEP);
@@ -254,9 +255,10 @@ int dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in, d
         }
     }
     *seam_dev_pct = worst;
-    if (dome_png && write_dome_png(&sv, worst, dome_png, err, errlen) != 0)
-        return -1;
-    if (seam_png && write_seam_png(&sv, band, worst, seam_png, err, errlen) != 0)
-        return -1;
-    return 0;
+    db_status st = DB_OK;
+    if (dome_png)
+        st = write_dome_png(&sv, worst, dome_png, err);
+    if (st == DB_OK && seam_png)
+        st = write_seam_png(&sv, band, worst, seam_png, err);
+    return st;
 }

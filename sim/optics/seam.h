@@ -25,11 +25,12 @@ typedef struct {
  * DOME_SEAM_NLAT latitudes), L the light of all channels through the scene's
  * response model, L_ref = 1 + (covering channels - 1) * black. in holds one
  * entry per scene channel (channels without a projector are skipped).
- * Writes dome.png and seam.png when the paths are not NULL. Returns 0; -1
- * with err (fewer than two projector channels, bad input, out of memory,
- * a PNG that cannot be written). */
+ * Writes dome.png and seam.png when the paths are not NULL. DB_OK; or
+ * DB_ERR_INPUT (fewer than two projector channels, a bad response or
+ * input), DB_ERR_NOMEM, DB_ERR_IO (a PNG that cannot be written) with err. */
 #define DOME_SEAM_AZ_STEP 0.05
 #define DOME_SEAM_NLAT    33
-int dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in, double *seam_dev_pct,
-              const char *dome_png, const char *seam_png, char *err, size_t errlen);
+db_status dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in,
+                    double *seam_dev_pct, const char *dome_png, const char *seam_png,
+                    db_error *err);
 #endif

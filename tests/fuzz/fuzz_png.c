@@ -22,8 +22,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fwrite(data, 1, size, f);
     fclose(f);
     pngio_image img;
-    char err[256];
-    if (pngio_read(path, &img, err, sizeof err) == 0)
+    db_error err;
+    if (pngio_read(path, NULL, &img, &err) == 0)
         pngio_image_free(&img);
     unlink(path);
     return 0;
