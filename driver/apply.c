@@ -222,9 +222,9 @@ static void write_box_row(drv_board *d, int32_t j, int32_t i0, int32_t bw,
  * pixels are gathered into their bounding box and written row by row, so
  * its constant runs become span fills and its ramps DATA sequences, as for
  * row regions. The pixels are the same; only the order of the writes
- * differs. Returns -1 (nothing written) when the box cannot be allocated:
- * the caller then pokes pixel by pixel. */
-static int apply_transposed_by_rows(drv_board *d, const blend_plan *p, const blend_region *g)
+ * differs. DB_ERR_NOMEM (nothing written) when the box cannot be
+ * allocated: the caller then pokes pixel by pixel. */
+static db_status apply_transposed_by_rows(drv_board *d, const blend_plan *p, const blend_region *g)
 {
     int32_t xmax = -1;
     for (int32_t ys = 0; ys < g->nlines; ys++) {
@@ -233,7 +233,7 @@ static int apply_transposed_by_rows(drv_board *d, const blend_plan *p, const ble
             xmax = p->runs[b - 1].x1;
     }
     if (xmax < 0 || g->nlines == 0)
-        return 0;
+        return DB_OK;
     int32_t ia, ja, ib, jb;
     blend_region_to_raster(g, 0, 0, &ia, &ja);
     blend_region_to_raster(g, xmax, g->nlines - 1, &ib, &jb);
@@ -241,11 +241,9 @@ static int apply_transposed_by_rows(drv_board *d, const blend_plan *p, const ble
     int32_t bw = (ia < ib ? ib - ia : ia - ib) + 1, bh = (ja < jb ? jb - ja : ja - jb) + 1;
     size_t n = (size_t)bw * (size_t)bh;
     uint8_t *val = malloc(n), *cov = calloc(n, 1);
-    if (!val || !cov) {
-        free(val);
-        free(cov);
-        return -1;
-    }
+    db_status st = DB_ERR_NOMEM;
+    if (!val || !cov)
+        goto out;
     for (int32_t ys = 0; ys < g->nlines; ys++)
         for (size_t q = p->line_start[g->line0 + (size_t)ys];
              q < p->line_start[g->line0 + (size_t)ys + 1]; q++) {
@@ -260,19 +258,23 @@ static int apply_transposed_by_rows(drv_board *d, const blend_plan *p, const ble
         }
     for (int32_t r = 0; r < bh; r++)
         write_box_row(d, j0 + r, i0, bw, val + (size_t)r * (size_t)bw, cov + (size_t)r * (size_t)bw);
+    st = DB_OK;
+out:
     free(val);
     free(cov);
-    return 0;
+    return st;
 }
 
-int drv_apply_plan(drv_board *d, const blend_plan *p, drv_poke_mode mode, drv_cost *out)
+db_status drv_apply_plan(drv_board *d, const blend_plan *p, drv_poke_mode mode, drv_cost *out,
+                         db_error *err)
 {
     if (p->w != d->w || p->h != d->h)
-        return -1;
+        return db_fail(err, DB_ERR_INPUT, 0, NULL, "plan raster %dx%d differs from the board's %dx%d",
+                       p->w, p->h, d->w, d->h);
     drv_cost before = d->cost;
     for (int g = 0; g < p->nregions; g++) {
         const blend_region *r = &p->region[g];
-        if (r->transposed && mode == DRV_POKE_AUTO && apply_transposed_by_rows(d, p, r) == 0)
+        if (r->transposed && mode == DRV_POKE_AUTO && apply_transposed_by_rows(d, p, r) == DB_OK)
             continue;
         apply_region(d, p, r, mode);
     }
@@ -287,5 +289,5 @@ int drv_apply_plan(drv_board *d, const blend_plan *p, drv_poke_mode mode, drv_co
         out->runs_skipped = d->cost.runs_skipped - before.runs_skipped;
         out->isa_us = d->cost.isa_us - before.isa_us;
     }
-    return 0;
+    return DB_OK;
 }

@@ -1,7 +1,6 @@
 /* driver/board.c — opening, resetting and checking a blend board. */
 #include "driver/driver.h"
 
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -12,14 +11,12 @@ void drv_cost_clear(drv_cost *c)
     memset(c, 0, sizeof *c);
 }
 
-int drv_open(drv_board *d, isa_bus *bus, uint16_t base, int w, int h,
-             char *err, size_t errlen)
+db_status drv_open(drv_board *d, isa_bus *bus, uint16_t base, int w, int h, db_error *err)
 {
     memset(d, 0, sizeof *d);
-    if (w < 1 || h < 1 || w > GC_MAX_DIM || h > GC_MAX_DIM) {
-        snprintf(err, errlen, "raster %dx%d out of range 1..%d", w, h, GC_MAX_DIM);
-        return -1;
-    }
+    if (w < 1 || h < 1 || w > GC_MAX_DIM || h > GC_MAX_DIM)
+        return db_fail(err, DB_ERR_INPUT, 0, NULL, "raster %dx%d out of range 1..%d", w, h,
+                       GC_MAX_DIM);
     d->bus = bus;
     d->base = base;
     d->w = w;
@@ -27,18 +24,15 @@ int drv_open(drv_board *d, isa_bus *bus, uint16_t base, int w, int h,
     d->timing = GC_TIMING_DEFAULT;
     drv_forget_regs(d);
     uint8_t id = drv_in(d, GC_REG_ID);
-    if (id != GC_ID_VALUE) {
-        snprintf(err, errlen, "no blend board at port 0x%03X (ID reads 0x%02X, want 0x%02X)",
-                 base, id, GC_ID_VALUE);
-        return -1;
-    }
+    if (id != GC_ID_VALUE)
+        return db_fail(err, DB_ERR_IO, 0, NULL,
+                       "no blend board at port 0x%03X (ID reads 0x%02X, want 0x%02X)", base, id,
+                       GC_ID_VALUE);
     d->shadow = calloc((size_t)w, (size_t)h);
-    if (!d->shadow) {
-        snprintf(err, errlen, "out of memory for the %dx%d shadow", w, h);
-        return -1;
-    }
+    if (!d->shadow)
+        return db_fail(err, DB_ERR_NOMEM, 0, NULL, "out of memory for the %dx%d shadow", w, h);
     drv_reset(d);
-    return 0;
+    return DB_OK;
 }
 
 void drv_close(drv_board *d)

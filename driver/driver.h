@@ -12,6 +12,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "base/status.h"
 #include "blend/blend.h"
 #include "hw/gc.h"
 #include "hw/isa.h"
@@ -48,9 +49,10 @@ typedef struct { double r, g, b; } drv_trim;
 #define DRV_TRIM_NONE ((drv_trim){1.0, 1.0, 1.0})
 
 /* Opens the board at base: checks the ID register, resets it, clears its
- * status. Returns 0, or -1 with err (no board there, bad raster, memory). */
-int drv_open(drv_board *d, isa_bus *bus, uint16_t base, int w, int h,
-             char *err, size_t errlen);
+ * status. DB_OK; or DB_ERR_INPUT (bad raster), DB_ERR_IO (no board there:
+ * ID is not GC_ID_VALUE), DB_ERR_NOMEM (the shadow), with err filled (err
+ * may be NULL). On failure d owns nothing. */
+db_status drv_open(drv_board *d, isa_bus *bus, uint16_t base, int w, int h, db_error *err);
 void drv_close(drv_board *d);
 
 /* Power-on reset through CTRL; the shadow becomes all zero. */
@@ -74,9 +76,11 @@ void drv_load_ramp_palette(drv_board *d, const blend_ramp *r, int kmax, drv_trim
  * d->incremental set, each run is trimmed to the pixels that differ from the
  * shadow, and a run with none is skipped; otherwise every run is written
  * (the full, board-state-independent bus traffic of a blend). The cost of this apply goes to *out
- * (may be NULL) and is added to d->cost. Returns 0, or -1 if the plan's
- * raster differs from the board's. */
-int drv_apply_plan(drv_board *d, const blend_plan *p, drv_poke_mode mode, drv_cost *out);
+ * (may be NULL) and is added to d->cost. DB_OK, or DB_ERR_INPUT with err
+ * filled (err may be NULL) and nothing written when the plan's raster
+ * differs from the board's. */
+db_status drv_apply_plan(drv_board *d, const blend_plan *p, drv_poke_mode mode, drv_cost *out,
+                         db_error *err);
 
 /* Reads all video memory back through DATA and compares it with the
  * shadow. Returns the number of differing pixels; the reads are counted. */

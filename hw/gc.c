@@ -13,30 +13,20 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Message into err (which may be NULL or empty). */
-static void gc_set_err(char *err, size_t errlen, const char *msg, int w, int h)
-{
-    if (err && errlen)
-        snprintf(err, errlen, msg, w, h);
-}
-
-int gc_init(gc_board *gc, int w, int h, char *err, size_t errlen)
+db_status gc_init(gc_board *gc, int w, int h, db_error *err)
 {
     memset(gc, 0, sizeof *gc);
-    if (w < 1 || w > GC_MAX_DIM || h < 1 || h > GC_MAX_DIM) {
-        gc_set_err(err, errlen, "raster %dx%d out of range 1..16384", w, h);
-        return -1;
-    }
+    if (w < 1 || w > GC_MAX_DIM || h < 1 || h > GC_MAX_DIM)
+        return db_fail(err, DB_ERR_INPUT, 0, NULL, "raster %dx%d out of range 1..%d", w, h,
+                       GC_MAX_DIM);
     uint8_t *vmem = calloc((size_t)w * (size_t)h, 1);
-    if (!vmem) {
-        gc_set_err(err, errlen, "out of memory for %dx%d video memory", w, h);
-        return -1;
-    }
+    if (!vmem)
+        return db_fail(err, DB_ERR_NOMEM, 0, NULL, "out of memory for %dx%d video memory", w, h);
     gc->w = w;
     gc->h = h;
     gc->vmem = vmem;
     gc_reset(gc);
-    return 0;
+    return DB_OK;
 }
 
 void gc_free(gc_board *gc)

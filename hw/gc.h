@@ -13,6 +13,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "base/status.h"
 #include "hw/isa.h"
 
 /* Register offsets from the board's base port. */
@@ -73,9 +74,10 @@ typedef struct {
 } gc_board;
 
 /* Allocates video memory for a w x h raster (1..GC_MAX_DIM each) and
- * applies the power-on reset. Returns 0, or -1 with a message in err
- * (bad size, out of memory); on failure *gc owns nothing. */
-int gc_init(gc_board *gc, int w, int h, char *err, size_t errlen);
+ * applies the power-on reset. DB_OK; DB_ERR_INPUT (bad size) or
+ * DB_ERR_NOMEM with err filled (err may be NULL); on failure *gc owns
+ * nothing. */
+db_status gc_init(gc_board *gc, int w, int h, db_error *err);
 void gc_free(gc_board *gc);
 
 /* Power-on values: all registers 0, video memory 0, palette the grey ramp
@@ -86,7 +88,9 @@ void gc_reset(gc_board *gc);
 uint8_t gc_io_read(void *dev, uint16_t offset);
 void gc_io_write(void *dev, uint16_t offset, uint8_t value);
 
-/* Maps the board's GC_PORT_COUNT ports at base on bus. 0 or -1 (overlap). */
+/* Maps the board's GC_PORT_COUNT ports at base on bus. 0, or -1 when the
+ * range is taken or runs past 0xFFFF: a programming error, as for
+ * isa_bus_map (callers check their ports first: scene parser, trace head). */
 int gc_attach(gc_board *gc, isa_bus *bus, uint16_t base, const char *name);
 
 /* Modeled ISA time (docs/registers.md, "Timing model"): (reads + writes)

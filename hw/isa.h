@@ -45,7 +45,10 @@ void isa_bus_init(isa_bus *bus);
 
 /* Registers [base, base+len) for dev. Returns 0, or -1 when the range
  * overlaps another device, wraps past 0xFFFF, len is 0 or the map is full.
- * A NULL rd makes the ports read 0xFF; a NULL wr drops writes. */
+ * A NULL rd makes the ports read 0xFF; a NULL wr drops writes.
+ * -1 is a programming error, not bad input: whoever seats boards checks
+ * their ranges first (the scene parser, the trace head), so it stays an int
+ * rather than a db_status with a message. */
 int isa_bus_map(isa_bus *bus, uint16_t base, uint16_t len, isa_read_fn rd,
                 isa_write_fn wr, void *dev, const char *name);
 

@@ -8,7 +8,7 @@
  */
 #include "hw/trace.h"
 
-#include <stdarg.h>
+#include <errno.h>
 #include <string.h>
 
 #define TRACE_MAGIC     "domeblend-trace"
@@ -17,23 +17,20 @@
 #define TRACE_MAX_TOK   6    /* more than any statement has, to see extras */
 #define TRACE_TOK_SHOW  "%.40s" /* how much of a bad token a message quotes */
 
-#ifdef __GNUC__
-#define TRACE_PRINTF(f, a) __attribute__((format(printf, f, a)))
-#else
-#define TRACE_PRINTF(f, a)
-#endif
+/* A bad trace: DB_ERR_INPUT at line ln with the formatted message. */
+#define TRACE_BAD(err, ln, ...) db_fail((err), DB_ERR_INPUT, (ln), NULL, __VA_ARGS__)
 
-int trace_write_head(FILE *f, const trace_board_decl *boards, int n)
+db_status trace_write_head(FILE *f, const trace_board_decl *boards, int n, db_error *err)
 {
     if (!f || n < 0 || (n > 0 && !boards))
-        return -1;
-    if (fputs(TRACE_MAGIC " " TRACE_VERSION "\n", f) < 0)
-        return -1;
-    for (int i = 0; i < n; i++)
-        if (fprintf(f, "board %s 0x%03X %d %d\n", boards[i].name, (unsigned)boards[i].base,
-                    boards[i].w, boards[i].h) < 0)
-            return -1;
-    return ferror(f) ? -1 : 0;
+        return db_fail(err, DB_ERR_INPUT, 0, NULL, "no trace stream or board list");
+    int bad = fputs(TRACE_MAGIC " " TRACE_VERSION "\n", f) < 0;
+    for (int i = 0; i < n && !bad; i++)
+        bad = fprintf(f, "board %s 0x%03X %d %d\n", boards[i].name, (unsigned)boards[i].base,
+                      boards[i].w, boards[i].h) < 0;
+    if (bad || ferror(f))
+        return db_fail(err, DB_ERR_IO, 0, NULL, "%s", strerror(errno));
+    return DB_OK;
 }
 
 void trace_sink_file(void *ctx, char dir, uint16_t port, uint8_t value)
@@ -59,44 +56,33 @@ typedef struct {
     int ntok;
 } trace_reader;
 
-TRACE_PRINTF(3, 4)
-static int trace_fail(trace_error *err, long line, const char *fmt, ...)
-{
-    va_list ap;
-    err->line = line;
-    err->nomem = 0;
-    va_start(ap, fmt);
-    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
-    va_end(ap);
-    return -1;
-}
-
-/* Next line into rd->buf (newline and a trailing CR removed). 1: a line,
- * 0: end of file, -1: error in err. */
-static int trace_read_line(trace_reader *rd, trace_error *err)
+/* Next line into rd->buf (newline and a trailing CR removed); *got is 1
+ * for a line, 0 at the end of the file. */
+static db_status trace_read_line(trace_reader *rd, int *got, db_error *err)
 {
     size_t n = 0;
     int c, any = 0;
+    *got = 0;
     while ((c = getc(rd->f)) != EOF) {
         any = 1;
         if (c == '\n')
             break;
         if (c == '\0')
-            return trace_fail(err, rd->lineno + 1, "NUL byte in line");
+            return TRACE_BAD(err, rd->lineno + 1, "NUL byte in line");
         if (n == TRACE_LINE_MAX)
-            return trace_fail(err, rd->lineno + 1, "line longer than %d characters",
-                              TRACE_LINE_MAX);
+            return TRACE_BAD(err, rd->lineno + 1, "line longer than %d characters", TRACE_LINE_MAX);
         rd->buf[n++] = (char)c;
     }
     if (c == EOF && ferror(rd->f))
-        return trace_fail(err, rd->lineno + 1, "read error");
+        return db_fail(err, DB_ERR_IO, rd->lineno + 1, NULL, "read error");
     if (!any)
-        return 0;
+        return DB_OK;
     if (n > 0 && rd->buf[n - 1] == '\r')
         n--;
     rd->buf[n] = '\0';
     rd->lineno++;
-    return 1;
+    *got = 1;
+    return DB_OK;
 }
 
 /* Splits rd->buf at blanks, up to a '#' comment. */
@@ -123,11 +109,12 @@ static void trace_tokenize(trace_reader *rd)
 }
 
 /* "0x" then 1.. hex digits. *v saturates at 0xFFFFFFFF so a huge number
- * still reads as out of range. 0, or -1 on bad syntax. */
-static int trace_parse_hex(const char *s, unsigned long *v)
+ * still reads as out of range. DB_OK, or DB_ERR_INPUT on bad syntax (the
+ * caller words the message). */
+static db_status trace_parse_hex(const char *s, unsigned long *v)
 {
     if (s[0] != '0' || (s[1] != 'x' && s[1] != 'X') || s[2] == '\0')
-        return -1;
+        return DB_ERR_INPUT;
     unsigned long acc = 0;
     for (s += 2; *s; s++) {
         int d;
@@ -138,26 +125,26 @@ static int trace_parse_hex(const char *s, unsigned long *v)
         else if (*s >= 'A' && *s <= 'F')
             d = *s - 'A' + 10;
         else
-            return -1;
+            return DB_ERR_INPUT;
         acc = acc > 0x0FFFFFFFul ? 0xFFFFFFFFul : acc * 16 + (unsigned long)d;
     }
     *v = acc;
-    return 0;
+    return DB_OK;
 }
 
-/* Decimal digits; *v saturates like trace_parse_hex. 0, or -1. */
-static int trace_parse_dec(const char *s, unsigned long *v)
+/* Decimal digits; *v saturates like trace_parse_hex. DB_OK or DB_ERR_INPUT. */
+static db_status trace_parse_dec(const char *s, unsigned long *v)
 {
     if (*s == '\0')
-        return -1;
+        return DB_ERR_INPUT;
     unsigned long acc = 0;
     for (; *s; s++) {
         if (*s < '0' || *s > '9')
-            return -1;
+            return DB_ERR_INPUT;
         acc = acc > 99999999ul ? 0xFFFFFFFFul : acc * 10 + (unsigned long)(*s - '0');
     }
     *v = acc;
-    return 0;
+    return DB_OK;
 }
 
 /* [A-Za-z0-9_-]{1,ISA_NAME_MAX-1} */
@@ -175,60 +162,56 @@ static int trace_name_ok(const char *s)
     return 1;
 }
 
-static int trace_parse_dim(const trace_reader *rd, const char *what, const char *s, int *out,
-                           trace_error *err)
+static db_status trace_parse_dim(const trace_reader *rd, const char *what, const char *s, int *out,
+                                 db_error *err)
 {
     unsigned long v;
-    if (trace_parse_dec(s, &v) < 0)
-        return trace_fail(err, rd->lineno, "bad %s '" TRACE_TOK_SHOW "': expected a number",
-                          what, s);
+    if (trace_parse_dec(s, &v) != DB_OK)
+        return TRACE_BAD(err, rd->lineno, "bad %s '" TRACE_TOK_SHOW "': expected a number", what, s);
     if (v < 1 || v > GC_MAX_DIM)
-        return trace_fail(err, rd->lineno, "%s " TRACE_TOK_SHOW " out of range 1..%d", what, s,
-                          GC_MAX_DIM);
+        return TRACE_BAD(err, rd->lineno, "%s " TRACE_TOK_SHOW " out of range 1..%d", what, s,
+                         GC_MAX_DIM);
     *out = (int)v;
-    return 0;
+    return DB_OK;
 }
 
 /* "board NAME 0xBASE W H": checks it, then builds and maps the board. */
-static int trace_add_board(const trace_reader *rd, trace_replay *r, trace_error *err)
+static db_status trace_add_board(const trace_reader *rd, trace_replay *r, db_error *err)
 {
     long ln = rd->lineno;
     if (rd->ntok != 5)
-        return trace_fail(err, ln, "expected 'board NAME 0xBASE W H'");
+        return TRACE_BAD(err, ln, "expected 'board NAME 0xBASE W H'");
     const char *name = rd->tok[1];
     if (!trace_name_ok(name))
-        return trace_fail(err, ln, "bad board name '" TRACE_TOK_SHOW "': 1..%d of A-Z a-z 0-9 _ -",
-                          name, ISA_NAME_MAX - 1);
+        return TRACE_BAD(err, ln, "bad board name '" TRACE_TOK_SHOW "': 1..%d of A-Z a-z 0-9 _ -",
+                         name, ISA_NAME_MAX - 1);
     unsigned long base;
-    if (trace_parse_hex(rd->tok[2], &base) < 0)
-        return trace_fail(err, ln, "bad base port '" TRACE_TOK_SHOW "': expected 0xPPPP",
-                          rd->tok[2]);
+    if (trace_parse_hex(rd->tok[2], &base) != DB_OK)
+        return TRACE_BAD(err, ln, "bad base port '" TRACE_TOK_SHOW "': expected 0xPPPP", rd->tok[2]);
     if (base > 0xFFFFul)
-        return trace_fail(err, ln, "port " TRACE_TOK_SHOW " out of range", rd->tok[2]);
+        return TRACE_BAD(err, ln, "port " TRACE_TOK_SHOW " out of range", rd->tok[2]);
     if (base + GC_PORT_COUNT > ISA_PORT_SPACE)
-        return trace_fail(err, ln, "board %s at 0x%04lX runs past port 0xFFFF", name, base);
+        return TRACE_BAD(err, ln, "board %s at 0x%04lX runs past port 0xFFFF", name, base);
     int w, h;
-    if (trace_parse_dim(rd, "width", rd->tok[3], &w, err) < 0 ||
-        trace_parse_dim(rd, "height", rd->tok[4], &h, err) < 0)
-        return -1;
+    db_status st;
+    if ((st = trace_parse_dim(rd, "width", rd->tok[3], &w, err)) != DB_OK ||
+        (st = trace_parse_dim(rd, "height", rd->tok[4], &h, err)) != DB_OK)
+        return st;
     if (r->nboards >= ISA_MAX_DEVICES)
-        return trace_fail(err, ln, "more than %d boards", ISA_MAX_DEVICES);
+        return TRACE_BAD(err, ln, "more than %d boards", ISA_MAX_DEVICES);
     for (int i = 0; i < r->nboards; i++) {
         const trace_board_decl *o = &r->decl[i];
         if (strcmp(o->name, name) == 0)
-            return trace_fail(err, ln, "board %s declared twice", name);
+            return TRACE_BAD(err, ln, "board %s declared twice", name);
         if (base < (unsigned long)o->base + GC_PORT_COUNT && o->base < base + GC_PORT_COUNT)
-            return trace_fail(err, ln, "board %s overlaps board %s", name, o->name);
+            return TRACE_BAD(err, ln, "board %s overlaps board %s", name, o->name);
     }
 
     int i = r->nboards;
-    char gerr[128];
-    if (gc_init(&r->gc[i], w, h, gerr, sizeof gerr) < 0) {
-        /* The size was checked above: what fails here is memory. */
-        trace_fail(err, ln, "board %s: %s", name, gerr);
-        err->nomem = 1;
-        return -1;
-    }
+    db_error gerr;
+    /* The size was checked above: what fails here is memory (DB_ERR_NOMEM). */
+    if ((st = gc_init(&r->gc[i], w, h, &gerr)) != DB_OK)
+        return db_fail(err, st, ln, NULL, "board %s: %s", name, gerr.msg);
     trace_board_decl *d = &r->decl[i];
     memset(d, 0, sizeof *d);
     memcpy(d->name, name, strlen(name) + 1);
@@ -237,28 +220,28 @@ static int trace_add_board(const trace_reader *rd, trace_replay *r, trace_error 
     d->h = h;
     r->nboards++;
     /* Cannot fail: the range was checked against every board above. */
-    return gc_attach(&r->gc[i], &r->bus, d->base, d->name) < 0
-               ? trace_fail(err, ln, "board %s: cannot map its ports", name)
-               : 0;
+    if (gc_attach(&r->gc[i], &r->bus, d->base, d->name) != 0)
+        return db_fail(err, DB_ERR_IO, ln, NULL, "board %s: cannot map its ports", name);
+    return DB_OK;
 }
 
 /* "w 0xPPPP 0xVV" / "r 0xPPPP 0xVV": replays one access. */
-static int trace_do_access(const trace_reader *rd, trace_replay *r, trace_error *err)
+static db_status trace_do_access(const trace_reader *rd, trace_replay *r, db_error *err)
 {
     long ln = rd->lineno;
     if (rd->ntok < 3)
-        return trace_fail(err, ln, "expected '%s 0xPPPP 0xVV'", rd->tok[0]);
+        return TRACE_BAD(err, ln, "expected '%s 0xPPPP 0xVV'", rd->tok[0]);
     if (rd->ntok > 3)
-        return trace_fail(err, ln, "unexpected '" TRACE_TOK_SHOW "' after the value", rd->tok[3]);
+        return TRACE_BAD(err, ln, "unexpected '" TRACE_TOK_SHOW "' after the value", rd->tok[3]);
     unsigned long port, value;
-    if (trace_parse_hex(rd->tok[1], &port) < 0)
-        return trace_fail(err, ln, "bad port '" TRACE_TOK_SHOW "': expected 0xPPPP", rd->tok[1]);
+    if (trace_parse_hex(rd->tok[1], &port) != DB_OK)
+        return TRACE_BAD(err, ln, "bad port '" TRACE_TOK_SHOW "': expected 0xPPPP", rd->tok[1]);
     if (port > 0xFFFFul)
-        return trace_fail(err, ln, "port " TRACE_TOK_SHOW " out of range", rd->tok[1]);
-    if (trace_parse_hex(rd->tok[2], &value) < 0)
-        return trace_fail(err, ln, "bad value '" TRACE_TOK_SHOW "': expected 0xVV", rd->tok[2]);
+        return TRACE_BAD(err, ln, "port " TRACE_TOK_SHOW " out of range", rd->tok[1]);
+    if (trace_parse_hex(rd->tok[2], &value) != DB_OK)
+        return TRACE_BAD(err, ln, "bad value '" TRACE_TOK_SHOW "': expected 0xVV", rd->tok[2]);
     if (value > 0xFFul)
-        return trace_fail(err, ln, "value " TRACE_TOK_SHOW " out of range", rd->tok[2]);
+        return TRACE_BAD(err, ln, "value " TRACE_TOK_SHOW " out of range", rd->tok[2]);
 
     if (rd->tok[0][0] == 'w') {
         isa_outb(&r->bus, (uint16_t)port, (uint8_t)value);
@@ -271,7 +254,7 @@ static int trace_do_access(const trace_reader *rd, trace_replay *r, trace_error 
                 r->board_mismatches[i]++;
     }
     r->accesses++;
-    return 0;
+    return DB_OK;
 }
 
 static int trace_is_access(const char *t)
@@ -281,63 +264,59 @@ static int trace_is_access(const char *t)
 
 /* The statement on the current line; *phase: 0 before the magic line,
  * 1 in the board declarations, 2 once an access has been seen. */
-static int trace_statement(const trace_reader *rd, trace_replay *r, int *phase, trace_error *err)
+static db_status trace_statement(const trace_reader *rd, trace_replay *r, int *phase,
+                                 db_error *err)
 {
     const char *t0 = rd->tok[0];
     if (*phase == 0) {
         if (strcmp(t0, TRACE_MAGIC) != 0 || rd->ntok != 2)
-            return trace_fail(err, rd->lineno, "expected '" TRACE_MAGIC " " TRACE_VERSION "'");
+            return TRACE_BAD(err, rd->lineno, "expected '" TRACE_MAGIC " " TRACE_VERSION "'");
         if (strcmp(rd->tok[1], TRACE_VERSION) != 0)
-            return trace_fail(err, rd->lineno,
-                              "unsupported trace version '" TRACE_TOK_SHOW "' (expected "
-                              TRACE_VERSION ")", rd->tok[1]);
+            return TRACE_BAD(err, rd->lineno,
+                             "unsupported trace version '" TRACE_TOK_SHOW "' (expected "
+                             TRACE_VERSION ")", rd->tok[1]);
         *phase = 1;
-        return 0;
+        return DB_OK;
     }
     if (strcmp(t0, "board") == 0) {
         if (*phase == 2)
-            return trace_fail(err, rd->lineno, "board line after the first access");
+            return TRACE_BAD(err, rd->lineno, "board line after the first access");
         return trace_add_board(rd, r, err);
     }
     if (!trace_is_access(t0))
-        return trace_fail(err, rd->lineno,
-                          *phase == 1 ? "expected 'board', 'w' or 'r'" : "expected 'w' or 'r'");
+        return TRACE_BAD(err, rd->lineno, "%s",
+                         *phase == 1 ? "expected 'board', 'w' or 'r'" : "expected 'w' or 'r'");
     if (*phase == 1) {
         if (r->nboards == 0)
-            return trace_fail(err, rd->lineno, "no board declared");
+            return TRACE_BAD(err, rd->lineno, "no board declared");
         *phase = 2;
     }
     return trace_do_access(rd, r, err);
 }
 
-int trace_replay_file(FILE *f, trace_replay *out, trace_error *err)
+db_status trace_replay_file(FILE *f, trace_replay *out, db_error *err)
 {
-    trace_error local;
-    if (!err)
-        err = &local;
-    err->line = 0;
-    err->msg[0] = '\0';
+    db_error_clear(err);
     memset(out, 0, sizeof *out);
     isa_bus_init(&out->bus);
 
     trace_reader rd = {.f = f, .lineno = 0};
-    int phase = 0, rc;
-    while ((rc = trace_read_line(&rd, err)) > 0) {
+    int phase = 0, got;
+    db_status st;
+    while ((st = trace_read_line(&rd, &got, err)) == DB_OK && got) {
         trace_tokenize(&rd);
         if (rd.ntok == 0)
             continue; /* blank or comment */
-        if ((rc = trace_statement(&rd, out, &phase, err)) < 0)
+        if ((st = trace_statement(&rd, out, &phase, err)) != DB_OK)
             break;
     }
-    if (rc == 0 && phase == 0)
-        rc = trace_fail(err, rd.lineno, "missing '" TRACE_MAGIC " " TRACE_VERSION "' head");
-    else if (rc == 0 && out->nboards == 0)
-        rc = trace_fail(err, rd.lineno, "no board declared");
-    if (rc < 0) {
+    if (st == DB_OK && phase == 0)
+        st = TRACE_BAD(err, rd.lineno, "missing '" TRACE_MAGIC " " TRACE_VERSION "' head");
+    else if (st == DB_OK && out->nboards == 0)
+        st = TRACE_BAD(err, rd.lineno, "no board declared");
+    if (st != DB_OK)
         trace_replay_free(out);
-        return -1;
-    }
-    return 0;
+    return st;
 }
 
 void trace_replay_free(trace_replay *r)

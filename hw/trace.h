@@ -15,6 +15,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "base/status.h"
 #include "hw/gc.h"
 #include "hw/isa.h"
 
@@ -24,19 +25,14 @@ typedef struct {
     int w, h;
 } trace_board_decl;
 
-/* Writes the head. Returns 0, or -1 on a write error. */
-int trace_write_head(FILE *f, const trace_board_decl *boards, int n);
+/* Writes the head. DB_OK; DB_ERR_INPUT (no stream, n < 0, no boards
+ * with n > 0) or DB_ERR_IO (a write error, err->msg the strerror text),
+ * with err filled (err may be NULL). */
+db_status trace_write_head(FILE *f, const trace_board_decl *boards, int n, db_error *err);
 
 /* An isa_trace_fn: ctx is a FILE *; writes one access line. A write error
  * stays in the stream's error flag: check ferror(f) when done. */
 void trace_sink_file(void *ctx, char dir, uint16_t port, uint8_t value);
-
-/* Error of replay: line number (0: none) and message. */
-typedef struct {
-    long line;
-    char msg[256];
-    int nomem;          /* 1: a board could not be allocated (not a bad trace) */
-} trace_error;
 
 /* Boards rebuilt from a trace. */
 typedef struct {
@@ -51,10 +47,12 @@ typedef struct {
 } trace_replay;
 
 /* Reads a whole trace from f, line by line in bounded memory, into fresh
- * boards declared by its head. Returns 0; or -1 with err filled (bad head,
- * bad line, a board that does not fit, out of memory), *out then owning
- * nothing. Read mismatches are counted, not errors. */
-int trace_replay_file(FILE *f, trace_replay *out, trace_error *err);
+ * boards declared by its head. DB_OK; or, with err filled (err may be
+ * NULL; err->line is the trace line, 0 for none) and *out owning nothing:
+ * DB_ERR_INPUT (bad head, bad line), DB_ERR_NOMEM (a board's video memory
+ * cannot be had: not a bad trace), DB_ERR_IO (f cannot be read). Read
+ * mismatches are counted, not errors. */
+db_status trace_replay_file(FILE *f, trace_replay *out, db_error *err);
 void trace_replay_free(trace_replay *r);
 
 #endif

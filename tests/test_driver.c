@@ -132,11 +132,10 @@ typedef struct {
 
 static void rig_open(rig *r, int w, int h)
 {
-    char err[128];
     isa_bus_init(&r->bus);
-    assert_int_equal(gc_init(&r->gc, w, h, err, sizeof err), 0);
+    assert_int_equal(gc_init(&r->gc, w, h, NULL), DB_OK);
     assert_int_equal(gc_attach(&r->gc, &r->bus, 0x300, "A"), 0);
-    assert_int_equal(drv_open(&r->d, &r->bus, 0x300, w, h, err, sizeof err), 0);
+    assert_int_equal(drv_open(&r->d, &r->bus, 0x300, w, h, NULL), DB_OK);
 }
 
 static void rig_close(rig *r)
@@ -150,7 +149,7 @@ static drv_cost apply_mode(const blend_plan *p, drv_poke_mode mode, uint8_t *mem
     rig r;
     rig_open(&r, p->w, p->h);
     drv_cost c;
-    assert_int_equal(drv_apply_plan(&r.d, p, mode, &c), 0);
+    assert_int_equal(drv_apply_plan(&r.d, p, mode, &c, NULL), DB_OK);
     assert_int_equal(drv_status(&r.d), 0);
     assert_int_equal(r.gc.stats.errors, 0);
     memcpy(mem_out, r.gc.vmem, (size_t)p->w * (size_t)p->h);
@@ -256,21 +255,19 @@ static void test_driver_uses_only_port_io(void **state)
     FILE *f = tmpfile();
     assert_non_null(f);
     trace_board_decl decl = {"A", 0x300, 90, 70};
-    assert_int_equal(trace_write_head(f, &decl, 1), 0);
+    assert_int_equal(trace_write_head(f, &decl, 1, NULL), DB_OK);
     rig r;
     isa_bus_init(&r.bus);
-    char err[128];
-    assert_int_equal(gc_init(&r.gc, 90, 70, err, sizeof err), 0);
+    assert_int_equal(gc_init(&r.gc, 90, 70, NULL), DB_OK);
     assert_int_equal(gc_attach(&r.gc, &r.bus, 0x300, "A"), 0);
     isa_bus_set_trace(&r.bus, trace_sink_file, f);
-    assert_int_equal(drv_open(&r.d, &r.bus, 0x300, 90, 70, err, sizeof err), 0);
+    assert_int_equal(drv_open(&r.d, &r.bus, 0x300, 90, 70, NULL), DB_OK);
     drv_load_gain_palette(&r.d, (drv_trim){0.9, 1.0, 0.8});
-    assert_int_equal(drv_apply_plan(&r.d, &p, DRV_POKE_AUTO, NULL), 0);
+    assert_int_equal(drv_apply_plan(&r.d, &p, DRV_POKE_AUTO, NULL, NULL), DB_OK);
     assert_int_equal(drv_verify(&r.d), 0);
     rewind(f);
     trace_replay rp;
-    trace_error te;
-    assert_int_equal(trace_replay_file(f, &rp, &te), 0);
+    assert_int_equal(trace_replay_file(f, &rp, NULL), DB_OK);
     assert_int_equal(rp.nboards, 1);
     assert_memory_equal(rp.gc[0].vmem, r.gc.vmem, 90 * 70);
     assert_memory_equal(rp.gc[0].pal, r.gc.pal, sizeof r.gc.pal);
@@ -298,9 +295,9 @@ static void test_incremental_reblend_writes_only_changes(void **state)
     rig r;
     rig_open(&r, w, h);
     drv_cost full, inc;
-    assert_int_equal(drv_apply_plan(&r.d, &a, DRV_POKE_SPAN, &full), 0);
+    assert_int_equal(drv_apply_plan(&r.d, &a, DRV_POKE_SPAN, &full, NULL), DB_OK);
     r.d.incremental = 1;
-    assert_int_equal(drv_apply_plan(&r.d, &b, DRV_POKE_SPAN, &inc), 0);
+    assert_int_equal(drv_apply_plan(&r.d, &b, DRV_POKE_SPAN, &inc, NULL), DB_OK);
     uint8_t *want = calloc((size_t)w * h, 1);
     oracle(&b, want);
     assert_memory_equal(r.gc.vmem, want, (size_t)w * h);
@@ -311,7 +308,7 @@ static void test_incremental_reblend_writes_only_changes(void **state)
     print_message("full %llu writes, incremental %llu\n", (unsigned long long)full.bus_writes,
                   (unsigned long long)inc.bus_writes);
     /* The same plan again writes nothing. */
-    assert_int_equal(drv_apply_plan(&r.d, &b, DRV_POKE_SPAN, &inc), 0);
+    assert_int_equal(drv_apply_plan(&r.d, &b, DRV_POKE_SPAN, &inc, NULL), DB_OK);
     assert_int_equal(inc.bus_writes, 0);
     free(want);
     free(b.vals);
@@ -325,9 +322,14 @@ static void test_open_refuses_missing_board(void **state)
     isa_bus bus;
     isa_bus_init(&bus);
     drv_board d;
-    char err[128];
-    assert_int_equal(drv_open(&d, &bus, 0x320, 64, 64, err, sizeof err), -1);
-    assert_non_null(strstr(err, "no blend board at port 0x320"));
+    db_error err;
+    assert_int_equal(drv_open(&d, &bus, 0x320, 64, 64, &err), DB_ERR_IO);
+    assert_int_equal(err.status, DB_ERR_IO);
+    assert_string_equal(err.msg, "no blend board at port 0x320 (ID reads 0xFF, want 0xDB)");
+    assert_null(d.shadow);
+    assert_int_equal(drv_open(&d, &bus, 0x320, 64, 64, NULL), DB_ERR_IO);
+    assert_int_equal(drv_open(&d, &bus, 0x320, 0, 64, &err), DB_ERR_INPUT);
+    assert_string_equal(err.msg, "raster 0x64 out of range 1..16384");
 }
 
 static void test_apply_refuses_other_raster(void **state)
@@ -337,7 +339,12 @@ static void test_apply_refuses_other_raster(void **state)
     synth_plan(&p, 10, 10, 0);
     rig r;
     rig_open(&r, 12, 10);
-    assert_int_equal(drv_apply_plan(&r.d, &p, DRV_POKE_SPAN, NULL), -1);
+    uint64_t writes = r.gc.stats.writes;
+    db_error err;
+    assert_int_equal(drv_apply_plan(&r.d, &p, DRV_POKE_SPAN, NULL, &err), DB_ERR_INPUT);
+    assert_string_equal(err.msg, "plan raster 10x10 differs from the board's 12x10");
+    assert_int_equal(drv_apply_plan(&r.d, &p, DRV_POKE_SPAN, NULL, NULL), DB_ERR_INPUT);
+    assert_int_equal(r.gc.stats.writes, writes);
     rig_close(&r);
     synth_free(&p);
 }

@@ -25,11 +25,10 @@ typedef struct {
 static int rig_setup(void **state)
 {
     rig *r = calloc(1, sizeof *r);
-    char err[128];
     if (!r)
         return -1;
     isa_bus_init(&r->bus);
-    if (gc_init(&r->gc, W, H, err, sizeof err) < 0 || gc_attach(&r->gc, &r->bus, BASE, "A") < 0) {
+    if (gc_init(&r->gc, W, H, NULL) != DB_OK || gc_attach(&r->gc, &r->bus, BASE, "A") < 0) {
         free(r);
         return -1;
     }
@@ -93,18 +92,21 @@ static void test_init_rejects_raster_out_of_range(void **state)
     (void)state;
     static const int bad[][2] = {{0, 1}, {1, 0}, {-5, 10}, {GC_MAX_DIM + 1, 1}, {1, GC_MAX_DIM + 1}};
     gc_board gc;
-    char err[128];
+    db_error err;
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        err[0] = '\0';
-        assert_int_equal(gc_init(&gc, bad[i][0], bad[i][1], err, sizeof err), -1);
+        db_error_clear(&err);
+        assert_int_equal(gc_init(&gc, bad[i][0], bad[i][1], &err), DB_ERR_INPUT);
         assert_null(gc.vmem);
         char want[64];
         snprintf(want, sizeof want, "raster %dx%d out of range 1..16384", bad[i][0], bad[i][1]);
-        assert_string_equal(err, want);
+        assert_int_equal(err.status, DB_ERR_INPUT);
+        assert_string_equal(err.msg, want);
+        /* Without an error record the status alone. */
+        assert_int_equal(gc_init(&gc, bad[i][0], bad[i][1], NULL), DB_ERR_INPUT);
     }
-    assert_int_equal(gc_init(&gc, 1, 1, NULL, 0), 0);
+    assert_int_equal(gc_init(&gc, 1, 1, NULL), DB_OK);
     gc_free(&gc);
-    assert_int_equal(gc_init(&gc, GC_MAX_DIM, 2, err, sizeof err), 0);
+    assert_int_equal(gc_init(&gc, GC_MAX_DIM, 2, &err), DB_OK);
     assert_int_equal(gc.w, GC_MAX_DIM);
     gc_free(&gc);
 }
@@ -117,12 +119,13 @@ static void test_init_reports_out_of_memory(void **state)
     struct rlimit saved;
     assert_int_equal(hwt_alloc_limit(&saved), 0);
     gc_board gc;
-    char err[128] = "";
-    int rc = gc_init(&gc, GC_MAX_DIM, GC_MAX_DIM, err, sizeof err);
+    db_error err;
+    db_status rc = gc_init(&gc, GC_MAX_DIM, GC_MAX_DIM, &err);
     hwt_alloc_limit_restore(&saved);
-    assert_int_equal(rc, -1);
+    assert_int_equal(rc, DB_ERR_NOMEM);
+    assert_int_equal(err.status, DB_ERR_NOMEM);
     assert_null(gc.vmem);
-    assert_string_equal(err, "out of memory for 16384x16384 video memory");
+    assert_string_equal(err.msg, "out of memory for 16384x16384 video memory");
 }
 
 static void test_reset_values_of_every_register(void **state)
@@ -277,7 +280,7 @@ static void test_span_fill_equals_pixel_pokes(void **state)
     gc_board poked;
     assert_non_null(bus2);
     isa_bus_init(bus2);
-    assert_int_equal(gc_init(&poked, W, H, NULL, 0), 0);
+    assert_int_equal(gc_init(&poked, W, H, NULL), DB_OK);
     assert_int_equal(gc_attach(&poked, bus2, BASE, "P"), 0);
 
     hwt_rng g = {2024};
@@ -512,7 +515,7 @@ static void test_two_boards_never_touch_each_others_memory(void **state)
     rig *r = *state;               /* board A at 0x300, W x H */
     gc_board b;
     const uint16_t bbase = BASE + 0x10;
-    assert_int_equal(gc_init(&b, W + 3, H - 4, NULL, 0), 0);
+    assert_int_equal(gc_init(&b, W + 3, H - 4, NULL), DB_OK);
     assert_int_equal(gc_attach(&b, &r->bus, bbase, "B"), 0);
     assert_int_equal(gc_attach(&b, &r->bus, BASE + 8, "B2"), -1); /* overlaps A */
 

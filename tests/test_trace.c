@@ -29,13 +29,13 @@ static char *slurp(FILE *f)
 }
 
 /* Replays text; the result owns boards only when 0 is returned. */
-static int replay_text(const char *text, trace_replay *r, trace_error *e)
+static db_status replay_text(const char *text, trace_replay *r, db_error *e)
 {
     FILE *f = tmpfile();
     assert_non_null(f);
     assert_int_equal(fwrite(text, 1, strlen(text), f), strlen(text));
     rewind(f);
-    int rc = trace_replay_file(f, r, e);
+    db_status rc = trace_replay_file(f, r, e);
     fclose(f);
     return rc;
 }
@@ -55,13 +55,16 @@ static void test_write_head_declares_every_board(void **state)
     const trace_board_decl b[2] = {{"A", 0x300, 640, 480}, {"chan-B_2", 0x310, 1, 16384}};
     FILE *f = tmpfile();
     assert_non_null(f);
-    assert_int_equal(trace_write_head(f, b, 2), 0);
+    assert_int_equal(trace_write_head(f, b, 2, NULL), DB_OK);
     char *s = slurp(f);
     assert_string_equal(s, "domeblend-trace 1\n"
                            "board A 0x300 640 480\n"
                            "board chan-B_2 0x310 1 16384\n");
     free(s);
-    assert_int_equal(trace_write_head(f, NULL, 1), -1);
+    db_error e;
+    assert_int_equal(trace_write_head(f, NULL, 1, &e), DB_ERR_INPUT);
+    assert_int_equal(e.status, DB_ERR_INPUT);
+    assert_int_equal(trace_write_head(f, b, -1, NULL), DB_ERR_INPUT);
     fclose(f);
 }
 
@@ -167,12 +170,12 @@ static void test_long_random_trace_replays_exactly(void **state)
     assert_non_null(bus);
     isa_bus_init(bus);
     for (int i = 0; i < NBOARDS; i++) {
-        assert_int_equal(gc_init(&gc[i], rand_decl[i].w, rand_decl[i].h, NULL, 0), 0);
+        assert_int_equal(gc_init(&gc[i], rand_decl[i].w, rand_decl[i].h, NULL), DB_OK);
         assert_int_equal(gc_attach(&gc[i], bus, rand_decl[i].base, rand_decl[i].name), 0);
     }
     FILE *f = tmpfile();
     assert_non_null(f);
-    assert_int_equal(trace_write_head(f, rand_decl, NBOARDS), 0);
+    assert_int_equal(trace_write_head(f, rand_decl, NBOARDS, NULL), DB_OK);
     isa_bus_set_trace(bus, trace_sink_file, f);
 
     hwt_rng g = {0x9E3779B97F4A7C15ull};
@@ -195,9 +198,9 @@ static void test_long_random_trace_replays_exactly(void **state)
     rewind(f);
 
     trace_replay *r = new_replay();
-    trace_error e;
-    int rc = trace_replay_file(f, r, &e);
-    if (rc != 0)
+    db_error e;
+    db_status rc = trace_replay_file(f, r, &e);
+    if (rc != DB_OK)
         fail_msg("replay: line %ld: %s", e.line, e.msg);
     assert_int_equal(r->nboards, NBOARDS);
     assert_int_equal(r->accesses, accesses);
@@ -223,7 +226,7 @@ static void test_replay_counts_read_mismatches_and_first_line(void **state)
 {
     (void)state;
     trace_replay *r = new_replay();
-    trace_error e;
+    db_error e;
     assert_int_equal(replay_text("domeblend-trace 1\n"
                                  "board A 0x300 4 4\n"
                                  "w 0x0304 0x07\n"
@@ -233,7 +236,7 @@ static void test_replay_counts_read_mismatches_and_first_line(void **state)
                                  "r 0x0304 0x08\n" /* line 7: memory holds 0x07 */
                                  "r 0x030E 0x00\n" /* ID reads 0xDB */
                                  "r 0x030E 0xDB\n",
-                                 r, &e), 0);
+                                 r, &e), DB_OK);
     assert_int_equal(r->accesses, 7);
     assert_int_equal(r->read_mismatches, 2);
     assert_int_equal(r->first_mismatch_line, 7);
@@ -249,14 +252,14 @@ static void test_replay_counts_mismatches_per_board(void **state)
 {
     (void)state;
     trace_replay *r = new_replay();
-    trace_error e;
+    db_error e;
     assert_int_equal(replay_text("domeblend-trace 1\n"
                                  "board A 0x300 4 4\n"
                                  "board B 0x310 4 4\n"
                                  "r 0x031E 0x00\n"   /* B's ID reads 0xDB */
                                  "r 0x030E 0xDB\n"   /* A's: as recorded */
                                  "r 0x0200 0x00\n",  /* unmapped: 0xFF */
-                                 r, &e), 0);
+                                 r, &e), DB_OK);
     assert_int_equal(r->read_mismatches, 2);
     assert_int_equal(r->board_mismatches[0], 0);
     assert_int_equal(r->board_mismatches[1], 1);
@@ -268,8 +271,8 @@ static void test_replay_ignores_comments_blank_lines_and_crlf(void **state)
 {
     (void)state;
     trace_replay *r = new_replay();
-    trace_error e;
-    int rc = replay_text("# a trace written by hand\n"
+    db_error e;
+    db_status rc = replay_text("# a trace written by hand\n"
                          "\n"
                          "domeblend-trace 1   # version\r\n"
                          "  board  left 0x300\t8 2\n"
@@ -280,7 +283,7 @@ static void test_replay_ignores_comments_blank_lines_and_crlf(void **state)
                          "w 0x0314 0xcd\n"
                          "r 0x0300 0x01", /* no final newline */
                          r, &e);
-    if (rc != 0)
+    if (rc != DB_OK)
         fail_msg("line %ld: %s", e.line, e.msg);
     assert_int_equal(r->nboards, 2);
     assert_string_equal(r->decl[1].name, "right");
@@ -297,8 +300,8 @@ static void test_replay_of_head_only_gives_power_on_boards(void **state)
 {
     (void)state;
     trace_replay *r = new_replay();
-    trace_error e;
-    assert_int_equal(replay_text("domeblend-trace 1\nboard A 0x300 5 7\n", r, &e), 0);
+    db_error e;
+    assert_int_equal(replay_text("domeblend-trace 1\nboard A 0x300 5 7\n", r, &e), DB_OK);
     assert_int_equal(r->nboards, 1);
     assert_int_equal(r->accesses, 0);
     assert_int_equal(r->gc[0].w, 5);
@@ -315,7 +318,7 @@ static void test_replay_of_datasheet_example(void **state)
 {
     (void)state;
     trace_replay *r = new_replay();
-    trace_error e;
+    db_error e;
     assert_int_equal(replay_text("domeblend-trace 1\n"
                                  "board A 0x300 64 48\n"
                                  "w 0x0300 0x05\n"
@@ -326,7 +329,7 @@ static void test_replay_of_datasheet_example(void **state)
                                  "w 0x0300 0x05\n"
                                  "r 0x0304 0x07\n"
                                  "r 0x030E 0xDB\n",
-                                 r, &e), 0);
+                                 r, &e), DB_OK);
     assert_int_equal(r->accesses, 8);
     assert_int_equal(r->read_mismatches, 0);
     assert_int_equal(r->gc[0].vmem[2 * 64 + 5], 7);
@@ -381,11 +384,14 @@ static void test_replay_errors_name_the_line_and_free_everything(void **state)
     (void)state;
     trace_replay *r = new_replay();
     for (size_t i = 0; i < sizeof replay_errors / sizeof replay_errors[0]; i++) {
-        trace_error e = {-1, "unset", -1};
-        int rc = replay_text(replay_errors[i].text, r, &e);
-        if (rc != -1 || e.line != replay_errors[i].line || !strstr(e.msg, replay_errors[i].msg))
-            fail_msg("case %zu: rc %d, line %ld '%s'; want line %ld '%s'", i, rc, e.line, e.msg,
-                     replay_errors[i].line, replay_errors[i].msg);
+        db_error e = {.status = DB_ERR_IO, .line = -1, .msg = "unset"};
+        db_status rc = replay_text(replay_errors[i].text, r, &e);
+        if (rc != DB_ERR_INPUT || e.status != DB_ERR_INPUT || e.line != replay_errors[i].line ||
+            !strstr(e.msg, replay_errors[i].msg))
+            fail_msg("case %zu: rc %d, line %ld '%s'; want line %ld '%s'", i, (int)rc, e.line,
+                     e.msg, replay_errors[i].line, replay_errors[i].msg);
+        /* The same without an error record: the status alone. */
+        assert_int_equal(replay_text(replay_errors[i].text, r, NULL), DB_ERR_INPUT);
         assert_int_equal(r->nboards, 0);
         assert_null(r->gc[0].vmem);
         assert_null(isa_bus_owner(&r->bus, 0x300));
@@ -403,8 +409,8 @@ static void test_replay_rejects_nul_byte(void **state)
     assert_int_equal(fwrite(text, 1, sizeof text - 1, f), sizeof text - 1);
     rewind(f);
     trace_replay *r = new_replay();
-    trace_error e;
-    assert_int_equal(trace_replay_file(f, r, &e), -1);
+    db_error e;
+    assert_int_equal(trace_replay_file(f, r, &e), DB_ERR_INPUT);
     assert_int_equal(e.line, 4);
     assert_string_equal(e.msg, "NUL byte in line");
     assert_int_equal(r->nboards, 0);
@@ -421,13 +427,13 @@ static void test_replay_rejects_lines_longer_than_255(void **state)
     /* Line 3: '#' + 254 = 255 characters, the longest allowed. */
     snprintf(text, sizeof text, HEAD "#%.254s\nw 0x0300 0x01\n", pad);
     trace_replay *r = new_replay();
-    trace_error e;
-    assert_int_equal(replay_text(text, r, &e), 0);
+    db_error e;
+    assert_int_equal(replay_text(text, r, &e), DB_OK);
     assert_int_equal(r->accesses, 1);
     trace_replay_free(r);
     /* Line 3: 256 characters. */
     snprintf(text, sizeof text, HEAD "#%.255s\nw 0x0300 0x01\n", pad);
-    assert_int_equal(replay_text(text, r, &e), -1);
+    assert_int_equal(replay_text(text, r, &e), DB_ERR_INPUT);
     assert_int_equal(e.line, 3);
     assert_string_equal(e.msg, "line longer than 255 characters");
     assert_int_equal(r->nboards, 0);
@@ -443,8 +449,8 @@ static void test_replay_rejects_more_than_max_boards(void **state)
         snprintf(text + n, sizeof text - n, "board B%d 0x%03X 2 2\n", i, 0x300 + 0x10 * i);
     }
     trace_replay *r = new_replay();
-    trace_error e;
-    assert_int_equal(replay_text(text, r, &e), -1);
+    db_error e;
+    assert_int_equal(replay_text(text, r, &e), DB_ERR_INPUT);
     assert_int_equal(e.line, ISA_MAX_DEVICES + 2);
     assert_string_equal(e.msg, "more than 16 boards");
     assert_int_equal(r->nboards, 0);
@@ -457,15 +463,16 @@ static void test_replay_out_of_memory_for_a_board_frees_everything(void **state)
     if (hwt_no_alloc_limit())
         skip();
     trace_replay *r = new_replay();
-    trace_error e;
+    db_error e;
     struct rlimit saved;
     assert_int_equal(hwt_alloc_limit(&saved), 0);
-    int rc = replay_text("domeblend-trace 1\nboard A 0x300 16 16\nboard B 0x310 16384 16384\n", r, &e);
+    db_status rc = replay_text("domeblend-trace 1\nboard A 0x300 16 16\nboard B 0x310 16384 16384\n",
+                               r, &e);
     hwt_alloc_limit_restore(&saved);
-    assert_int_equal(rc, -1);
+    assert_int_equal(rc, DB_ERR_NOMEM);
     assert_int_equal(e.line, 3);
     assert_string_equal(e.msg, "board B: out of memory for 16384x16384 video memory");
-    assert_int_equal(e.nomem, 1);
+    assert_int_equal(e.status, DB_ERR_NOMEM);
     assert_int_equal(r->nboards, 0);
     assert_null(r->gc[0].vmem);
     free(r);

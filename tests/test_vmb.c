@@ -56,7 +56,7 @@ static int vmb_teardown(void **state);
 static int vmb_setup(void **state)
 {
     vmb_rig *r = calloc(1, sizeof *r);
-    if (!r || gc_init(&r->gc, 37, 23, NULL, 0) < 0) {
+    if (!r || gc_init(&r->gc, 37, 23, NULL) != DB_OK) {
         free(r);
         return -1;
     }

@@ -1,7 +1,7 @@
 /*
  * sim/cmd_render.c — `domeblend render`: blend a scene into emulated boards
  * through the driver, dump video memory as PNG, show the multiplier output,
- * the dome and the seam, and print the figures (design section 5).
+ * the dome and the seam, and print the figures (docs/cli.md, "render").
  */
 #include <errno.h>
 #include <stdio.h>
@@ -296,9 +296,10 @@ static int open_trace(const render_args *a, const scene *s, atomic_file *af)
         decl[c].w = s->w;
         decl[c].h = s->h;
     }
-    if (trace_write_head(af->f, decl, s->nch) != 0) {
+    db_error e;
+    if (trace_write_head(af->f, decl, s->nch, &e) != DB_OK) {
         atomic_abort(af);
-        cli_error("%s: %s", a->trace, strerror(errno));
+        cli_error("%s: %s", a->trace, e.msg);
         return EXIT_IO;
     }
     return EXIT_OK;
@@ -317,7 +318,7 @@ static int same_boards(const scene *a, const scene *b)
 }
 
 /* A scene whose geometry gives no plan is bad input; running out of memory
- * while planning is not the scene's fault (design 5: exit 3). */
+ * while planning is not the scene's fault (docs/errors.md: exit 3). */
 static int blend_exit(int render_blend_rc)
 {
     return render_blend_rc == RENDER_FAIL_INPUT ? EXIT_BAD_INPUT : EXIT_IO;

@@ -2,8 +2,8 @@
  * sim/cmd_replay.c — `domeblend replay TRACE [-o DIR]`: rebuilds the boards
  * that a bus trace declares, replays every access into them and dumps each
  * board's video memory and palette as DIR/NAME.png (docs/cli.md, "replay").
- * Design §2: a trace replays on its own and reproduces video memory and
- * palette exactly, so `domeblend diff` of a render's dump against the
+ * A trace replays on its own and reproduces video memory and palette
+ * exactly (docs/registers.md, "Trace"), so `domeblend diff` of a render's dump against the
  * replay of its --trace is the end-to-end check of the bus model.
  *
  * A trace from a real board whose reads differ from what the model returns
@@ -57,18 +57,18 @@ static int replay_load(const char *path, trace_replay *r)
         fclose(f);
         return EXIT_BAD_INPUT;
     }
-    trace_error err = {0};
-    int rc = trace_replay_file(f, r, &err);
+    db_error err;
+    db_status rs = trace_replay_file(f, r, &err);
     if (!is_stdin)
         fclose(f);
-    if (rc != 0) {
+    if (rs != DB_OK) {
         if (err.line > 0)
             cli_error("%s:%ld: %s", path, err.line, err.msg);
         else
             cli_error("%s: %s", path, err.msg);
-        /* A board whose memory cannot be had is not a bad trace (design 5:
-         * exit 3). */
-        return err.nomem ? EXIT_IO : EXIT_BAD_INPUT;
+        /* A board whose memory cannot be had is not a bad trace
+         * (docs/errors.md: exit 3). */
+        return err.status == DB_ERR_NOMEM ? EXIT_IO : EXIT_BAD_INPUT;
     }
     return EXIT_OK;
 }

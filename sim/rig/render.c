@@ -36,9 +36,9 @@ int render_rig_open(render_rig *r, const scene *s, const render_opts *o,
     /* Touched once here, so that fill_us times the fill, not page faults. */
     memset(r->direct, 0, (size_t)s->w * (size_t)s->h);
     for (int c = 0; c < s->nch; c++) {
-        char e[160];
-        if (gc_init(&r->gc[c], s->w, s->h, e, sizeof e) != 0) {
-            snprintf(err, errlen, "channel %s: %s", s->ch[c].name, e);
+        db_error e;
+        if (gc_init(&r->gc[c], s->w, s->h, &e) != DB_OK) {
+            snprintf(err, errlen, "channel %s: %s", s->ch[c].name, e.msg);
             render_rig_close(r);
             return -1;
         }
@@ -53,10 +53,10 @@ int render_rig_open(render_rig *r, const scene *s, const render_opts *o,
     if (o->trace)
         isa_bus_set_trace(&r->bus, trace_sink_file, o->trace);
     for (int c = 0; c < s->nch; c++) {
-        char e[160];
+        db_error e;
         drv_board *d = &r->drv[c];
-        if (drv_open(d, &r->bus, (uint16_t)scene_channel_port(s, c), s->w, s->h, e, sizeof e) != 0) {
-            snprintf(err, errlen, "channel %s: %s", s->ch[c].name, e);
+        if (drv_open(d, &r->bus, (uint16_t)scene_channel_port(s, c), s->w, s->h, &e) != DB_OK) {
+            snprintf(err, errlen, "channel %s: %s", s->ch[c].name, e.msg);
             render_rig_close(r);
             return -1;
         }
@@ -148,7 +148,7 @@ int render_blend(render_rig *r, const scene *s, const render_opts *o, int increm
         double t2 = render_now_us();
         drv_board *d = &r->drv[c];
         d->incremental = incremental;
-        if (drv_apply_plan(d, &r->plan, o->poke, &f->cost) != 0) {
+        if (drv_apply_plan(d, &r->plan, o->poke, &f->cost, NULL) != DB_OK) {
             snprintf(err, errlen, "channel %s: plan raster differs from the board", s->ch[c].name);
             return RENDER_FAIL_INTERNAL;
         }

@@ -17,9 +17,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static gc_board a, b;
     static int ready;
     static isa_bus bus;
-    char err[128];
     if (!ready) {
-        if (gc_init(&a, 37, 29, err, sizeof err) != 0 || gc_init(&b, 16, 16, err, sizeof err) != 0)
+        if (gc_init(&a, 37, 29, NULL) != DB_OK || gc_init(&b, 16, 16, NULL) != DB_OK)
             abort();
         ready = 1;
     }

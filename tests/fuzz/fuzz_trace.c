@@ -15,8 +15,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!f)
         return 0;
     trace_replay r;
-    trace_error err;
-    if (trace_replay_file(f, &r, &err) == 0)
+    if (trace_replay_file(f, &r, NULL) == DB_OK)
         trace_replay_free(&r);
     fclose(f);
     return 0;
