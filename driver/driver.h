@@ -58,18 +58,26 @@ void drv_close(drv_board *d);
 /* Power-on reset through CTRL; the shadow becomes all zero. */
 void drv_reset(drv_board *d);
 
-/* fbdev-style palette verbs. */
-void drv_setcolreg(drv_board *d, unsigned regno, uint8_t r, uint8_t g, uint8_t b);
-void drv_setcmap(drv_board *d, unsigned start, unsigned len,
-                 const uint8_t *r, const uint8_t *g, const uint8_t *b);
+#define DRV_PALETTE_SIZE 256
 
-/* The gain palette: entry i = trim * i (grey ramp, rounded). */
+/* fbdev-style palette verbs. Like fb_setcolreg and fb_set_cmap they refuse
+ * what does not fit the palette: DB_ERR_INPUT with err filled (err may be
+ * NULL) and nothing written, for regno > 255, start > 255, a map that runs
+ * past entry 255 (start + len > 256), or no r, g, b with len > 0. */
+db_status drv_setcolreg(drv_board *d, unsigned regno, uint8_t r, uint8_t g, uint8_t b,
+                        db_error *err);
+/* Entries start .. start + len - 1; len 0 writes nothing. */
+db_status drv_setcmap(drv_board *d, unsigned start, unsigned len, const uint8_t *r,
+                      const uint8_t *g, const uint8_t *b, db_error *err);
+
+/* The gain palette: entry i = trim * i (grey ramp, rounded). Cannot fail:
+ * it is one drv_setcmap of the whole palette. */
 void drv_load_gain_palette(drv_board *d, drv_trim trim);
 
 /* Palette-shaped ramp: video memory holds the band position
  * (index = round(255 t): a plan built with the linear ramp and kmax 255);
  * entry i = trim * ramp(i / 255) at kmax. A ramp change is then this reload
- * of 768 bytes, not a re-blend. */
+ * of 768 bytes, not a re-blend. Cannot fail, like drv_load_gain_palette. */
 void drv_load_ramp_palette(drv_board *d, const blend_ramp *r, int kmax, drv_trim trim);
 
 /* Writes plan p (planned for this raster) in the given mode. With

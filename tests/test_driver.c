@@ -377,9 +377,76 @@ static void test_palette_trims_reach_multiplier(void **state)
     /* setcolreg touches one entry only. */
     gc_rgb before[256];
     memcpy(before, r.gc.pal, sizeof before);
-    drv_setcolreg(&r.d, 7, 1, 2, 3);
+    assert_int_equal(drv_setcolreg(&r.d, 7, 1, 2, 3, NULL), DB_OK);
     before[7] = (gc_rgb){1, 2, 3};
     assert_memory_equal(r.gc.pal, before, sizeof before);
+    rig_close(&r);
+}
+
+/* A refused palette verb wrote nothing: no bus access, palette unchanged. */
+static void assert_nothing_written(const rig *r, uint64_t writes, const gc_rgb before[256])
+{
+    assert_int_equal(r->gc.stats.writes, writes);
+    assert_int_equal(r->d.cost.bus_writes, writes); /* both count drv_open's CTRL reset */
+    assert_memory_equal(r->gc.pal, before, 256 * sizeof before[0]);
+    assert_int_equal(r->gc.status, 0);
+}
+
+/* fbdev's fb_setcolreg refuses regno past the palette; so does the driver,
+ * instead of wrapping 256 to entry 0. */
+static void test_setcolreg_refuses_index_past_255_and_writes_nothing(void **state)
+{
+    (void)state;
+    rig r;
+    rig_open(&r, 8, 8);
+    gc_rgb before[256];
+    memcpy(before, r.gc.pal, sizeof before);
+    uint64_t writes = r.gc.stats.writes;
+    db_error err;
+    assert_int_equal(drv_setcolreg(&r.d, 256, 1, 2, 3, &err), DB_ERR_INPUT);
+    assert_int_equal(err.status, DB_ERR_INPUT);
+    assert_string_equal(err.msg, "palette entry 256 out of range 0..255");
+    assert_int_equal(drv_setcolreg(&r.d, 0xFFFFFFFFu, 1, 2, 3, NULL), DB_ERR_INPUT);
+    assert_nothing_written(&r, writes, before);
+    /* The last entry is still in range. */
+    assert_int_equal(drv_setcolreg(&r.d, 255, 1, 2, 3, &err), DB_OK);
+    assert_true(r.gc.pal[255].r == 1 && r.gc.pal[255].g == 2 && r.gc.pal[255].b == 3);
+    assert_int_equal(r.gc.stats.writes, writes + 4);
+    rig_close(&r);
+}
+
+/* A colour map must end at entry 255 at the latest: the board's index
+ * wraps to 0, the driver does not let it. */
+static void test_setcmap_refuses_a_map_past_255_and_writes_nothing(void **state)
+{
+    (void)state;
+    rig r;
+    rig_open(&r, 8, 8);
+    uint8_t lv[257];
+    for (int i = 0; i < 257; i++)
+        lv[i] = (uint8_t)(255 - i);
+    gc_rgb before[256];
+    memcpy(before, r.gc.pal, sizeof before);
+    uint64_t writes = r.gc.stats.writes;
+    db_error err;
+    assert_int_equal(drv_setcmap(&r.d, 250, 7, lv, lv, lv, &err), DB_ERR_INPUT);
+    assert_string_equal(err.msg, "colour map of 7 entries from 250 runs past entry 255");
+    assert_int_equal(drv_setcmap(&r.d, 0, 257, lv, lv, lv, NULL), DB_ERR_INPUT);
+    assert_int_equal(drv_setcmap(&r.d, 1, 0xFFFFFFFFu, lv, lv, lv, NULL), DB_ERR_INPUT);
+    assert_int_equal(drv_setcmap(&r.d, 256, 0, lv, lv, lv, &err), DB_ERR_INPUT);
+    assert_string_equal(err.msg, "palette entry 256 out of range 0..255");
+    assert_int_equal(drv_setcmap(&r.d, 0, 1, NULL, lv, lv, NULL), DB_ERR_INPUT);
+    assert_nothing_written(&r, writes, before);
+    /* Up to entry 255 exactly is a map; an empty one writes nothing. */
+    assert_int_equal(drv_setcmap(&r.d, 10, 0, NULL, NULL, NULL, NULL), DB_OK);
+    assert_int_equal(r.gc.stats.writes, writes);
+    assert_int_equal(drv_setcmap(&r.d, 250, 6, lv, lv, lv, &err), DB_OK);
+    assert_int_equal(r.gc.stats.writes, writes + 1 + 18);
+    for (int i = 0; i < 6; i++)
+        assert_int_equal(r.gc.pal[250 + i].g, lv[i]);
+    assert_int_equal(r.gc.pal[0].r, 0); /* not wrapped onto */
+    assert_int_equal(drv_setcmap(&r.d, 0, 256, lv, lv, lv, NULL), DB_OK);
+    assert_int_equal(r.gc.pal[255].b, lv[255]);
     rig_close(&r);
 }
 
@@ -394,6 +461,8 @@ int main(void)
         cmocka_unit_test(test_open_refuses_missing_board),
         cmocka_unit_test(test_apply_refuses_other_raster),
         cmocka_unit_test(test_palette_trims_reach_multiplier),
+        cmocka_unit_test(test_setcolreg_refuses_index_past_255_and_writes_nothing),
+        cmocka_unit_test(test_setcmap_refuses_a_map_past_255_and_writes_nothing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
