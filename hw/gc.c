@@ -5,7 +5,8 @@
  *
  * The register semantics are those of hw/gc.h and docs/registers.md. Every
  * invalid access goes through gc_error(): it sets a sticky STATUS bit,
- * counts, and returns before any memory or register changes.
+ * counts, tells the board's error hook (if any) why, and returns before any
+ * memory or register changes.
  */
 #include "hw/gc.h"
 
@@ -52,13 +53,80 @@ void gc_reset(gc_board *gc)
         gc->pal[i] = (gc_rgb){(uint8_t)i, (uint8_t)i, (uint8_t)i};
 }
 
-/* An invalid access: sticky bit, saturating register count, model count. */
-static void gc_error(gc_board *gc, uint8_t bit)
+void gc_set_error_hook(gc_board *gc, gc_error_fn fn, void *ctx)
+{
+    gc->error_hook = fn;
+    gc->error_ctx = fn ? ctx : NULL;
+}
+
+const char *gc_status_bit_name(uint8_t bit)
+{
+    switch (bit) {
+    case GC_ST_ADDR: return "ADDR";
+    case GC_ST_SPAN: return "SPAN";
+    case GC_ST_RO:   return "RO";
+    case GC_ST_CTRL: return "CTRL";
+    default:         return "?";
+    }
+}
+
+/* The cause of an invalid access, in words, from the registers as the
+ * access found them. A refused FILL names the first failed check, in the
+ * order of docs/registers.md, "Span fill" (step 2). */
+static void gc_cause(const gc_board *gc, uint8_t bit, uint16_t offset, char dir, uint8_t value,
+                     char *buf, size_t n)
+{
+    static const char *const reg[GC_PORT_COUNT] = {
+        "XLO", "XHI", "YLO", "YHI", "DATA", "XENDLO", "XENDHI", "FILL",
+        "PALWIDX", "PALDATA", "PALRIDX", "STATUS", "ERRCNT", "CTRL", "ID", "RSVD",
+    };
+    const char *what = dir == 'r' ? "read" : "write";
+    switch (bit) {
+    case GC_ST_ADDR:
+        if (gc->x >= gc->w)
+            snprintf(buf, n, "DATA %s: X %u past the raster (W %d)", what, gc->x, gc->w);
+        else
+            snprintf(buf, n, "DATA %s: Y %u past the raster (H %d)", what, gc->y, gc->h);
+        break;
+    case GC_ST_SPAN:
+        if (gc->y >= gc->h)
+            snprintf(buf, n, "FILL: Y %u past the raster (H %d)", gc->y, gc->h);
+        else if (gc->x >= gc->w)
+            snprintf(buf, n, "FILL: X %u past the raster (W %d)", gc->x, gc->w);
+        else if (gc->xend >= gc->w)
+            snprintf(buf, n, "FILL: XEND %u past the raster (W %d)", gc->xend, gc->w);
+        else
+            snprintf(buf, n, "FILL: XEND %u before X %u", gc->xend, gc->x);
+        break;
+    case GC_ST_RO:
+        snprintf(buf, n, "write to %s %s", offset == GC_REG_RSVD ? "reserved" : "read-only",
+                 reg[offset % GC_PORT_COUNT]);
+        break;
+    default: /* GC_ST_CTRL */
+        snprintf(buf, n, "CTRL 0x%02X: bits outside 0x%02X", value, GC_CTRL_MASK);
+        break;
+    }
+}
+
+/* An invalid access, and the one way every invalid access goes: sticky
+ * bit, saturating register count, model count; then, if the board has an
+ * error hook, the cause. The access is at offset, dir 'w' (of value) or
+ * 'r' (returning value). */
+static void gc_error(gc_board *gc, uint8_t bit, uint16_t offset, char dir, uint8_t value)
 {
     gc->status |= bit;
     if (gc->errcnt < 255)
         gc->errcnt++;
     gc->stats.errors++;
+    if (!gc->error_hook)
+        return;
+    char cause[GC_CAUSE_MAX];
+    gc_cause(gc, bit, offset, dir, value, cause, sizeof cause);
+    const gc_error_info e = {
+        .gc = gc, .offset = offset, .dir = dir, .value = value, .bit = bit,
+        .x = gc->x, .y = gc->y, .xend = gc->xend, .cause = cause,
+    };
+    gc->error_hook(gc->error_ctx, &e);
 }
 
 /* Replaces the low (hi == 0) or high byte of a 16-bit address register. */
@@ -81,7 +149,7 @@ static void gc_data_write(gc_board *gc, uint8_t v)
 {
     uint8_t *px = gc_data_pixel(gc);
     if (!px) {
-        gc_error(gc, GC_ST_ADDR);
+        gc_error(gc, GC_ST_ADDR, GC_REG_DATA, 'w', v);
         return;
     }
     *px = v;
@@ -93,7 +161,7 @@ static uint8_t gc_data_read(gc_board *gc)
 {
     const uint8_t *px = gc_data_pixel(gc);
     if (!px) {
-        gc_error(gc, GC_ST_ADDR);
+        gc_error(gc, GC_ST_ADDR, GC_REG_DATA, 'r', 0xFF);
         return 0xFF;
     }
     gc->x++;
@@ -108,7 +176,7 @@ static void gc_fill(gc_board *gc, uint8_t v)
 {
     gc->fill_latch = v;
     if (gc->y >= gc->h || gc->x >= gc->w || gc->xend >= gc->w || gc->xend < gc->x) {
-        gc_error(gc, GC_ST_SPAN);
+        gc_error(gc, GC_ST_SPAN, GC_REG_FILL, 'w', v);
         return;
     }
     size_t n = (size_t)gc->xend - gc->x + 1;
@@ -144,7 +212,7 @@ static uint8_t gc_pal_read(gc_board *gc)
 static void gc_ctrl_write(gc_board *gc, uint8_t v)
 {
     if (v & ~GC_CTRL_MASK) {
-        gc_error(gc, GC_ST_CTRL);
+        gc_error(gc, GC_ST_CTRL, GC_REG_CTRL, 'w', v);
         return;
     }
     if (v & GC_CTRL_RESET) {
@@ -198,7 +266,7 @@ void gc_io_write(void *dev, uint16_t offset, uint8_t value)
     case GC_REG_PALDATA: gc_pal_write(gc, value); break;
     case GC_REG_PALRIDX: gc->pal_ridx = value; gc->pal_rcomp = 0; break;
     case GC_REG_CTRL:    gc_ctrl_write(gc, value); break;
-    default:             gc_error(gc, GC_ST_RO); break; /* STATUS ERRCNT ID RSVD */
+    default:             gc_error(gc, GC_ST_RO, offset, 'w', value); break; /* STATUS ERRCNT ID RSVD */
     }
 }
 

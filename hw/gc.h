@@ -61,7 +61,28 @@ typedef struct {
     uint64_t errors;            /* invalid accesses (not saturating) */
 } gc_stats;
 
+typedef struct gc_board gc_board;
+
+/* Why an access was invalid (docs/registers.md, "Invalid accesses and
+ * their effect"): what the board's error hook is given. The registers are
+ * as the access found them (an invalid access changes none of them). */
+#define GC_CAUSE_MAX 96         /* cause text, with its NUL */
 typedef struct {
+    const gc_board *gc;
+    uint16_t offset;            /* register, from the board's base (GC_REG_*) */
+    char dir;                   /* 'w' a write, 'r' a read */
+    uint8_t value;              /* written, or returned by the read */
+    uint8_t bit;                /* the STATUS bit it set (GC_ST_*) */
+    uint16_t x, y, xend;        /* the address registers */
+    const char *cause;          /* e.g. "DATA write: X 1024 past the raster
+                                   (W 1024)"; valid during the call only */
+} gc_error_info;
+
+/* Called once per invalid access, after its STATUS bit and counts are set
+ * (QEMU's LOG_GUEST_ERROR). It may not access the bus. */
+typedef void (*gc_error_fn)(void *ctx, const gc_error_info *e);
+
+struct gc_board {
     int w, h;
     uint8_t *vmem;              /* w*h bytes, row-major, row 0 = first line */
     gc_rgb pal[256];
@@ -71,7 +92,9 @@ typedef struct {
     uint8_t pal_latch[3];       /* R, G, B collected until the third write */
     uint8_t status, errcnt;
     gc_stats stats;
-} gc_board;
+    gc_error_fn error_hook;     /* model side, like stats: reset keeps it */
+    void *error_ctx;
+};
 
 /* Allocates video memory for a w x h raster (1..GC_MAX_DIM each) and
  * applies the power-on reset. DB_OK; DB_ERR_INPUT (bad size) or
@@ -83,6 +106,14 @@ void gc_free(gc_board *gc);
 /* Power-on values: all registers 0, video memory 0, palette the grey ramp
  * pal[i] = (i, i, i), status and error count 0. Stats are kept. */
 void gc_reset(gc_board *gc);
+
+/* Sets (or, with fn NULL, removes) the hook that is told the cause of each
+ * invalid access. Without one an invalid access costs what it always did:
+ * the cause is not even formatted. gc_init starts without a hook. */
+void gc_set_error_hook(gc_board *gc, gc_error_fn fn, void *ctx);
+
+/* "ADDR", "SPAN", "RO", "CTRL" for one GC_ST_* bit; "?" otherwise. */
+const char *gc_status_bit_name(uint8_t bit);
 
 /* The board's port handlers (dev is a gc_board *). */
 uint8_t gc_io_read(void *dev, uint16_t offset);

@@ -508,6 +508,122 @@ static void test_errcnt_saturates_at_255_while_stats_count_on(void **state)
     assert_int_equal(in(r, GC_REG_STATUS), GC_ST_RO);
 }
 
+/* ---- the error hook: why an access was invalid --------------------------- */
+
+/* What the hook was told, copied (the cause text lives during the call). */
+typedef struct {
+    int calls;
+    gc_error_info last;
+    char cause[GC_CAUSE_MAX];
+    uint8_t status_seen;    /* STATUS when the hook ran */
+} hook_log;
+
+static void record_error(void *ctx, const gc_error_info *e)
+{
+    hook_log *log = ctx;
+    log->calls++;
+    log->last = *e;
+    log->last.cause = NULL;
+    snprintf(log->cause, sizeof log->cause, "%s", e->cause);
+    log->status_seen = e->gc->status;
+}
+
+static const struct {
+    bad_access a;
+    uint8_t bit;
+    const char *cause;
+} causes[] = {
+    {BAD_W(W, 3, 0, GC_REG_DATA, 0x77), GC_ST_ADDR, "DATA write: X 40 past the raster (W 40)"},
+    {BAD_W(3, H, 0, GC_REG_DATA, 0x77), GC_ST_ADDR, "DATA write: Y 30 past the raster (H 30)"},
+    {BAD_W(0xFFFF, 0xFFFF, 0, GC_REG_DATA, 0x01), GC_ST_ADDR,
+     "DATA write: X 65535 past the raster (W 40)"},
+    {BAD_R(W + 2, 0, GC_REG_DATA), GC_ST_ADDR, "DATA read: X 42 past the raster (W 40)"},
+    {BAD_R(0, H, GC_REG_DATA), GC_ST_ADDR, "DATA read: Y 30 past the raster (H 30)"},
+    {BAD_W(0, H, 5, GC_REG_FILL, 0x66), GC_ST_SPAN, "FILL: Y 30 past the raster (H 30)"},
+    {BAD_W(W, 0, W, GC_REG_FILL, 0x66), GC_ST_SPAN, "FILL: X 40 past the raster (W 40)"},
+    {BAD_W(3, 0, W, GC_REG_FILL, 0x66), GC_ST_SPAN, "FILL: XEND 40 past the raster (W 40)"},
+    {BAD_W(9, 0, 8, GC_REG_FILL, 0x66), GC_ST_SPAN, "FILL: XEND 8 before X 9"},
+    {BAD_W(1, 1, 1, GC_REG_STATUS, 0), GC_ST_RO, "write to read-only STATUS"},
+    {BAD_W(1, 1, 1, GC_REG_ERRCNT, 0), GC_ST_RO, "write to read-only ERRCNT"},
+    {BAD_W(1, 1, 1, GC_REG_ID, GC_ID_VALUE), GC_ST_RO, "write to read-only ID"},
+    {BAD_W(1, 1, 1, GC_REG_RSVD, 0xFF), GC_ST_RO, "write to reserved RSVD"},
+    {BAD_W(1, 1, 1, GC_REG_CTRL, GC_CTRL_RESET | 0x04), GC_ST_CTRL,
+     "CTRL 0x05: bits outside 0x03"},
+};
+
+/* Every invalid access of the datasheet's table reaches the hook once,
+ * with the register, the address registers, the value and the cause; and
+ * it changes the board exactly as without a hook (check_invalid). */
+static void test_error_hook_is_told_each_invalid_access_and_why(void **state)
+{
+    rig *r = *state;
+    for (size_t i = 0; i < sizeof causes / sizeof causes[0]; i++) {
+        hook_log log = {0};
+        gc_set_error_hook(&r->gc, record_error, &log);
+        bad_access a = causes[i].a;
+        check_invalid(r, a, causes[i].bit, a.dir == 'r' ? 0xFF : -1);
+        if (log.calls != 1 || strcmp(log.cause, causes[i].cause) != 0)
+            fail_msg("case %zu: %d call(s), cause '%s'; want '%s'", i, log.calls, log.cause,
+                     causes[i].cause);
+        assert_ptr_equal(log.last.gc, &r->gc);
+        assert_int_equal(log.last.offset, a.reg);
+        assert_int_equal(log.last.dir, a.dir);
+        assert_int_equal(log.last.value, a.dir == 'r' ? 0xFF : a.value);
+        assert_int_equal(log.last.bit, causes[i].bit);
+        assert_int_equal(log.last.x, (uint16_t)a.x);
+        assert_int_equal(log.last.y, (uint16_t)a.y);
+        assert_int_equal(log.last.xend, (uint16_t)a.xend);
+        /* The bit is set by the time the hook hears of it. */
+        assert_true(log.status_seen & causes[i].bit);
+        gc_set_error_hook(&r->gc, NULL, NULL);
+    }
+}
+
+static void fail_on_error(void *ctx, const gc_error_info *e)
+{
+    (void)ctx;
+    fail_msg("unexpected invalid access: %s", e->cause);
+}
+
+/* Valid traffic never calls the hook; a reset keeps it; removing it stops
+ * the calls. */
+static void test_error_hook_hears_only_invalid_accesses_and_survives_reset(void **state)
+{
+    rig *r = *state;
+    gc_set_error_hook(&r->gc, fail_on_error, NULL);
+    hwt_fill_span(&r->bus, BASE, 0, W - 1, H - 1, 9);
+    hwt_poke_run(&r->bus, BASE, W - 3, 0, (const uint8_t *)"abc", 3);
+    for (uint16_t reg = 0; reg < GC_PORT_COUNT; reg++)
+        if (reg != GC_REG_DATA)
+            (void)in(r, reg);
+    out(r, GC_REG_PALWIDX, 3);
+    out(r, GC_REG_PALDATA, 1);
+    out(r, GC_REG_CTRL, GC_CTRL_CLEAR);
+    out(r, GC_REG_CTRL, GC_CTRL_RESET);
+    assert_int_equal(r->gc.stats.errors, 0);
+
+    hook_log log = {0};
+    gc_set_error_hook(&r->gc, record_error, &log);
+    out(r, GC_REG_CTRL, GC_CTRL_RESET);
+    out(r, GC_REG_ID, 0);
+    assert_int_equal(log.calls, 1);
+    gc_set_error_hook(&r->gc, NULL, &log);
+    assert_null(r->gc.error_ctx);
+    out(r, GC_REG_ID, 0);
+    assert_int_equal(log.calls, 1);
+    assert_int_equal(r->gc.stats.errors, 2);
+}
+
+static void test_status_bit_names(void **state)
+{
+    (void)state;
+    assert_string_equal(gc_status_bit_name(GC_ST_ADDR), "ADDR");
+    assert_string_equal(gc_status_bit_name(GC_ST_SPAN), "SPAN");
+    assert_string_equal(gc_status_bit_name(GC_ST_RO), "RO");
+    assert_string_equal(gc_status_bit_name(GC_ST_CTRL), "CTRL");
+    assert_string_equal(gc_status_bit_name(0x10), "?");
+}
+
 /* ---- several boards, timing -------------------------------------------- */
 
 static void test_two_boards_never_touch_each_others_memory(void **state)
@@ -603,6 +719,9 @@ int main(void)
         T(test_ctrl_reset_with_undefined_bit_is_ignored),
         T(test_ctrl_clear_with_undefined_bit_is_ignored),
         T(test_errcnt_saturates_at_255_while_stats_count_on),
+        T(test_error_hook_is_told_each_invalid_access_and_why),
+        T(test_error_hook_hears_only_invalid_accesses_and_survives_reset),
+        cmocka_unit_test(test_status_bit_names),
         T(test_two_boards_never_touch_each_others_memory),
         T(test_modeled_time_is_accesses_plus_filled_pixels),
     };
