@@ -9,6 +9,7 @@
 #include "hw/trace.h"
 
 #include <errno.h>
+#include <stdio.h>
 #include <string.h>
 
 #define TRACE_MAGIC     "domeblend-trace"
@@ -33,17 +34,70 @@ db_status trace_write_head(FILE *f, const trace_board_decl *boards, int n, db_er
     return DB_OK;
 }
 
-void trace_sink_file(void *ctx, char dir, uint16_t port, uint8_t value)
+/* Formats "w 0xPPPP 0xVV\n" by hand: the same 14 bytes as
+ * fprintf("%c 0x%04X 0x%02X\n"), at a fraction of the cost. */
+static void trace_put_access(FILE *f, char dir, uint16_t port, uint8_t value)
 {
     static const char hex[] = "0123456789ABCDEF";
-    /* "w 0xPPPP 0xVV\n": same bytes as fprintf("%c 0x%04X 0x%02X\n"). A
-     * write error stays in the stream's error flag for the caller's ferror. */
     const char line[14] = {
         dir, ' ', '0', 'x',
         hex[(port >> 12) & 0xF], hex[(port >> 8) & 0xF], hex[(port >> 4) & 0xF], hex[port & 0xF],
         ' ', '0', 'x', hex[value >> 4], hex[value & 0xF], '\n',
     };
-    fwrite(line, 1, sizeof line, (FILE *)ctx);
+    fwrite(line, 1, sizeof line, f);
+}
+
+void trace_sink_file(void *ctx, char dir, uint16_t port, uint8_t value)
+{
+    /* A write error stays in the stream's error flag for the caller's ferror. */
+    trace_put_access((FILE *)ctx, dir, port, value);
+}
+
+void trace_writer_init(trace_writer *w, FILE *f, const isa_bus *bus)
+{
+    memset(w, 0, sizeof *w);
+    w->f = f;
+    w->bus = bus;
+}
+
+/* The comment line of the pending error. Its board's name and base come
+ * from the bus map (at most ISA_MAX_DEVICES entries: this is the error
+ * path only). */
+static void trace_writer_put_error(trace_writer *w)
+{
+    const gc_error_info *e = &w->err;
+    const char *name = "?";
+    unsigned base = 0;
+    for (int i = 0; i < w->bus->nmap; i++)
+        if (w->bus->map[i].dev == e->gc) {
+            name = w->bus->map[i].name;
+            base = w->bus->map[i].base;
+        }
+    fprintf(w->f, "# error 0x%04X board=%s bit=%s x=%u y=%u xend=%u value=0x%02X: %s\n",
+            (base + e->offset) & 0xFFFFu, name, gc_status_bit_name(e->bit), (unsigned)e->x,
+            (unsigned)e->y, (unsigned)e->xend, (unsigned)e->value, w->cause);
+    w->pending = 0;
+}
+
+void trace_writer_sink(void *ctx, char dir, uint16_t port, uint8_t value)
+{
+    trace_writer *w = ctx;
+    trace_put_access(w->f, dir, port, value);
+    if (w->pending)
+        trace_writer_put_error(w);
+}
+
+void trace_writer_error(void *ctx, const gc_error_info *e)
+{
+    trace_writer *w = ctx;
+    /* One access makes at most one error, so this only happens when a board
+     * is driven around the bus: keep the order, lose nothing. */
+    if (w->pending)
+        trace_writer_put_error(w);
+    w->err = *e;
+    snprintf(w->cause, sizeof w->cause, "%s", e->cause);
+    w->err.cause = w->cause;
+    w->pending = 1;
 }
 
 /* ---- replay ---------------------------------------------------------- */
@@ -54,7 +108,22 @@ typedef struct {
     char buf[TRACE_LINE_MAX + 1];
     char *tok[TRACE_MAX_TOK];
     int ntok;
+    const trace_replay *r;              /* the boards being replayed into */
+    trace_replay_error_fn on_error;     /* NULL: no board gets a hook */
+    void *on_error_ctx;
 } trace_reader;
+
+/* The boards' error hook during a replay (ctx: the trace_reader): passes
+ * the error on with the line being replayed and the board's name. */
+static void trace_relay_error(void *ctx, const gc_error_info *e)
+{
+    const trace_reader *rd = ctx;
+    const char *name = "?";
+    for (int i = 0; i < rd->r->nboards; i++)
+        if (&rd->r->gc[i] == e->gc)
+            name = rd->r->decl[i].name;
+    rd->on_error(rd->on_error_ctx, rd->lineno, name, e);
+}
 
 /* Next line into rd->buf (newline and a trailing CR removed); *got is 1
  * for a line, 0 at the end of the file. */
@@ -175,8 +244,9 @@ static db_status trace_parse_dim(const trace_reader *rd, const char *what, const
     return DB_OK;
 }
 
-/* "board NAME 0xBASE W H": checks it, then builds and maps the board. */
-static db_status trace_add_board(const trace_reader *rd, trace_replay *r, db_error *err)
+/* "board NAME 0xBASE W H": checks it, then builds and maps the board (and
+ * hooks it to rd->on_error). */
+static db_status trace_add_board(trace_reader *rd, trace_replay *r, db_error *err)
 {
     long ln = rd->lineno;
     if (rd->ntok != 5)
@@ -219,6 +289,8 @@ static db_status trace_add_board(const trace_reader *rd, trace_replay *r, db_err
     d->w = w;
     d->h = h;
     r->nboards++;
+    if (rd->on_error)
+        gc_set_error_hook(&r->gc[i], trace_relay_error, rd);
     /* Cannot fail: the range was checked against every board above. */
     if (gc_attach(&r->gc[i], &r->bus, d->base, d->name) != 0)
         return db_fail(err, DB_ERR_IO, ln, NULL, "board %s: cannot map its ports", name);
@@ -264,8 +336,7 @@ static int trace_is_access(const char *t)
 
 /* The statement on the current line; *phase: 0 before the magic line,
  * 1 in the board declarations, 2 once an access has been seen. */
-static db_status trace_statement(const trace_reader *rd, trace_replay *r, int *phase,
-                                 db_error *err)
+static db_status trace_statement(trace_reader *rd, trace_replay *r, int *phase, db_error *err)
 {
     const char *t0 = rd->tok[0];
     if (*phase == 0) {
@@ -294,13 +365,14 @@ static db_status trace_statement(const trace_reader *rd, trace_replay *r, int *p
     return trace_do_access(rd, r, err);
 }
 
-db_status trace_replay_file(FILE *f, trace_replay *out, db_error *err)
+db_status trace_replay_file(FILE *f, trace_replay *out, trace_replay_error_fn on_error,
+                            void *ctx, db_error *err)
 {
     db_error_clear(err);
     memset(out, 0, sizeof *out);
     isa_bus_init(&out->bus);
 
-    trace_reader rd = {.f = f, .lineno = 0};
+    trace_reader rd = {.f = f, .lineno = 0, .r = out, .on_error = on_error, .on_error_ctx = ctx};
     int phase = 0, got;
     db_status st;
     while ((st = trace_read_line(&rd, &got, err)) == DB_OK && got) {
@@ -314,6 +386,8 @@ db_status trace_replay_file(FILE *f, trace_replay *out, db_error *err)
         st = TRACE_BAD(err, rd.lineno, "missing '" TRACE_MAGIC " " TRACE_VERSION "' head");
     else if (st == DB_OK && out->nboards == 0)
         st = TRACE_BAD(err, rd.lineno, "no board declared");
+    for (int i = 0; i < out->nboards; i++)
+        gc_set_error_hook(&out->gc[i], NULL, NULL); /* they pointed at rd */
     if (st != DB_OK)
         trace_replay_free(out);
     return st;

@@ -6,6 +6,8 @@
  *   board NAME 0xBASE W H        one per board, before any access
  *   w 0xPPPP 0xVV                a write of VV to port PPPP
  *   r 0xPPPP 0xVV                a read of port PPPP that returned VV
+ *   # error 0xPPPP board=NAME bit=BIT x=X y=Y xend=XEND value=0xVV: CAUSE
+ *                                after an access that was invalid (trace_writer)
  *
  * '#' starts a comment; blank lines are ignored.
  */
@@ -34,6 +36,35 @@ db_status trace_write_head(FILE *f, const trace_board_decl *boards, int n, db_er
  * stays in the stream's error flag: check ferror(f) when done. */
 void trace_sink_file(void *ctx, char dir, uint16_t port, uint8_t value);
 
+/* A trace that also says why an access was invalid: the bus's trace sink
+ * and the boards' error hook in one. Each access gets its line, as from
+ * trace_sink_file; an invalid one is followed by the comment line
+ *
+ *   # error 0xPPPP board=NAME bit=BIT x=X y=Y xend=XEND value=0xVV: CAUSE
+ *
+ * (docs/registers.md, "Trace"), which replay ignores like any comment.
+ * A trace without invalid accesses is byte for byte trace_sink_file's. */
+typedef struct {
+    FILE *f;
+    const isa_bus *bus;         /* where a board's name and base are found */
+    int pending;                /* 1: err waits for its access's line */
+    gc_error_info err;          /* err.cause points at cause[] */
+    char cause[GC_CAUSE_MAX];
+} trace_writer;
+
+/* Starts w on stream f for the boards of bus. Then set
+ * isa_bus_set_trace(bus, trace_writer_sink, w) and, per board,
+ * gc_set_error_hook(gc, trace_writer_error, w); w must outlive both. */
+void trace_writer_init(trace_writer *w, FILE *f, const isa_bus *bus);
+
+/* An isa_trace_fn (ctx: a trace_writer *): the access line, then the
+ * comment of the error it caused, if any. Write errors stay in ferror(f). */
+void trace_writer_sink(void *ctx, char dir, uint16_t port, uint8_t value);
+
+/* A gc_error_fn (ctx: a trace_writer *): keeps the error until the bus has
+ * traced the access that caused it. */
+void trace_writer_error(void *ctx, const gc_error_info *e);
+
 /* Boards rebuilt from a trace. */
 typedef struct {
     int nboards;
@@ -46,13 +77,21 @@ typedef struct {
     long first_mismatch_line;   /* 0: none */
 } trace_replay;
 
+/* Told of each invalid access that replaying a trace makes a board do:
+ * line is the access's line in the trace, board the name its head gave. */
+typedef void (*trace_replay_error_fn)(void *ctx, long line, const char *board,
+                                      const gc_error_info *e);
+
 /* Reads a whole trace from f, line by line in bounded memory, into fresh
- * boards declared by its head. DB_OK; or, with err filled (err may be
- * NULL; err->line is the trace line, 0 for none) and *out owning nothing:
+ * boards declared by its head, telling on_error (with ctx; NULL: nobody)
+ * of each invalid access. DB_OK; or, with err filled (err may be NULL;
+ * err->line is the trace line, 0 for none) and *out owning nothing:
  * DB_ERR_INPUT (bad head, bad line), DB_ERR_NOMEM (a board's video memory
  * cannot be had: not a bad trace), DB_ERR_IO (f cannot be read). Read
- * mismatches are counted, not errors. */
-db_status trace_replay_file(FILE *f, trace_replay *out, db_error *err);
+ * mismatches are counted, not errors. The boards of *out have no error
+ * hook when it returns. */
+db_status trace_replay_file(FILE *f, trace_replay *out, trace_replay_error_fn on_error,
+                            void *ctx, db_error *err);
 void trace_replay_free(trace_replay *r);
 
 #endif

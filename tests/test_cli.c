@@ -429,6 +429,45 @@ static void test_replay_read_mismatch_warns_and_exits_0(void **state)
     cli_result_free(&r);
 }
 
+/* A bring-up trace with invalid accesses: replay still dumps the boards and
+ * exits 0, and says on stderr why each access was invalid, naming its
+ * line: the first ten, then how many more. */
+static void test_replay_explains_invalid_accesses_on_stderr(void **state)
+{
+    tmpdir *t = *state;
+    char text[2048] = "domeblend-trace 1\n"
+                      "board A 0x300 8 4\n"
+                      "w 0x0300 0x08\n"     /* X = W */
+                      "w 0x0304 0x07\n"     /* line 4: DATA write off the raster */
+                      "# error 0x0304 board=A bit=ADDR: what render --trace would add\n"
+                      "w 0x0300 0x01\n"
+                      "w 0x0304 0x09\n";    /* valid: (1, 0) */
+    for (int i = 0; i < 11; i++)             /* lines 8..18: writes to ID */
+        strcat(text, "w 0x030E 0x00\n");
+    char trace[1024], dir[1024], want[16384], png[1100];
+    put_trace(t, "bringup.trace", text, trace, dir);
+    cli_result r;
+    CLI_RUN(&r, "replay", trace, "-o", dir);
+    assert_int_equal(r.status, 0);
+    cli_check_contains(r.out, "board=A port=0x300 raster=8x4 accesses=15 read_mismatches=0 errors=12\n");
+    size_t n = (size_t)snprintf(want, sizeof want,
+                                "domeblend: %s:4: board A: DATA write: X 8 past the raster (W 8)\n",
+                                trace);
+    for (int ln = 8; ln <= 16; ln++)
+        n += (size_t)snprintf(want + n, sizeof want - n,
+                              "domeblend: %s:%d: board A: write to read-only ID\n", trace, ln);
+    snprintf(want + n, sizeof want - n, "domeblend: %s: 2 more invalid access(es) not shown\n",
+             trace);
+    assert_string_equal(r.err, want);
+    cli_result_free(&r);
+    pngio_image img;
+    snprintf(png, sizeof png, "%s/A.png", dir);
+    read_ok(png, &img);
+    assert_int_equal(img.idx[1], 9);
+    assert_int_equal(img.idx[7], 0);
+    pngio_image_free(&img);
+}
+
 static void test_replay_of_a_bad_trace_exits_2_naming_file_and_line(void **state)
 {
     tmpdir *t = *state;
@@ -498,6 +537,7 @@ int main(void)
         T(test_replay_writes_each_boards_video_memory_and_palette),
         T(test_replay_reads_a_trace_from_stdin),
         T(test_replay_read_mismatch_warns_and_exits_0),
+        T(test_replay_explains_invalid_accesses_on_stderr),
         T(test_replay_of_a_bad_trace_exits_2_naming_file_and_line),
         T(test_replay_of_a_missing_trace_exits_2),
         T(test_replay_into_an_unusable_folder_exits_3),

@@ -267,7 +267,7 @@ static void test_driver_uses_only_port_io(void **state)
     assert_int_equal(drv_verify(&r.d), 0);
     rewind(f);
     trace_replay rp;
-    assert_int_equal(trace_replay_file(f, &rp, NULL), DB_OK);
+    assert_int_equal(trace_replay_file(f, &rp, NULL, NULL, NULL), DB_OK);
     assert_int_equal(rp.nboards, 1);
     assert_memory_equal(rp.gc[0].vmem, r.gc.vmem, 90 * 70);
     assert_memory_equal(rp.gc[0].pal, r.gc.pal, sizeof r.gc.pal);

@@ -1,6 +1,6 @@
 /*
- * tests/test_limits.c — hostile input and failure paths end to end (issue 7),
- * through the domeblend binary as a user runs it:
+ * tests/test_limits.c — hostile input and failure paths end to end
+ * (docs/errors.md), through the domeblend binary as a user runs it:
  *   - a 16384 x 16384 raster renders end to end;
  *   - larger rasters, a fifth channel, two channels on one port are refused
  *     (exit 2, FILE:LINE) before anything is allocated for them;
@@ -695,6 +695,8 @@ static const error_case error_cases[] = {
      "domeblend: FILE:2: line longer than 255 characters"},
     {"trace", T_HEAD "r 0x030E 0x00\n", MK_TEXT, 0, 0, REPLAY, 0,
      "domeblend: warning: FILE: 1 read(s) differ from the model, the first at line 3"},
+    {"trace", T_HEAD "w 0x0300 0x40\nw 0x0304 0x07\n", MK_TEXT, 0, 0, REPLAY, 0,
+     "domeblend: FILE:4: board A: DATA write: X 64 past the raster (W 64)"},
     {"trace", "domeblend-trace 1\nboard A 0x300 16384 16384\nboard B 0x310 16384 16384\n", MK_TEXT, 0,
      RUN_NO_MEMORY, REPLAY, 3, "domeblend: FILE:2: board A: out of memory for 16384x16384 video memory"},
     /* png */

@@ -35,7 +35,7 @@ static db_status replay_text(const char *text, trace_replay *r, db_error *e)
     assert_non_null(f);
     assert_int_equal(fwrite(text, 1, strlen(text), f), strlen(text));
     rewind(f);
-    db_status rc = trace_replay_file(f, r, e);
+    db_status rc = trace_replay_file(f, r, NULL, NULL, e);
     fclose(f);
     return rc;
 }
@@ -199,7 +199,7 @@ static void test_long_random_trace_replays_exactly(void **state)
 
     trace_replay *r = new_replay();
     db_error e;
-    db_status rc = trace_replay_file(f, r, &e);
+    db_status rc = trace_replay_file(f, r, NULL, NULL, &e);
     if (rc != DB_OK)
         fail_msg("replay: line %ld: %s", e.line, e.msg);
     assert_int_equal(r->nboards, NBOARDS);
@@ -220,6 +220,205 @@ static void test_long_random_trace_replays_exactly(void **state)
     for (int i = 0; i < NBOARDS; i++)
         gc_free(&gc[i]);
     free(bus);
+}
+
+/* ---- why an access was invalid: comments in the trace, relay in replay -- */
+
+/* What a replay relayed, copied. */
+typedef struct {
+    int n;
+    long line[16];
+    char board[16][ISA_NAME_MAX];
+    char cause[16][GC_CAUSE_MAX];
+    uint64_t total;
+} relayed;
+
+static void relay_record(void *ctx, long line, const char *board, const gc_error_info *e)
+{
+    relayed *rl = ctx;
+    rl->total++;
+    if (rl->n < 16) {
+        rl->line[rl->n] = line;
+        snprintf(rl->board[rl->n], sizeof rl->board[0], "%s", board);
+        snprintf(rl->cause[rl->n], sizeof rl->cause[0], "%s", e->cause);
+        rl->n++;
+    }
+}
+
+/* Two boards on a bus traced by a trace_writer into f (head written). */
+static void writer_rig(isa_bus *bus, gc_board gc[NBOARDS], trace_writer *w, FILE *f)
+{
+    isa_bus_init(bus);
+    assert_int_equal(trace_write_head(f, rand_decl, NBOARDS, NULL), DB_OK);
+    trace_writer_init(w, f, bus);
+    isa_bus_set_trace(bus, trace_writer_sink, w);
+    for (int i = 0; i < NBOARDS; i++) {
+        assert_int_equal(gc_init(&gc[i], rand_decl[i].w, rand_decl[i].h, NULL), DB_OK);
+        assert_int_equal(gc_attach(&gc[i], bus, rand_decl[i].base, rand_decl[i].name), 0);
+        gc_set_error_hook(&gc[i], trace_writer_error, w);
+    }
+}
+
+static void test_writer_comments_each_invalid_access_right_after_it(void **state)
+{
+    (void)state;
+    isa_bus *bus = malloc(sizeof *bus);
+    assert_non_null(bus);
+    gc_board gc[NBOARDS];
+    trace_writer w;
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    writer_rig(bus, gc, &w, f);                       /* A: 64 x 48 at 0x300 */
+    hwt_set_xy(bus, 0x300, 64, 3);
+    isa_outb(bus, 0x304, 0x07);                       /* DATA at X = W */
+    (void)isa_inb(bus, 0x304);
+    isa_outb(bus, 0x31E, 0x00);                       /* B's ID */
+    isa_outb(bus, 0x300, 0x02);
+    isa_outb(bus, 0x304, 0x05);                       /* valid: X = 3 after it */
+    hwt_out16(bus, 0x300, GC_REG_XENDLO, 1);
+    isa_outb(bus, 0x307, 0x66);                       /* FILL, XEND < X */
+    isa_outb(bus, 0x320, 0x01);                       /* unmapped: no comment */
+    isa_outb(bus, 0x31D, 0x84);                       /* B's CTRL, bit 7 */
+    char *s = slurp(f);
+    assert_string_equal(s,
+        "domeblend-trace 1\n"
+        "board A 0x300 64 48\n"
+        "board B 0x310 33 17\n"
+        "w 0x0300 0x40\n"
+        "w 0x0301 0x00\n"
+        "w 0x0302 0x03\n"
+        "w 0x0303 0x00\n"
+        "w 0x0304 0x07\n"
+        "# error 0x0304 board=A bit=ADDR x=64 y=3 xend=0 value=0x07: "
+        "DATA write: X 64 past the raster (W 64)\n"
+        "r 0x0304 0xFF\n"
+        "# error 0x0304 board=A bit=ADDR x=64 y=3 xend=0 value=0xFF: "
+        "DATA read: X 64 past the raster (W 64)\n"
+        "w 0x031E 0x00\n"
+        "# error 0x031E board=B bit=RO x=0 y=0 xend=0 value=0x00: write to read-only ID\n"
+        "w 0x0300 0x02\n"
+        "w 0x0304 0x05\n"
+        "w 0x0305 0x01\n"
+        "w 0x0306 0x00\n"
+        "w 0x0307 0x66\n"
+        "# error 0x0307 board=A bit=SPAN x=3 y=3 xend=1 value=0x66: FILL: XEND 1 before X 3\n"
+        "w 0x0320 0x01\n"
+        "w 0x031D 0x84\n"
+        "# error 0x031D board=B bit=CTRL x=0 y=0 xend=0 value=0x84: "
+        "CTRL 0x84: bits outside 0x03\n");
+
+    /* Replay ignores the comments, rebuilds the same boards, and relays
+     * each cause with the line of its access. */
+    rewind(f);
+    trace_replay *r = new_replay();
+    relayed rl = {0};
+    db_error e;
+    if (trace_replay_file(f, r, relay_record, &rl, &e) != DB_OK)
+        fail_msg("replay: line %ld: %s", e.line, e.msg);
+    for (int i = 0; i < NBOARDS; i++) {
+        assert_same_board(&gc[i], &r->gc[i]);
+        assert_null(r->gc[i].error_hook);
+    }
+    static const struct { long line; const char *board, *cause; } want[] = {
+        {8, "A", "DATA write: X 64 past the raster (W 64)"},
+        {10, "A", "DATA read: X 64 past the raster (W 64)"},
+        {12, "B", "write to read-only ID"},
+        {18, "A", "FILL: XEND 1 before X 3"},
+        {21, "B", "CTRL 0x84: bits outside 0x03"},
+    };
+    assert_int_equal(rl.n, 5);
+    for (int i = 0; i < 5; i++) {
+        assert_int_equal(rl.line[i], want[i].line);
+        assert_string_equal(rl.board[i], want[i].board);
+        assert_string_equal(rl.cause[i], want[i].cause);
+    }
+    /* Every comment line is a line of the trace: the access before it. */
+    char *p = s;
+    for (long ln = 1, k = 0; *p; ln++) {
+        if (!strncmp(p, "# error", 7))
+            assert_int_equal(ln - 1, want[k++].line);
+        p = strchr(p, '\n') + 1;
+    }
+    free(s);
+    trace_replay_free(r);
+    free(r);
+    fclose(f);
+    for (int i = 0; i < NBOARDS; i++)
+        gc_free(&gc[i]);
+    free(bus);
+}
+
+/* Removes the "# error" lines of s in place. */
+static void strip_error_comments(char *s)
+{
+    char *out = s;
+    for (char *p = s; *p;) {
+        char *nl = strchr(p, '\n');
+        size_t n = nl ? (size_t)(nl - p) + 1 : strlen(p);
+        if (strncmp(p, "# error ", 8) != 0) {
+            memmove(out, p, n);
+            out += n;
+        }
+        p += n;
+    }
+    *out = '\0';
+}
+
+/* On random traffic full of invalid accesses, the writer's trace is the
+ * plain sink's byte for byte plus exactly one comment per error, and its
+ * replay relays exactly those errors. */
+static void test_writer_trace_is_the_plain_trace_plus_one_comment_per_error(void **state)
+{
+    (void)state;
+    isa_bus *bus = malloc(sizeof *bus), *plain_bus = malloc(sizeof *plain_bus);
+    assert_non_null(bus);
+    assert_non_null(plain_bus);
+    gc_board gc[NBOARDS], plain_gc[NBOARDS];
+    trace_writer w;
+    FILE *f = tmpfile(), *pf = tmpfile();
+    assert_non_null(f);
+    assert_non_null(pf);
+    writer_rig(bus, gc, &w, f);
+    isa_bus_init(plain_bus);
+    assert_int_equal(trace_write_head(pf, rand_decl, NBOARDS, NULL), DB_OK);
+    isa_bus_set_trace(plain_bus, trace_sink_file, pf);
+    for (int i = 0; i < NBOARDS; i++) {
+        assert_int_equal(gc_init(&plain_gc[i], rand_decl[i].w, rand_decl[i].h, NULL), DB_OK);
+        assert_int_equal(gc_attach(&plain_gc[i], plain_bus, rand_decl[i].base, rand_decl[i].name), 0);
+    }
+    hwt_rng g = {0xC0FFEEull}, g2 = g;
+    for (int k = 0; k < 20000; k++) {
+        rand_access(&g, bus, &rand_decl[hwt_below(&g, NBOARDS)]);
+        rand_access(&g2, plain_bus, &rand_decl[hwt_below(&g2, NBOARDS)]);
+    }
+    char *s = slurp(f), *plain = slurp(pf);
+    uint64_t errors = gc[0].stats.errors + gc[1].stats.errors, comments = 0;
+    assert_true(errors > 500);
+    for (const char *p = s; (p = strstr(p, "\n# error ")) != NULL; p++)
+        comments++;
+    assert_int_equal(comments, errors);
+    strip_error_comments(s);
+    assert_string_equal(s, plain);
+
+    rewind(f);
+    trace_replay *r = new_replay();
+    relayed rl = {0};
+    assert_int_equal(trace_replay_file(f, r, relay_record, &rl, NULL), DB_OK);
+    assert_int_equal(rl.total, errors);
+    for (int i = 0; i < NBOARDS; i++)
+        assert_same_board(&gc[i], &r->gc[i]);
+    free(s);
+    free(plain);
+    trace_replay_free(r);
+    free(r);
+    fclose(f);
+    fclose(pf);
+    for (int i = 0; i < NBOARDS; i++) {
+        gc_free(&gc[i]);
+        gc_free(&plain_gc[i]);
+    }
+    free(bus);
+    free(plain_bus);
 }
 
 static void test_replay_counts_read_mismatches_and_first_line(void **state)
@@ -410,7 +609,7 @@ static void test_replay_rejects_nul_byte(void **state)
     rewind(f);
     trace_replay *r = new_replay();
     db_error e;
-    assert_int_equal(trace_replay_file(f, r, &e), DB_ERR_INPUT);
+    assert_int_equal(trace_replay_file(f, r, NULL, NULL, &e), DB_ERR_INPUT);
     assert_int_equal(e.line, 4);
     assert_string_equal(e.msg, "NUL byte in line");
     assert_int_equal(r->nboards, 0);
@@ -484,6 +683,8 @@ int main(void)
         cmocka_unit_test(test_write_head_declares_every_board),
         cmocka_unit_test(test_sink_writes_one_line_per_access_like_printf),
         cmocka_unit_test(test_long_random_trace_replays_exactly),
+        cmocka_unit_test(test_writer_comments_each_invalid_access_right_after_it),
+        cmocka_unit_test(test_writer_trace_is_the_plain_trace_plus_one_comment_per_error),
         cmocka_unit_test(test_replay_counts_read_mismatches_and_first_line),
         cmocka_unit_test(test_replay_counts_mismatches_per_board),
         cmocka_unit_test(test_replay_ignores_comments_blank_lines_and_crlf),

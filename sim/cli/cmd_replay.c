@@ -8,8 +8,12 @@
  *
  * A trace from a real board whose reads differ from what the model returns
  * is still a complete replay (the writes decide what memory holds), so read
- * mismatches are a warning on stderr, not a failure: exit 0. A trace that
- * cannot be parsed is bad input: "domeblend: TRACE:LINE: message", exit 2.
+ * mismatches are a warning on stderr, not a failure: exit 0. So are invalid
+ * accesses: each one's cause goes to stderr as
+ * "domeblend: TRACE:LINE: board NAME: CAUSE" (the first REPLAY_CAUSES_SHOWN,
+ * then a count), so a bring-up engineer sees why the board's STATUS is set.
+ * A trace that cannot be parsed is bad input: "domeblend: TRACE:LINE:
+ * message", exit 2.
  */
 #include "sim/cli/cmd.h"
 
@@ -23,6 +27,7 @@
 #include "sim/io/png.h"
 
 #define REPLAY_DEFAULT_DIR "out"
+#define REPLAY_CAUSES_SHOWN 10  /* invalid accesses explained on stderr */
 
 static const char replay_usage[] =
     "usage: domeblend replay TRACE [-o DIR]\n"
@@ -38,9 +43,24 @@ static const char replay_usage[] =
     "Exit status: 0 replayed (read mismatches only warn), 2 bad trace or\n"
     "usage, 3 a PNG could not be written.\n";
 
-/* Replays the trace at path ('-': stdin) into *r. EXIT_OK, or a message and
- * EXIT_BAD_INPUT (missing or bad trace) / EXIT_IO (unreadable, out of
- * memory). */
+/* The invalid accesses of one replay, for stderr. */
+typedef struct {
+    const char *path;
+    unsigned long long seen;
+} replay_causes;
+
+/* A trace_replay_error_fn: the first REPLAY_CAUSES_SHOWN causes, each
+ * naming the trace line of its access. */
+static void replay_print_cause(void *ctx, long line, const char *board, const gc_error_info *e)
+{
+    replay_causes *c = ctx;
+    if (c->seen++ < REPLAY_CAUSES_SHOWN)
+        cli_error("%s:%ld: board %s: %s", c->path, line, board, e->cause);
+}
+
+/* Replays the trace at path ('-': stdin) into *r, explaining its invalid
+ * accesses on stderr. EXIT_OK, or a message and EXIT_BAD_INPUT (missing or
+ * bad trace) / EXIT_IO (unreadable, out of memory). */
 static int replay_load(const char *path, trace_replay *r)
 {
     int is_stdin = !strcmp(path, "-");
@@ -58,9 +78,13 @@ static int replay_load(const char *path, trace_replay *r)
         return EXIT_BAD_INPUT;
     }
     db_error err;
-    db_status rs = trace_replay_file(f, r, &err);
+    replay_causes causes = {path, 0};
+    db_status rs = trace_replay_file(f, r, replay_print_cause, &causes, &err);
     if (!is_stdin)
         fclose(f);
+    if (causes.seen > REPLAY_CAUSES_SHOWN)
+        cli_error("%s: %llu more invalid access(es) not shown", path,
+                  causes.seen - REPLAY_CAUSES_SHOWN);
     if (rs != DB_OK) {
         if (err.line > 0)
             cli_error("%s:%ld: %s", path, err.line, err.msg);

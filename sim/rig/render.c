@@ -1,8 +1,6 @@
 /* sim/render.c — one blend of a scene into emulated boards (sim/render.h). */
 #include "sim/rig/render.h"
 
-#include "hw/trace.h"
-
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -50,8 +48,12 @@ int render_rig_open(render_rig *r, const scene *s, const render_opts *o,
             return -1;
         }
     }
-    if (o->trace)
-        isa_bus_set_trace(&r->bus, trace_sink_file, o->trace);
+    if (o->trace) {
+        trace_writer_init(&r->trace, o->trace, &r->bus);
+        isa_bus_set_trace(&r->bus, trace_writer_sink, &r->trace);
+        for (int c = 0; c < r->nboards; c++)
+            gc_set_error_hook(&r->gc[c], trace_writer_error, &r->trace);
+    }
     for (int c = 0; c < s->nch; c++) {
         db_error e;
         drv_board *d = &r->drv[c];

@@ -13,6 +13,7 @@
 #include "driver/driver.h"
 #include "hw/gc.h"
 #include "hw/isa.h"
+#include "hw/trace.h"
 #include "sim/optics/scenegen.h"
 
 /* Where the gain lives (docs/driver.md, "Palette-shaped ramps"). */
@@ -38,6 +39,7 @@ typedef struct {
     render_figures fig[SCENE_MAX_CHANNELS];
     blend_plan plan;        /* scratch, reused between channels */
     uint8_t *direct;        /* scratch w*h: the direct-fill oracle */
+    trace_writer trace;     /* with opts.trace: the bus trace and its error comments */
 } render_rig;
 
 typedef struct {
@@ -45,13 +47,15 @@ typedef struct {
     render_gain gain;
     int override_method;    /* 1: use method below instead of the scene's */
     blend_method method;
-    FILE *trace;            /* bus trace sink, or NULL */
+    FILE *trace;            /* bus trace sink (head already written), or NULL */
     int has_timing;         /* 1: use timing below, else GC_TIMING_DEFAULT */
     gc_timing timing;       /* the modeled ISA time (docs/registers.md) */
 } render_opts;
 
 /* Seats one board per channel of s on a fresh bus (ports from the scene),
- * opens the drivers, loads the palettes. 0, or -1 with err. */
+ * opens the drivers, loads the palettes. With o->trace, every bus access
+ * from here on is traced, and an invalid one is followed by its cause as a
+ * comment (trace_writer). 0, or -1 with err. */
 int render_rig_open(render_rig *r, const scene *s, const render_opts *o,
                     char *err, size_t errlen);
 void render_rig_close(render_rig *r);

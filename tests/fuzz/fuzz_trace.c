@@ -4,8 +4,16 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "hw/trace.h"
+
+/* The replay's error relay runs too: every cause is a string in bounds. */
+static void fuzz_trace_on_error(void *ctx, long line, const char *board, const gc_error_info *e)
+{
+    size_t *n = ctx;
+    *n += strlen(board) + strlen(e->cause) + (line > 0);
+}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -15,7 +23,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!f)
         return 0;
     trace_replay r;
-    if (trace_replay_file(f, &r, NULL) == DB_OK)
+    size_t n = 0;
+    if (trace_replay_file(f, &r, fuzz_trace_on_error, &n, NULL) == DB_OK)
         trace_replay_free(&r);
     fclose(f);
     return 0;
