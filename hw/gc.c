@@ -266,7 +266,8 @@ void gc_io_write(void *dev, uint16_t offset, uint8_t value)
     case GC_REG_PALDATA: gc_pal_write(gc, value); break;
     case GC_REG_PALRIDX: gc->pal_ridx = value; gc->pal_rcomp = 0; break;
     case GC_REG_CTRL:    gc_ctrl_write(gc, value); break;
-    default:             gc_error(gc, GC_ST_RO, offset, 'w', value); break; /* STATUS ERRCNT ID RSVD */
+    default:             /* STATUS ERRCNT ID RSVD */
+                         gc_error(gc, GC_ST_RO, offset, 'w', value); break;
     }
 }
 

@@ -236,7 +236,8 @@ static db_status trace_parse_dim(const trace_reader *rd, const char *what, const
 {
     unsigned long v;
     if (trace_parse_dec(s, &v) != DB_OK)
-        return TRACE_BAD(err, rd->lineno, "bad %s '" TRACE_TOK_SHOW "': expected a number", what, s);
+        return TRACE_BAD(err, rd->lineno, "bad %s '" TRACE_TOK_SHOW "': expected a number", what,
+                         s);
     if (v < 1 || v > GC_MAX_DIM)
         return TRACE_BAD(err, rd->lineno, "%s " TRACE_TOK_SHOW " out of range 1..%d", what, s,
                          GC_MAX_DIM);
@@ -257,7 +258,8 @@ static db_status trace_add_board(trace_reader *rd, trace_replay *r, db_error *er
                          name, ISA_NAME_MAX - 1);
     unsigned long base;
     if (trace_parse_hex(rd->tok[2], &base) != DB_OK)
-        return TRACE_BAD(err, ln, "bad base port '" TRACE_TOK_SHOW "': expected 0xPPPP", rd->tok[2]);
+        return TRACE_BAD(err, ln, "bad base port '" TRACE_TOK_SHOW "': expected 0xPPPP",
+                         rd->tok[2]);
     if (base > 0xFFFFul)
         return TRACE_BAD(err, ln, "port " TRACE_TOK_SHOW " out of range", rd->tok[2]);
     if (base + GC_PORT_COUNT > ISA_PORT_SPACE)

@@ -449,7 +449,8 @@ static void test_replay_explains_invalid_accesses_on_stderr(void **state)
     cli_result r;
     CLI_RUN(&r, "replay", trace, "-o", dir);
     assert_int_equal(r.status, 0);
-    cli_check_contains(r.out, "board=A port=0x300 raster=8x4 accesses=15 read_mismatches=0 errors=12\n");
+    cli_check_contains(r.out,
+                       "board=A port=0x300 raster=8x4 accesses=15 read_mismatches=0 errors=12\n");
     size_t n = (size_t)snprintf(want, sizeof want,
                                 "domeblend: %s:4: board A: DATA write: X 8 past the raster (W 8)\n",
                                 trace);

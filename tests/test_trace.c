@@ -384,7 +384,8 @@ static void test_writer_trace_is_the_plain_trace_plus_one_comment_per_error(void
     isa_bus_set_trace(plain_bus, trace_sink_file, pf);
     for (int i = 0; i < NBOARDS; i++) {
         assert_int_equal(gc_init(&plain_gc[i], rand_decl[i].w, rand_decl[i].h, NULL), DB_OK);
-        assert_int_equal(gc_attach(&plain_gc[i], plain_bus, rand_decl[i].base, rand_decl[i].name), 0);
+        assert_int_equal(gc_attach(&plain_gc[i], plain_bus, rand_decl[i].base, rand_decl[i].name),
+                         0);
     }
     hwt_rng g = {0xC0FFEEull}, g2 = g;
     for (int k = 0; k < 20000; k++) {

@@ -3,7 +3,6 @@
  * through the driver, dump video memory as PNG, show the multiplier output,
  * the dome and the seam, and print the figures (docs/cli.md, "render").
  */
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

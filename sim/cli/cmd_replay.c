@@ -3,8 +3,9 @@
  * that a bus trace declares, replays every access into them and dumps each
  * board's video memory and palette as DIR/NAME.png (docs/cli.md, "replay").
  * A trace replays on its own and reproduces video memory and palette
- * exactly (docs/registers.md, "Trace"), so `domeblend diff` of a render's dump against the
- * replay of its --trace is the end-to-end check of the bus model.
+ * exactly (docs/registers.md, "Trace"), so `domeblend diff` of a render's
+ * dump against the replay of its --trace is the end-to-end check of the
+ * bus model.
  *
  * A trace from a real board whose reads differ from what the model returns
  * is still a complete replay (the writes decide what memory holds), so read
