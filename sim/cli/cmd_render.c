@@ -1,7 +1,7 @@
 /*
  * sim/cli/cmd_render.c — `domeblend render`: blend a scene into emulated boards
  * through the driver, dump video memory as PNG, show the multiplier output,
- * the dome and the seam, and print the figures(docs/cli.md).
+ * the dome and the seam, and print the figures (docs/cli.md, "render").
  */
 #include <errno.h>
 #include <stdio.h>
@@ -286,8 +286,9 @@ static int write_trace_head(const render_args *a, const scene *s, FILE *f)
         decl[c].w = s->w;
         decl[c].h = s->h;
     }
-    if (trace_write_head(f, decl, s->nch) != 0) {
-        cli_error("%s: %s", a->trace, strerror(errno));
+    db_error e;
+    if (trace_write_head(f, decl, s->nch, &e) != DB_OK) {
+        cli_error("%s: %s", a->trace, e.msg);
         return EXIT_IO;
     }
     return EXIT_OK;
