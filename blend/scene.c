@@ -1,6 +1,6 @@
 /*
- * blend/scene.c — scene files, version 1 (design section 4; the format and
- * every limit are written out in docs/scene-format.md).
+ * blend/scene.c — scene files, version 1 (docs/scene-format.md writes out the
+ * format and every limit).
  *
  * The parser works line by line on a caller's buffer: each line is copied
  * into a bounded local buffer, cut at '#', split on blanks, and dispatched
@@ -11,6 +11,8 @@
  * and zeroed: the caller owns nothing and scene_free() stays safe.
  */
 #include "blend/scene.h"
+
+#include "base/names.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -32,7 +34,7 @@
 #define PORT_STEP        0x10
 #define PORT_MIN         0x100
 #define PORT_MAX         0xFFF0
-#define MIN_ROWS         4      /* design 4: a channel needs at least 4 rows */
+#define MIN_ROWS         4      /* docs/scene-format.md, "channel" */
 #define QUOTE_MAX        32     /* bytes of a bad token quoted in a message */
 
 /* ---- parser state */
@@ -261,17 +263,23 @@ static int st_ramp(parser *p)
     const char *kind = field(p, 1, "kind");
     if (!kind)
         return -1;
+    if (scene_ramp_from_name(kind, &r.kind) != 0) {
+        char q[QUOTE_MAX + 8], names[64];
+        quote_token(kind, q, sizeof q);
+        db_names_join(scene_ramp_names, ", ", ", ", names, sizeof names);
+        return fail(p, "ramp", NULL, "unknown ramp '%s' (%s)", q, names);
+    }
     int n = 2;
-    if (strcmp(kind, "linear") == 0) {
-        r.kind = BLEND_RAMP_LINEAR;
-    } else if (strcmp(kind, "offset") == 0) {
+    switch (r.kind) {
+    case BLEND_RAMP_LINEAR:
+        break;
+    case BLEND_RAMP_OFFSET:
         /* K0 against kmax is checked at the end: kmax may come later. */
-        r.kind = BLEND_RAMP_OFFSET;
         if (get_real(p, 2, "K0", &RANGE_K0, &r.k0) != 0)
             return -1;
         n = 3;
-    } else if (strcmp(kind, "power") == 0) {
-        r.kind = BLEND_RAMP_POWER;
+        break;
+    case BLEND_RAMP_POWER: {
         if (get_real(p, 2, "P", &RANGE_POWER, &r.p) != 0)
             return -1;
         const char *g = field(p, 3, "gamma");
@@ -287,17 +295,15 @@ static int st_ramp(parser *p)
                 return -1;
             n = 7;
         }
-    } else if (strcmp(kind, "smooth") == 0) {
-        r.kind = BLEND_RAMP_SMOOTH;
+        break;
+    }
+    case BLEND_RAMP_SMOOTH:
         if (p->nf > 2 && strcmp(p->f[2], "gamma") == 0) {
             if (get_gamma(p, 2, &r.gamma) != 0)
                 return -1;
             n = 4;
         }
-    } else {
-        char q[QUOTE_MAX + 8];
-        quote_token(kind, q, sizeof q);
-        return fail(p, "ramp", NULL, "unknown ramp '%s' (linear, offset, power, smooth)", q);
+        break;
     }
     if (no_more(p, n) != 0)
         return -1;
@@ -307,19 +313,15 @@ static int st_ramp(parser *p)
 
 static int st_method(parser *p)
 {
-    static const blend_method methods[] = {BLEND_QUADRANT, BLEND_OCTANT, BLEND_NORMAL};
     const char *m = field(p, 1, "name");
     if (!m)
         return -1;
-    for (size_t i = 0; i < sizeof methods / sizeof methods[0]; i++) {
-        if (strcmp(m, scene_method_name(methods[i])) == 0) {
-            p->s->method = methods[i];
-            return no_more(p, 2);
-        }
-    }
-    char q[QUOTE_MAX + 8];
+    if (scene_method_from_name(m, &p->s->method) == 0)
+        return no_more(p, 2);
+    char q[QUOTE_MAX + 8], names[64];
     quote_token(m, q, sizeof q);
-    return fail(p, "method", NULL, "unknown method '%s' (quadrant, octant, normal)", q);
+    db_names_join(scene_method_names, ", ", ", ", names, sizeof names);
+    return fail(p, "method", NULL, "unknown method '%s' (%s)", q, names);
 }
 
 static int st_response(parser *p)
@@ -387,7 +389,8 @@ static int check_name(parser *p, const char *name)
     return 0;
 }
 
-/* "0x" hex or decimal digits, then the board's port rules (design 2). */
+/* "0x" hex or decimal digits, then the board's port rules
+ * (docs/scene-format.md, "channel"). */
 static int get_port(parser *p, int i, int *out)
 {
     const char *t = field(p, i, "port");
@@ -821,23 +824,45 @@ void scene_channel_input(const scene *s, int c, blend_pt *pts, blend_channel *ch
     };
 }
 
+const char *const scene_method_names[] = {
+    [BLEND_QUADRANT] = "quadrant",
+    [BLEND_OCTANT] = "octant",
+    [BLEND_NORMAL] = "normal",
+    NULL,
+};
+
+const char *const scene_ramp_names[] = {
+    [BLEND_RAMP_LINEAR] = "linear",
+    [BLEND_RAMP_OFFSET] = "offset",
+    [BLEND_RAMP_POWER] = "power",
+    [BLEND_RAMP_SMOOTH] = "smooth",
+    NULL,
+};
+
 const char *scene_method_name(blend_method m)
 {
-    switch (m) {
-    case BLEND_QUADRANT: return "quadrant";
-    case BLEND_OCTANT: return "octant";
-    case BLEND_NORMAL: return "normal";
-    }
-    return "unknown";
+    return db_name_of(scene_method_names, (int)m);
 }
 
 const char *scene_ramp_name(blend_ramp_kind k)
 {
-    switch (k) {
-    case BLEND_RAMP_LINEAR: return "linear";
-    case BLEND_RAMP_OFFSET: return "offset";
-    case BLEND_RAMP_POWER: return "power";
-    case BLEND_RAMP_SMOOTH: return "smooth";
-    }
-    return "unknown";
+    return db_name_of(scene_ramp_names, (int)k);
+}
+
+int scene_method_from_name(const char *name, blend_method *m)
+{
+    int v = db_name_find(scene_method_names, name);
+    if (v < 0)
+        return -1;
+    *m = (blend_method)v;
+    return 0;
+}
+
+int scene_ramp_from_name(const char *name, blend_ramp_kind *k)
+{
+    int v = db_name_find(scene_ramp_names, name);
+    if (v < 0)
+        return -1;
+    *k = (blend_ramp_kind)v;
+    return 0;
 }

@@ -1,6 +1,6 @@
 /*
- * blend/scene.h — scene files, version 1 (design section 4,
- * docs/scene-format.md). Parsed from a buffer: no I/O here.
+ * blend/scene.h — scene files, version 1 (docs/scene-format.md). Parsed from
+ * a buffer: no I/O here.
  */
 #ifndef DOMEBLEND_BLEND_SCENE_H
 #define DOMEBLEND_BLEND_SCENE_H
@@ -69,8 +69,20 @@ int scene_channel_port(const scene *s, int c);
  * outer), which ch then points into. */
 void scene_channel_input(const scene *s, int c, blend_pt *pts, blend_channel *ch);
 
-/* Names for the keywords (for messages and JSON). */
+/* The keywords of the methods and ramps (docs/scene-format.md), indexed by
+ * value, NULL after the last: the one table of these names that scene
+ * files, options, messages and JSON output spell them from. */
+extern const char *const scene_method_names[];
+extern const char *const scene_ramp_names[];
+
+/* The keyword of m or k ("quadrant", "linear"), "unknown" for a value that
+ * is none. */
 const char *scene_method_name(blend_method m);
 const char *scene_ramp_name(blend_ramp_kind k);
+
+/* The method or ramp a keyword names: 0 and *m or *k set, or -1 (nothing
+ * set) when it names none. */
+int scene_method_from_name(const char *name, blend_method *m);
+int scene_ramp_from_name(const char *name, blend_ramp_kind *k);
 
 #endif

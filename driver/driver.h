@@ -22,6 +22,16 @@ typedef enum {
     DRV_POKE_AUTO       /* the cheaper correct choice per run */
 } drv_poke_mode;
 
+/* The poke modes' names ("span", "pixel", "auto"; docs/driver.md), indexed
+ * by value, NULL after the last. */
+extern const char *const drv_poke_names[];
+
+/* The name of m, "unknown" for a value that is none. */
+const char *drv_poke_name(drv_poke_mode m);
+
+/* The mode a name names: 0 and *m set, or -1 (nothing set). */
+int drv_poke_from_name(const char *name, drv_poke_mode *m);
+
 /* Bus cost of an apply (or of everything since drv_cost_clear). */
 typedef struct {
     uint64_t bus_writes, bus_reads;

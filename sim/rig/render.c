@@ -1,12 +1,33 @@
 /* sim/render.c — one blend of a scene into emulated boards (sim/render.h). */
 #include "sim/rig/render.h"
 
+#include "base/names.h"
 #include "hw/trace.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+const char *const render_gain_names[] = {
+    [GAIN_IN_MEMORY] = "memory",
+    [GAIN_IN_PALETTE] = "palette",
+    NULL,
+};
+
+const char *render_gain_name(render_gain g)
+{
+    return db_name_of(render_gain_names, (int)g);
+}
+
+int render_gain_from_name(const char *name, render_gain *g)
+{
+    int v = db_name_find(render_gain_names, name);
+    if (v < 0)
+        return -1;
+    *g = (render_gain)v;
+    return 0;
+}
 
 double render_now_us(void)
 {

@@ -21,6 +21,16 @@ typedef enum {
     GAIN_IN_PALETTE         /* video memory holds band position; ramp palette */
 } render_gain;
 
+/* The names of the gain placements ("memory", "palette"), indexed by value,
+ * NULL after the last. */
+extern const char *const render_gain_names[];
+
+/* The name of g, "unknown" for a value that is none. */
+const char *render_gain_name(render_gain g);
+
+/* The placement a name names: 0 and *g set, or -1 (nothing set). */
+int render_gain_from_name(const char *name, render_gain *g);
+
 typedef struct {
     uint64_t band_px;       /* pixels strictly between 0 and kmax */
     blend_stats plan;       /* eval_px, runs, ... */
