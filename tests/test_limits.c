@@ -1,6 +1,6 @@
 /*
- * tests/test_limits.c — hostile input and failure paths end to end (issue 7),
- * through the domeblend binary as a user runs it:
+ * tests/test_limits.c — hostile input and failure paths end to end
+ * (docs/errors.md), through the domeblend binary as a user runs it:
  *   - a 16384 x 16384 raster renders end to end;
  *   - larger rasters, a fifth channel, two channels on one port are refused
  *     (exit 2, FILE:LINE) before anything is allocated for them;
@@ -716,11 +716,11 @@ static const error_case error_cases[] = {
     {"cli", NULL, 0, 0, 0, {NULL}, 2, "usage: domeblend render SCENE [-o DIR]"},
     {"cli", NULL, 0, 0, 0, {"frobnicate"}, 2, "domeblend: unknown command 'frobnicate'"},
     {"cli", NULL, 0, 0, 0, {"--frobnicate"}, 2, "domeblend: unknown option '--frobnicate'"},
-    {"cli", NULL, 0, 0, 0, {"render"}, 2, "domeblend: render: no SCENE given (domeblend render --help)"},
+    {"cli", NULL, 0, 0, 0, {"render"}, 2, "domeblend: render: no SCENE given (see domeblend render --help)"},
     {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "--bogus"}, 2,
-     "domeblend: render: unknown option '--bogus'"},
+     "domeblend: render: unknown option '--bogus' (see domeblend render --help)"},
     {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "extra"}, 2,
-     "domeblend: render: unexpected argument 'extra'"},
+     "domeblend: render: unexpected argument 'extra' (see domeblend render --help)"},
     {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "-o"}, 2, "domeblend: render: -o needs a value"},
     {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "--poke", "fast"}, 2,
      "domeblend: render: --poke: 'fast' is not span, pixel or auto"},
@@ -730,10 +730,15 @@ static const error_case error_cases[] = {
      "domeblend: render: --gain: 'light' is not memory or palette"},
     {"cli", NULL, MK_SCENE, MK_SCENE32, 0, {"render", "FILE", "--from", "OTHER", "-o", "OUT"}, 2,
      "domeblend: FILE: --from OTHER: the scenes must have the same raster and channels"},
-    {"cli", NULL, 0, 0, 0, {"gen", "--raster", "1"}, 2, "domeblend: --raster: 1 is out of range 2..16384"},
-    {"cli", NULL, 0, 0, 0, {"gen", "--raster", "abc"}, 2, "domeblend: --raster: 'abc' is not a whole number"},
-    {"cli", NULL, 0, 0, 0, {"replay"}, 2, "domeblend: replay: missing arguments (see domeblend replay --help)"},
-    {"cli", NULL, 0, 0, 0, {"replay", "a", "b"}, 2, "domeblend: replay: too many arguments ('b')"},
+    {"cli", NULL, 0, 0, 0, {"gen", "--raster", "1"}, 2, "domeblend: gen: --raster: 1 is out of range 2..16384"},
+    {"cli", NULL, 0, 0, 0, {"gen", "--raster", "abc"}, 2, "domeblend: gen: --raster: 'abc' is not a whole number"},
+    {"cli", NULL, 0, 0, 0, {"gen", "--raster", "99999999999999999999"}, 2,
+     "domeblend: gen: --raster: 99999999999999999999 is out of range 2..16384"},
+    {"cli", NULL, 0, 0, 0, {"gen", "--fov", "360"}, 2, "domeblend: gen: --fov: 360 is out of range 1..359.999999"},
+    {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "--timing"}, 2,
+     "domeblend: render: --timing needs IO_US,FILL_PX_US"},
+    {"cli", NULL, 0, 0, 0, {"replay"}, 2, "domeblend: replay: no TRACE given (see domeblend replay --help)"},
+    {"cli", NULL, 0, 0, 0, {"replay", "a", "b"}, 2, "domeblend: replay: unexpected argument 'b' (see domeblend replay --help)"},
     {"cli", NULL, 0, 0, 0, {"diff", "--x", "a", "b"}, 2,
      "domeblend: diff: unknown option '--x' (see domeblend diff --help)"},
     {"cli", NULL, 0, 0, 0, {"replay", "t", "-o"}, 2, "domeblend: replay: -o needs a folder"},

@@ -1,4 +1,4 @@
-/* sim/cli.c — what the subcommands share: messages, files, numbers. */
+/* sim/cli/cli.c — what the subcommands share: messages, files, numbers. */
 #include "sim/cli/cmd.h"
 #include "sim/io/file.h"
 
@@ -44,38 +44,139 @@ int cli_load_scene(const char *path, scene *s)
     return EXIT_OK;
 }
 
-int cli_parse_int(const char *opt, const char *text, long lo, long hi, long *out)
+int cli_parse_int(const char *cmd, const char *opt, const char *text, long lo, long hi,
+                  long *out)
 {
     char *end;
     errno = 0;
-    long v = strtol(text ? text : "", &end, 0);
-    if (!text || !*text || *end || errno) {
-        cli_error("%s: '%s' is not a whole number", opt, text ? text : "");
+    long v = strtol(text, &end, 0);
+    if (end == text || *end || (errno && errno != ERANGE)) {
+        cli_error("%s: %s: '%s' is not a whole number", cmd, opt, text);
         return -1;
     }
-    if (v < lo || v > hi) {
-        cli_error("%s: %ld is out of range %ld..%ld", opt, v, lo, hi);
+    /* Digits too many for a long are a number out of range, not a typo. */
+    if (errno == ERANGE || v < lo || v > hi) {
+        cli_error("%s: %s: %s is out of range %ld..%ld", cmd, opt, text, lo, hi);
         return -1;
     }
     *out = v;
     return 0;
 }
 
-int cli_parse_double(const char *opt, const char *text, double lo, double hi, double *out)
+/* x as the shortest decimal that reads back as x ("0.087890625", not the
+ * "0.0878906" of %g), so a range never looks as if it held what it refused;
+ * whole numbers without an exponent (90, not 9e+01). */
+static const char *exact(double x, char *buf, size_t cap)
+{
+    int prec = 1;
+    for (; prec < 17; prec++) {
+        snprintf(buf, cap, "%.*g", prec, x);
+        if (strtod(buf, NULL) == x)
+            break;
+    }
+    while (prec < 17 && strstr(buf, "e+"))
+        snprintf(buf, cap, "%.*g", ++prec, x);
+    return buf;
+}
+
+int cli_parse_double(const char *cmd, const char *opt, const char *text, double lo, double hi,
+                     double *out)
 {
     char *end;
     errno = 0;
-    double v = strtod(text ? text : "", &end);
-    if (!text || !*text || *end || errno || !isfinite(v)) {
-        cli_error("%s: '%s' is not a number", opt, text ? text : "");
+    double v = strtod(text, &end);
+    /* "inf" and "nan" as typed are not numbers; digits past DBL_MAX
+     * (ERANGE, +-HUGE_VAL) are a number out of range. */
+    int overflow = errno == ERANGE && isinf(v);
+    if (end == text || *end || isnan(v) || (isinf(v) && !overflow)) {
+        cli_error("%s: %s: '%s' is not a number", cmd, opt, text);
         return -1;
     }
-    if (v < lo || v > hi) {
-        cli_error("%s: %g is out of range %g..%g", opt, v, lo, hi);
+    if (overflow || v < lo || v > hi) {
+        char a[32], b[32];
+        cli_error("%s: %s: %s is out of range %s..%s", cmd, opt, text, exact(lo, a, sizeof a),
+                  exact(hi, b, sizeof b));
         return -1;
     }
     *out = v;
     return 0;
+}
+
+/* The one comma-list parser: splits text into nmin..nmax parts and hands
+ * each to parse_one (part k of text). 0, or -1 after a message. */
+typedef int (*list_part_fn)(const char *cmd, const char *opt, const char *part, int k,
+                            void *ctx);
+
+static int parse_list(const char *cmd, const char *opt, const char *text, int nmin, int nmax,
+                      const char *what, list_part_fn parse_one, void *ctx, int *n)
+{
+    int parts = 1;
+    for (const char *c = text; (c = strchr(c, ',')) != NULL; c++)
+        parts++;
+    if (parts < nmin || parts > nmax) {
+        if (nmin == nmax)
+            cli_error("%s: %s: '%s' is not %s", cmd, opt, text, what);
+        else
+            cli_error("%s: %s: '%s' has more than %d values", cmd, opt, text, nmax);
+        return -1;
+    }
+    const char *part = text;
+    for (int k = 0; k < parts; k++) {
+        size_t len = strcspn(part, ",");
+        char buf[256];
+        if (len >= sizeof buf) {
+            cli_error("%s: %s: value too long", cmd, opt);
+            return -1;
+        }
+        memcpy(buf, part, len);
+        buf[len] = '\0';
+        if (parse_one(cmd, opt, buf, k, ctx) != 0)
+            return -1;
+        part += len + 1;
+    }
+    *n = parts;
+    return 0;
+}
+
+typedef struct {
+    double lo, hi;
+    double *v;
+} doubles_ctx;
+
+static int one_double(const char *cmd, const char *opt, const char *part, int k, void *ctx)
+{
+    doubles_ctx *c = ctx;
+    return cli_parse_double(cmd, opt, part, c->lo, c->hi, &c->v[k]);
+}
+
+int cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n,
+                      const char *what, double lo, double hi, double *v)
+{
+    doubles_ctx c = {lo, hi, v};
+    int got;
+    return parse_list(cmd, opt, text, n, n, what, one_double, &c, &got);
+}
+
+typedef struct {
+    long lo, hi;
+    int *v;
+} ints_ctx;
+
+static int one_int(const char *cmd, const char *opt, const char *part, int k, void *ctx)
+{
+    ints_ctx *c = ctx;
+    long l;
+    if (cli_parse_int(cmd, opt, part, c->lo, c->hi, &l) != 0)
+        return -1;
+    c->v[k] = (int)l;
+    return 0;
+}
+
+int cli_parse_ints(const char *cmd, const char *opt, const char *text, int nmax, long lo,
+                   long hi, int *v, int *n)
+{
+    ints_ctx c = {lo, hi, v};
+    return parse_list(cmd, opt, text, 1, nmax, NULL, one_int, &c, n);
 }
 
 int cli_make_dir(const char *dir)
@@ -92,41 +193,4 @@ int cli_make_dir(const char *dir)
         return -1;
     }
     return 0;
-}
-
-int cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n,
-                      const char *what, double lo, double hi, double *v)
-{
-    char buf[256];
-    if (strlen(text) >= sizeof buf) {
-        cli_error("%s: %s: value too long", cmd, opt);
-        return -1;
-    }
-    strcpy(buf, text);
-    char *part = buf;
-    for (int k = 0; k < n; k++) {
-        char *comma = strchr(part, ',');
-        if ((k < n - 1) != (comma != NULL)) {
-            cli_error("%s: %s: '%s' is not %s", cmd, opt, text, what);
-            return -1;
-        }
-        if (comma)
-            *comma = '\0';
-        if (cli_parse_double(opt, part, lo, hi, &v[k]) != 0)
-            return -1;
-        if (comma)
-            part = comma + 1;
-    }
-    return 0;
-}
-
-int cli_parse_method(const char *opt, const char *text, blend_method *m)
-{
-    for (int k = BLEND_QUADRANT; k <= BLEND_NORMAL; k++)
-        if (strcmp(text, scene_method_name((blend_method)k)) == 0) {
-            *m = (blend_method)k;
-            return 0;
-        }
-    cli_error("%s: '%s' is not quadrant, octant or normal", opt, text);
-    return -1;
 }

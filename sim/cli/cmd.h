@@ -1,5 +1,5 @@
 /*
- * sim/cmd.h — the domeblend subcommands and what they share: exit codes,
+ * sim/cli/cmd.h — the domeblend subcommands and what they share: exit codes,
  * messages, loading a scene file.
  */
 #ifndef DOMEBLEND_SIM_CMD_H
@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "blend/scene.h"
+#include "sim/cli/opts.h"
 
 enum {
     EXIT_OK = 0,
@@ -25,6 +26,10 @@ int cmd_diff(int argc, char **argv);
 int cmd_report(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 
+/* Their command lines (sim/cli/opts.h), for the top-level usage. */
+extern const opts_spec cmd_render_spec, cmd_gen_spec, cmd_replay_spec, cmd_diff_spec,
+    cmd_report_spec, cmd_bench_spec;
+
 /* Prints "domeblend: " + message + newline to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
@@ -33,20 +38,32 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
  * (EXIT_IO when the file cannot be read). */
 int cli_load_scene(const char *path, scene *s);
 
-/* Parses the text of a number option: 0 on success, else prints
- * "domeblend: OPTION: ..." and returns -1. */
-int cli_parse_int(const char *opt, const char *text, long lo, long hi, long *out);
-int cli_parse_double(const char *opt, const char *text, double lo, double hi, double *out);
+/* The value parsers of every option (sim/cli/opts.c): 0 on success, else
+ * "domeblend: CMD: OPT: ..." printed and -1 (a scalar *out untouched, a
+ * list perhaps in part).
+ *
+ * cli_parse_int: a whole number as strtol base 0 reads it (decimal, 0x hex,
+ * leading-0 octal) in lo..hi; "'TEXT' is not a whole number", or "TEXT is
+ * out of range LO..HI" (digits too many for a long included). */
+int cli_parse_int(const char *cmd, const char *opt, const char *text, long lo, long hi,
+                  long *out);
 
-/* Parses n comma-separated numbers in lo..hi ("A,B,C"). 0, else prints
- * "domeblend: CMD: OPTION: 'TEXT' is not WHAT" (or the number's own
- * message) and returns -1. */
+/* A finite number as strtod reads it, in lo..hi: "'TEXT' is not a number",
+ * or "TEXT is out of range LO..HI" with each bound printed as the shortest
+ * decimal that reads back as it (1..359.999999, not 1..360). */
+int cli_parse_double(const char *cmd, const char *opt, const char *text, double lo, double hi,
+                     double *out);
+
+/* Exactly n comma-separated numbers in lo..hi ("A,B,C"): "'TEXT' is not
+ * WHAT" for another count, else each number's own message. */
 int cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n,
                       const char *what, double lo, double hi, double *v);
 
-/* Parses a method name (quadrant, octant, normal): 0, else prints
- * "domeblend: OPTION: ..." and returns -1. */
-int cli_parse_method(const char *opt, const char *text, blend_method *m);
+/* 1..nmax comma-separated whole numbers in lo..hi into v, *n their count:
+ * "'TEXT' has more than NMAX values", else each number's own message. The
+ * same list parser as cli_parse_doubles. */
+int cli_parse_ints(const char *cmd, const char *opt, const char *text, int nmax, long lo,
+                   long hi, int *v, int *n);
 
 /* Creates dir if missing (one level). 0, or -1 with a message printed. */
 int cli_make_dir(const char *dir);

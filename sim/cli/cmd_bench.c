@@ -1,7 +1,7 @@
 /*
- * sim/cmd_bench.c — `domeblend bench`: one channel of a generated dome at
- * raster N, each figure the median of repeated runs in one process, with
- * memset of the same video memory as the floor (design section 5).
+ * sim/cli/cmd_bench.c — `domeblend bench`: one channel of a generated dome
+ * at raster N, each figure the median of repeated runs in one process, with
+ * memset of the same video memory as the floor (docs/cli.md, "bench").
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,12 +12,29 @@
 #include "sim/optics/scenegen.h"
 #include "sim/rig/render.h"
 
-static const char usage[] =
-    "usage: domeblend bench [--raster N] [--method M] [--ramp linear|offset|power|smooth] [--repeat R]\n"
+typedef struct {
+    long raster, repeat;
+    int method;             /* scene_method_names; -1: the generated scene's */
+    int ramp;               /* scene_ramp_names */
+} bench_args;
+
+static const opts_opt bench_opts_table[] = {
+    {OPTS_INT_OPT("--raster", "N", bench_args, raster, 16, 16384,
+                  "raster N x N, 16..16384 (default 4096)")},
+    {OPTS_NAME_OPT("--method", "M", scene_method_names, bench_args, method,
+                   "the method (default quadrant)")},
+    {OPTS_NAME_OPT("--ramp", NULL, scene_ramp_names, bench_args, ramp,
+                   "the ramp (default linear)")},
+    {OPTS_INT_OPT("--repeat", "R", bench_args, repeat, 1, 1000,
+                  "runs per timing, 1..1000 (default 7)")},
+};
+
+const opts_spec cmd_bench_spec = OPTS_SPEC(
+    "bench", bench_opts_table,
     "Blends channel A of a generated 2E6 dome at N x N (default 4096) and prints key=value\n"
     "lines: memset_us plan_us fill_direct_us fill_bus_us (span path) bus_writes_span\n"
     "bus_writes_auto bus_writes_pixel isa_ms_span isa_ms_auto isa_ms_pixel reference_us;\n"
-    "times are the median of R runs (default 7).\n";
+    "times are the median of R runs (default 7).\n");
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -31,53 +48,18 @@ static double median(double *v, int n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-/* Sets the ramp of s from a name, with the parameters docs/cli.md gives. */
-static int set_ramp(scene *s, const char *name)
+/* Sets the ramp of s to kind k, with the parameters docs/cli.md gives. */
+static void set_ramp(scene *s, blend_ramp_kind k)
 {
     blend_ramp r = BLEND_RAMP_DEFAULT;
-    if (strcmp(name, "linear") == 0) r.kind = BLEND_RAMP_LINEAR;
-    else if (strcmp(name, "offset") == 0) { r.kind = BLEND_RAMP_OFFSET; r.k0 = 160; }
-    else if (strcmp(name, "power") == 0) { r.kind = BLEND_RAMP_POWER; r.p = 2; r.gamma = 2.2; }
-    else if (strcmp(name, "smooth") == 0) { r.kind = BLEND_RAMP_SMOOTH; r.gamma = 2.2; }
-    else return -1;
-    s->ramp = r;
-    return 0;
-}
-
-typedef struct {
-    long raster, repeat;
-    const char *method, *ramp;
-} bench_args;
-
-static int parse(int argc, char **argv, bench_args *a)
-{
-    a->raster = 4096;
-    a->repeat = 7;
-    a->method = NULL;
-    a->ramp = "linear";
-    for (int i = 1; i < argc; i++) {
-        const char *k = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!v) {
-            cli_error("bench: %s", k[0] == '-' ? "option needs a value" : "unexpected argument");
-            return -1;
-        }
-        if (strcmp(k, "--raster") == 0) {
-            if (cli_parse_int("--raster", v, 16, 16384, &a->raster) != 0)
-                return -1;
-        } else if (strcmp(k, "--repeat") == 0) {
-            if (cli_parse_int("--repeat", v, 1, 1000, &a->repeat) != 0)
-                return -1;
-        } else if (strcmp(k, "--method") == 0) {
-            a->method = v;
-        } else if (strcmp(k, "--ramp") == 0) {
-            a->ramp = v;
-        } else {
-            cli_error("bench: unknown option '%s'", k);
-            return -1;
-        }
-        i++;
+    r.kind = k;
+    switch (k) {
+    case BLEND_RAMP_LINEAR: break;
+    case BLEND_RAMP_OFFSET: r.k0 = 160; break;
+    case BLEND_RAMP_POWER: r.p = 2; r.gamma = 2.2; break;
+    case BLEND_RAMP_SMOOTH: r.gamma = 2.2; break;
     }
-    return 0;
+    s->ramp = r;
 }
 
 static int apply_once(render_rig *r, const scene *s, drv_poke_mode poke, render_figures *f,
@@ -95,14 +77,10 @@ static int apply_once(render_rig *r, const scene *s, drv_poke_mode poke, render_
 
 int cmd_bench(int argc, char **argv)
 {
-    for (int i = 1; i < argc; i++)
-        if (strcmp(argv[i], "--help") == 0) {
-            fputs(usage, stdout);
-            return EXIT_OK;
-        }
-    bench_args a;
-    if (parse(argc, argv, &a) != 0)
-        return EXIT_BAD_INPUT;
+    bench_args a = {.raster = 4096, .repeat = 7, .method = -1, .ramp = BLEND_RAMP_LINEAR};
+    int prc = opts_parse(&cmd_bench_spec, argc, argv, &a);
+    if (prc != OPTS_GO_ON)
+        return prc;
     dome_gen_opts g;
     dome_gen_defaults(&g);
     g.raster = (int)a.raster;
@@ -112,15 +90,9 @@ int cmd_bench(int argc, char **argv)
         cli_error("bench: %s", err);
         return EXIT_BAD_INPUT;
     }
-    if (set_ramp(&s, a.ramp) != 0) {
-        cli_error("bench: --ramp: '%s' is not linear, offset, power or smooth", a.ramp);
-        scene_free(&s);
-        return EXIT_BAD_INPUT;
-    }
-    if (a.method && cli_parse_method("bench: --method", a.method, &s.method) != 0) {
-        scene_free(&s);
-        return EXIT_BAD_INPUT;
-    }
+    set_ramp(&s, (blend_ramp_kind)a.ramp);
+    if (a.method >= 0)
+        s.method = (blend_method)a.method;
     /* One channel: the other is the same work mirrored. */
     scene one = s;
     one.nch = 1;

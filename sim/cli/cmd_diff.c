@@ -1,5 +1,5 @@
 /*
- * sim/cmd_diff.c — `domeblend diff A.png B.png [-o DIFF.png]`: compares two
+ * sim/cli/cmd_diff.c — `domeblend diff A.png B.png [-o DIFF.png]`: compares two
  * video memory dumps index by index (docs/cli.md, "diff").
  *
  * The pixel indices decide: they are what the board stores, and the golden
@@ -13,25 +13,33 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "sim/cli/args.h"
 #include "sim/io/png.h"
 
 #define DIFF_SHOW_MAX 10    /* coordinate lines printed, first in row order */
 
-static const char diff_usage[] =
-    "usage: domeblend diff A.png B.png [-o DIFF.png]\n"
-    "\n"
+typedef struct {
+    const char *a, *b, *out;
+} diff_args;
+
+static const opts_opt diff_opts_table[] = {
+    {OPTS_POS("A.png", diff_args, a)},
+    {OPTS_POS("B.png", diff_args, b)},
+    {OPTS_STRING_OPT("-o", "DIFF.png", diff_args, out,
+                     "write an RGB difference image (see above)"),
+     .needs = "a file name"},
+};
+
+const opts_spec cmd_diff_spec = OPTS_SPEC(
+    "diff", diff_opts_table,
     "Compares two indexed (palette) PNGs of the same size index by index.\n"
     "Prints 'differ=N total=M', then up to 10 lines 'x=.. y=.. a=.. b=..'\n"
     "(the first differing pixels in row order), then 'palette differs at N\n"
-    "entries (first: index I)' when the palettes differ.\n"
-    "\n"
-    "  -o DIFF.png  write an RGB difference image: equal pixels grey at a\n"
-    "               quarter of their index, differing pixels red, brighter\n"
-    "               with |a - b|\n"
+    "entries (first: index I)' when the palettes differ. The difference image\n"
+    "(-o) shows equal pixels grey at a quarter of their index, differing pixels\n"
+    "red, brighter with |a - b|.\n"
     "\n"
     "Exit status: 0 same indices, 1 indices differ (the palette does not\n"
-    "count), 2 bad input or usage, 3 the difference image could not be written.\n";
+    "count), 2 bad input or usage, 3 the difference image could not be written.\n");
 
 /* Reads path and checks that it is an indexed PNG. EXIT_OK or EXIT_BAD_INPUT. */
 static int diff_load(const char *path, pngio_image *img)
@@ -64,7 +72,7 @@ static int diff_palettes(const pngio_image *a, const pngio_image *b, int *first)
     return count;
 }
 
-/* The difference image (design §5): equal pixels grey at index / 4, so the
+/* The difference image (docs/cli.md, "diff"): equal pixels grey at index / 4, so the
  * blend stays faintly visible as context; differing pixels red from 128
  * (|a - b| = 1 must still stand out) to 255 (|a - b| = 255). */
 static void diff_pixel_rgb(uint8_t a, uint8_t b, uint8_t *rgb)
@@ -123,11 +131,11 @@ static size_t diff_report(const pngio_image *a, const pngio_image *b)
 
 int cmd_diff(int argc, char **argv)
 {
-    const char *files[2] = {NULL, NULL}, *out = NULL;
-    const args_opt opts[] = {{"-o", &out, "a file name"}};
-    int n, rc = args_scan(argc, argv, diff_usage, opts, 1, files, 2, 2, &n);
-    if (rc != ARGS_GO_ON)
+    diff_args args = {.a = NULL, .b = NULL, .out = NULL};
+    int rc = opts_parse(&cmd_diff_spec, argc, argv, &args);
+    if (rc != OPTS_GO_ON)
         return rc;
+    const char *files[2] = {args.a, args.b}, *out = args.out;
     pngio_image a, b;
     if ((rc = diff_load(files[0], &a)) != EXIT_OK)
         return rc;

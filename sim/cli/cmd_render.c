@@ -1,7 +1,8 @@
 /*
- * sim/cmd_render.c — `domeblend render`: blend a scene into emulated boards
- * through the driver, dump video memory as PNG, show the multiplier output,
- * the dome and the seam, and print the figures (design section 5).
+ * sim/cli/cmd_render.c — `domeblend render`: blend a scene into emulated
+ * boards through the driver, dump video memory as PNG, show the multiplier
+ * output, the dome and the seam, and print the figures (docs/cli.md,
+ * "render").
  */
 #include <errno.h>
 #include <stdio.h>
@@ -18,79 +19,68 @@
 #include "sim/io/png.h"
 #include "sim/rig/render.h"
 
-static const char usage[] =
-    "usage: domeblend render SCENE [-o DIR] [--poke span|pixel|auto] [--method M]\n"
-    "                        [--gain memory|palette] [--trace FILE] [--input PNG|pattern]\n"
-    "                        [--from OLD_SCENE] [--timing IO_US,FILL_PX_US] [--json]\n"
-    "Blends every channel of SCENE into emulated blend boards and writes DIR/NAME.png\n"
-    "(video memory, palette PNG), DIR/NAME.out.png with --input, DIR/dome.png and\n"
-    "DIR/seam.png when two or more channels carry projector models. DIR (default out)\n"
-    "is created if its parent exists. Prints one line of figures per channel (docs/cli.md).\n";
-
 typedef struct {
     const char *scene, *dir, *trace, *input, *from;
     int json;
-    render_opts o;
+    int poke, gain;         /* drv_poke_names, render_gain_names */
+    int method;             /* scene_method_names; -1: the scene's */
+    double timing[2];       /* IO_US, FILL_PX_US; -1: the board's default */
+    render_opts o;          /* from the above */
 } render_args;
 
+static const opts_opt render_opts_table[] = {
+    {OPTS_POS("SCENE", render_args, scene)},
+    /* .needs: the wording of this message before the table (docs/errors.md). */
+    {OPTS_STRING_OPT("-o", "DIR", render_args, dir,
+                     "output folder, created if missing (default out)"),
+     .needs = "a value"},
+    {OPTS_NAME_OPT("--poke", NULL, drv_poke_names, render_args, poke,
+                   "how the driver writes runs (default span)")},
+    {OPTS_NAME_OPT("--method", "M", scene_method_names, render_args, method,
+                   "overrides the scene's method")},
+    {OPTS_NAME_OPT("--gain", NULL, render_gain_names, render_args, gain,
+                   "where the gain lives (default memory)")},
+    {OPTS_STRING_OPT("--trace", "FILE", render_args, trace,
+                     "write the bus trace of the whole run to FILE")},
+    {OPTS_STRING_OPT("--input", "PNG|pattern", render_args, input,
+                     "multiplier input: writes DIR/NAME.out.png")},
+    {OPTS_STRING_OPT("--from", "OLD_SCENE", render_args, from,
+                     "blend OLD_SCENE first, then SCENE incrementally")},
+    {OPTS_DOUBLES_OPT("--timing", "IO_US,FILL_PX_US", render_args, timing, 0, 1e6,
+                      "ISA time model: us per access, per FILL pixel (default 1,0.1)")},
+    {OPTS_FLAG_OPT("--json", render_args, json, "the figures as one JSON object")},
+};
+
+const opts_spec cmd_render_spec = OPTS_SPEC(
+    "render", render_opts_table,
+    "Blends every channel of SCENE into emulated blend boards and writes DIR/NAME.png\n"
+    "(video memory, palette PNG), DIR/NAME.out.png with --input, DIR/dome.png and\n"
+    "DIR/seam.png when two or more channels carry projector models. DIR (default out)\n"
+    "is created if its parent exists. Prints one line of figures per channel (docs/cli.md).\n");
+
+/* OPTS_GO_ON with *a filled, or the exit status (help, a bad option). */
 static int parse_args(int argc, char **argv, render_args *a)
 {
     memset(a, 0, sizeof *a);
     a->dir = "out";
-    a->o.poke = DRV_POKE_SPAN;
-    for (int i = 1; i < argc; i++) {
-        const char *k = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        int takes = strcmp(k, "-o") == 0 || strcmp(k, "--poke") == 0 || strcmp(k, "--method") == 0
-                    || strcmp(k, "--trace") == 0 || strcmp(k, "--input") == 0
-                    || strcmp(k, "--from") == 0 || strcmp(k, "--gain") == 0
-                    || strcmp(k, "--timing") == 0;
-        if (takes && !v) {
-            cli_error("render: %s needs a value", k);
-            return -1;
-        }
-        if (strcmp(k, "-o") == 0) a->dir = v;
-        else if (strcmp(k, "--trace") == 0) a->trace = v;
-        else if (strcmp(k, "--input") == 0) a->input = v;
-        else if (strcmp(k, "--from") == 0) a->from = v;
-        else if (strcmp(k, "--json") == 0) a->json = 1;
-        else if (strcmp(k, "--timing") == 0) {
-            double t[2];
-            if (cli_parse_doubles("render", "--timing", v, 2, "IO_US,FILL_PX_US", 0, 1e6, t) != 0)
-                return -1;
-            a->o.timing = (gc_timing){t[0], t[1]};
-            a->o.has_timing = 1;
-        }
-        else if (strcmp(k, "--poke") == 0) {
-            if (strcmp(v, "span") == 0) a->o.poke = DRV_POKE_SPAN;
-            else if (strcmp(v, "pixel") == 0) a->o.poke = DRV_POKE_PIXEL;
-            else if (strcmp(v, "auto") == 0) a->o.poke = DRV_POKE_AUTO;
-            else { cli_error("render: --poke: '%s' is not span, pixel or auto", v); return -1; }
-        } else if (strcmp(k, "--gain") == 0) {
-            if (strcmp(v, "memory") == 0) a->o.gain = GAIN_IN_MEMORY;
-            else if (strcmp(v, "palette") == 0) a->o.gain = GAIN_IN_PALETTE;
-            else { cli_error("render: --gain: '%s' is not memory or palette", v); return -1; }
-        } else if (strcmp(k, "--method") == 0) {
-            if (cli_parse_method("render: --method", v, &a->o.method) != 0)
-                return -1;
-            a->o.override_method = 1;
-        } else if (k[0] == '-' && k[1]) {
-            cli_error("render: unknown option '%s'", k);
-            return -1;
-        } else if (!a->scene) {
-            a->scene = k;
-        } else {
-            cli_error("render: unexpected argument '%s'", k);
-            return -1;
-        }
-        if (takes)
-            i++;
+    a->poke = DRV_POKE_SPAN;
+    a->gain = GAIN_IN_MEMORY;
+    a->method = -1;
+    a->timing[0] = a->timing[1] = -1;
+    int rc = opts_parse(&cmd_render_spec, argc, argv, a);
+    if (rc != OPTS_GO_ON)
+        return rc;
+    a->o.poke = (drv_poke_mode)a->poke;
+    a->o.gain = (render_gain)a->gain;
+    if (a->method >= 0) {
+        a->o.method = (blend_method)a->method;
+        a->o.override_method = 1;
     }
-    if (!a->scene) {
-        cli_error("render: no SCENE given (domeblend render --help)");
-        return -1;
+    if (a->timing[0] >= 0) {
+        a->o.timing = (gc_timing){a->timing[0], a->timing[1]};
+        a->o.has_timing = 1;
     }
-    return 0;
+    return OPTS_GO_ON;
 }
 
 /* Reads a user image for --input and checks it against the raster, before
@@ -225,11 +215,6 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
     return EXIT_OK;
 }
 
-static const char *poke_name(drv_poke_mode m)
-{
-    return m == DRV_POKE_PIXEL ? "pixel" : m == DRV_POKE_AUTO ? "auto" : "span";
-}
-
 static void print_figures(const render_args *a, const scene *s, const render_rig *r,
                           const channel_ref *ref, int has_dome, double seam_dev)
 {
@@ -250,7 +235,7 @@ static void print_figures(const render_args *a, const scene *s, const render_rig
         printf(fmt_s, sep, "port", port);
         printf(fmt_s, sep, "method", scene_method_name(m));
         printf(fmt_s, sep, "ramp", scene_ramp_name(s->ramp.kind));
-        printf(fmt_s, sep, "poke", poke_name(a->o.poke));
+        printf(fmt_s, sep, "poke", drv_poke_name(a->o.poke));
         printf(fmt_u, sep, "band_px", (unsigned long long)f->band_px);
         printf(fmt_u, sep, "eval_px", (unsigned long long)f->plan.eval_px);
         printf(fmt_u, sep, "runs", (unsigned long long)f->plan.runs);
@@ -317,7 +302,7 @@ static int same_boards(const scene *a, const scene *b)
 }
 
 /* A scene whose geometry gives no plan is bad input; running out of memory
- * while planning is not the scene's fault (design 5: exit 3). */
+ * while planning is not the scene's fault (docs/cli.md, exit status 3). */
 static int blend_exit(int render_blend_rc)
 {
     return render_blend_rc == RENDER_FAIL_INPUT ? EXIT_BAD_INPUT : EXIT_IO;
@@ -387,16 +372,12 @@ static int run(const render_args *a, const scene *s, const scene *old)
 
 int cmd_render(int argc, char **argv)
 {
-    for (int i = 1; i < argc; i++)
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(usage, stdout);
-            return EXIT_OK;
-        }
     render_args a;
-    if (parse_args(argc, argv, &a) != 0)
-        return EXIT_BAD_INPUT;
+    int rc = parse_args(argc, argv, &a);
+    if (rc != OPTS_GO_ON)
+        return rc;
     scene s, old;
-    int rc = cli_load_scene(a.scene, &s);
+    rc = cli_load_scene(a.scene, &s);
     if (rc != EXIT_OK)
         return rc;
     if (a.from) {

@@ -1,9 +1,9 @@
 /*
- * sim/cmd_replay.c — `domeblend replay TRACE [-o DIR]`: rebuilds the boards
+ * sim/cli/cmd_replay.c — `domeblend replay TRACE [-o DIR]`: rebuilds the boards
  * that a bus trace declares, replays every access into them and dumps each
  * board's video memory and palette as DIR/NAME.png (docs/cli.md, "replay").
- * Design §2: a trace replays on its own and reproduces video memory and
- * palette exactly, so `domeblend diff` of a render's dump against the
+ * A trace replays on its own and reproduces video memory and palette
+ * exactly (docs/registers.md, "Trace"), so `domeblend diff` of a render's dump against the
  * replay of its --trace is the end-to-end check of the bus model.
  *
  * A trace from a real board whose reads differ from what the model returns
@@ -19,24 +19,31 @@
 #include <sys/stat.h>
 
 #include "hw/trace.h"
-#include "sim/cli/args.h"
 #include "sim/io/png.h"
 
 #define REPLAY_DEFAULT_DIR "out"
 
-static const char replay_usage[] =
-    "usage: domeblend replay TRACE [-o DIR]\n"
-    "\n"
+typedef struct {
+    const char *trace, *dir;
+} replay_args;
+
+static const opts_opt replay_opts_table[] = {
+    {OPTS_POS("TRACE", replay_args, trace)},
+    {OPTS_STRING_OPT("-o", "DIR", replay_args, dir,
+                     "output folder, created if missing (default out)"),
+     .needs = "a folder"},
+};
+
+const opts_spec cmd_replay_spec = OPTS_SPEC(
+    "replay", replay_opts_table,
     "Replays a bus trace (docs/registers.md, \"Trace\"; '-' reads stdin) into\n"
     "fresh boards as its head declares and writes DIR/NAME.png per board:\n"
     "its video memory as an 8-bit palette PNG whose PLTE is its palette.\n"
     "Prints one line per board:\n"
     "  board=NAME port=0xBASE raster=WxH accesses=N read_mismatches=M errors=E\n"
     "\n"
-    "  -o DIR  output folder, created if missing (default: out)\n"
-    "\n"
     "Exit status: 0 replayed (read mismatches only warn), 2 bad trace or\n"
-    "usage, 3 a PNG could not be written.\n";
+    "usage, 3 a PNG could not be written.\n");
 
 /* Replays the trace at path ('-': stdin) into *r. EXIT_OK, or a message and
  * EXIT_BAD_INPUT (missing or bad trace) / EXIT_IO (unreadable, out of
@@ -66,8 +73,8 @@ static int replay_load(const char *path, trace_replay *r)
             cli_error("%s:%ld: %s", path, err.line, err.msg);
         else
             cli_error("%s: %s", path, err.msg);
-        /* A board whose memory cannot be had is not a bad trace (design 5:
-         * exit 3). */
+        /* A board whose memory cannot be had is not a bad trace
+         * (docs/cli.md: exit 3). */
         return err.nomem ? EXIT_IO : EXIT_BAD_INPUT;
     }
     return EXIT_OK;
@@ -96,11 +103,11 @@ static int replay_dump_board(const trace_replay *r, int i, const char *dir)
 
 int cmd_replay(int argc, char **argv)
 {
-    const char *trace = NULL, *dir = REPLAY_DEFAULT_DIR;
-    const args_opt opts[] = {{"-o", &dir, "a folder"}};
-    int n, rc = args_scan(argc, argv, replay_usage, opts, 1, &trace, 1, 1, &n);
-    if (rc != ARGS_GO_ON)
+    replay_args a = {.trace = NULL, .dir = REPLAY_DEFAULT_DIR};
+    int rc = opts_parse(&cmd_replay_spec, argc, argv, &a);
+    if (rc != OPTS_GO_ON)
         return rc;
+    const char *trace = a.trace, *dir = a.dir;
     trace_replay r;
     if ((rc = replay_load(trace, &r)) != EXIT_OK)
         return rc;

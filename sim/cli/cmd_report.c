@@ -1,7 +1,8 @@
 /*
- * sim/cmd_report.c — `domeblend report`: error against run time for each
- * method, raster and geometry (issue 6), as CSV, markdown and a gnuplot
- * plot, with memset of the same video memory measured in the same run.
+ * sim/cli/cmd_report.c — `domeblend report`: error against run time for
+ * each method, raster and geometry (docs/cli.md, "report"; docs/results.md),
+ * as CSV, markdown and a gnuplot plot, with memset of the same video memory
+ * measured in the same run.
  */
 #include <errno.h>
 #include <math.h>
@@ -16,14 +17,26 @@
 #include "sim/optics/scenegen.h"
 #include "sim/rig/render.h"
 
-static const char usage[] =
-    "usage: domeblend report [-o DIR] [--rasters N,N,...]\n"
+typedef struct {
+    const char *dir;
+    int rasters[8];
+    int nr;                 /* rasters in use */
+} report_args;
+
+static const opts_opt report_opts_table[] = {
+    {OPTS_STRING_OPT("-o", "DIR", report_args, dir, "output folder (default out/report)")},
+    {OPTS_INTS_OPT("--rasters", "N,N,...", report_args, rasters, nr, 64, 16384,
+                   "the rasters, 64..16384 each (default 1024,2048,4096)")},
+};
+
+const opts_spec cmd_report_spec = OPTS_SPEC(
+    "report", report_opts_table,
     "For each method (quadrant, octant, normal), raster (default 1024,2048,4096) and\n"
     "geometry (2e6, inside, overfill, offset-tilt, drift): blends a generated dome,\n"
     "measures error against the exact reference, the seam deviation, plan and fill\n"
     "time and bus cost, with memset of the same memory as the floor. Writes\n"
     "DIR/report.csv, DIR/report.md and, where gnuplot is installed, DIR/report.png\n"
-    "(error against run time). DIR defaults to out/report.\n";
+    "(error against run time). DIR defaults to out/report.\n");
 
 typedef struct {
     const char *name;
@@ -166,8 +179,8 @@ static int write_plot(const char *dir, const char *csv)
     static const char *const ylabel[2] = {"max error, gain levels", "RMS error, gain levels"};
     for (int col = 4; col <= 5; col++) {
         fprintf(p, "set ylabel '%s'\nplot ", ylabel[col - 4]);
-        static const char *const m[3] = {"quadrant", "octant", "normal"};
-        for (int k = 0; k < 3; k++)
+        const char *const *m = scene_method_names;
+        for (int k = 0; m[k]; k++)
             fprintf(p, "%s'%s' skip 1 using (strcol(2) eq '%s' ? $12 : 1/0):%d with points pt %d ps 1.4 title '%s'",
                     k ? ", " : "", csv, m[k], col, 7 + 2 * k, m[k]);
         fprintf(p, "\n");
@@ -183,21 +196,6 @@ static int write_plot(const char *dir, const char *csv)
         return -1;
     }
     return 0;
-}
-
-static int parse_rasters(const char *text, int *r, int *n)
-{
-    *n = 0;
-    const char *p = text;
-    while (*p && *n < 8) {
-        char *end;
-        long v = strtol(p, &end, 10);
-        if (end == p || v < 64 || v > 16384 || (*end && *end != ','))
-            return -1;
-        r[(*n)++] = (int)v;
-        p = *end ? end + 1 : end;
-    }
-    return *n > 0 && !*p ? 0 : -1;
 }
 
 static int write_file(const char *path, int (*fn)(FILE *, const report_row *, int),
@@ -223,27 +221,13 @@ static int write_file(const char *path, int (*fn)(FILE *, const report_row *, in
 
 int cmd_report(int argc, char **argv)
 {
-    const char *dir = "out/report";
-    int rasters[8] = {1024, 2048, 4096}, nr = 3;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0) {
-            fputs(usage, stdout);
-            return EXIT_OK;
-        }
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(argv[i], "-o") == 0 && v) {
-            dir = v;
-        } else if (strcmp(argv[i], "--rasters") == 0 && v) {
-            if (parse_rasters(v, rasters, &nr) != 0) {
-                cli_error("report: --rasters: '%s' is not a list of sizes 64..16384", v);
-                return EXIT_BAD_INPUT;
-            }
-        } else {
-            cli_error("report: unexpected argument '%s'", argv[i]);
-            return EXIT_BAD_INPUT;
-        }
-        i++;
-    }
+    report_args a = {.dir = "out/report", .rasters = {1024, 2048, 4096}, .nr = 3};
+    int prc = opts_parse(&cmd_report_spec, argc, argv, &a);
+    if (prc != OPTS_GO_ON)
+        return prc;
+    const char *dir = a.dir;
+    const int *rasters = a.rasters;
+    int nr = a.nr;
     if (cli_make_dir(dir) != 0)
         return EXIT_IO;
     report_row *rows = calloc(NGEOM * 3 * 8, sizeof *rows);

@@ -1,7 +1,8 @@
 /*
- * sim/main.c — the domeblend command: picks the subcommand and hands it the
- * rest of argv (design §5, docs/cli.md). Each subcommand parses its own
- * options, answers its own --help and returns its exit status (sim/cmd.h).
+ * sim/cli/main.c — the domeblend command: picks the subcommand and hands it
+ * the rest of argv (docs/cli.md). Each subcommand parses its own options
+ * with its table (sim/cli/opts.h), answers its own --help and returns its
+ * exit status (sim/cli/cmd.h); the usage here is made from the same tables.
  */
 #include <errno.h>
 #include <stdio.h>
@@ -14,39 +15,38 @@
 #endif
 
 typedef struct {
-    const char *name;
+    const opts_spec *spec;  /* its name and command line */
     int (*run)(int argc, char **argv);
 } main_command;
 
 static const main_command main_commands[] = {
-    {"render", cmd_render},
-    {"gen", cmd_gen},
-    {"replay", cmd_replay},
-    {"diff", cmd_diff},
-    {"report", cmd_report},
-    {"bench", cmd_bench},
+    {&cmd_render_spec, cmd_render},
+    {&cmd_gen_spec, cmd_gen},
+    {&cmd_replay_spec, cmd_replay},
+    {&cmd_diff_spec, cmd_diff},
+    {&cmd_report_spec, cmd_report},
+    {&cmd_bench_spec, cmd_bench},
 };
+#define MAIN_NCOMMANDS (sizeof main_commands / sizeof main_commands[0])
 
-static const char main_usage[] =
-    "usage: domeblend render SCENE [-o DIR] [--poke span|pixel|auto] [--method M]\n"
-    "                        [--trace FILE] [--input PNG|pattern] [--from OLD_SCENE] [--json]\n"
-    "       domeblend gen [--raster N] [--fov DEG] [--radius PX] [--band DEG] [--step DEG]\n"
-    "                     [--offset X,Y,Z] [--tilt DEG] [--drift DX,DY,ROT] [-o SCENE]\n"
-    "       domeblend replay TRACE [-o DIR]\n"
-    "       domeblend diff A.png B.png [-o DIFF.png]\n"
-    "       domeblend report [-o DIR]\n"
-    "       domeblend bench [--raster N] [--method M] [--ramp R]\n"
-    "       domeblend --help | --version ; domeblend CMD --help\n"
-    "\n"
-    "Emulates the 1988 dome-simulator blend board, drives it with the\n"
-    "intensity-blending algorithm and shows what board and dome display.\n"
-    "Exit status: 0 success, 1 diff found differences, 2 bad input or usage,\n"
-    "3 I/O or internal failure. See docs/cli.md.\n";
+/* The synopsis of every command, from the same tables as their --help. */
+static void main_usage(FILE *f)
+{
+    for (size_t i = 0; i < MAIN_NCOMMANDS; i++)
+        opts_synopsis(main_commands[i].spec, i == 0 ? "usage: " : "       ", f);
+    fputs("       domeblend --help | --version ; domeblend CMD --help ; domeblend help CMD\n"
+          "\n"
+          "Emulates the 1988 dome-simulator blend board, drives it with the\n"
+          "intensity-blending algorithm and shows what board and dome display.\n"
+          "Exit status: 0 success, 1 diff found differences, 2 bad input or usage,\n"
+          "3 I/O or internal failure. See docs/cli.md.\n",
+          f);
+}
 
 static const main_command *main_find(const char *name)
 {
-    for (size_t i = 0; i < sizeof main_commands / sizeof main_commands[0]; i++)
-        if (!strcmp(main_commands[i].name, name))
+    for (size_t i = 0; i < MAIN_NCOMMANDS; i++)
+        if (!strcmp(main_commands[i].spec->cmd, name))
             return &main_commands[i];
     return NULL;
 }
@@ -55,12 +55,12 @@ static const main_command *main_find(const char *name)
 static int main_dispatch(int argc, char **argv)
 {
     if (argc < 2) {
-        fputs(main_usage, stderr);
+        main_usage(stderr);
         return EXIT_BAD_INPUT;
     }
     const char *arg = argv[1];
     if (!strcmp(arg, "--help") || !strcmp(arg, "-h")) {
-        fputs(main_usage, stdout);
+        main_usage(stdout);
         return EXIT_OK;
     }
     if (!strcmp(arg, "--version")) {
@@ -70,13 +70,13 @@ static int main_dispatch(int argc, char **argv)
     /* "domeblend help CMD" is "domeblend CMD --help". */
     if (!strcmp(arg, "help")) {
         if (argc < 3) {
-            fputs(main_usage, stdout);
+            main_usage(stdout);
             return EXIT_OK;
         }
         const main_command *c = main_find(argv[2]);
         if (!c) {
             cli_error("unknown command '%s'", argv[2]);
-            fputs(main_usage, stderr);
+            main_usage(stderr);
             return EXIT_BAD_INPUT;
         }
         char *help_argv[] = {argv[2], "--help", NULL};
@@ -85,7 +85,7 @@ static int main_dispatch(int argc, char **argv)
     const main_command *c = main_find(arg);
     if (!c) {
         cli_error(arg[0] == '-' ? "unknown option '%s'" : "unknown command '%s'", arg);
-        fputs(main_usage, stderr);
+        main_usage(stderr);
         return EXIT_BAD_INPUT;
     }
     return c->run(argc - 1, argv + 1);
