@@ -24,26 +24,33 @@
 #include <sys/stat.h>
 
 #include "hw/trace.h"
-#include "sim/cli/args.h"
 #include "sim/io/atomic.h"
 #include "sim/io/png.h"
 
 #define REPLAY_DEFAULT_DIR "out"
 #define REPLAY_CAUSES_SHOWN 10  /* invalid accesses explained on stderr */
 
-static const char replay_usage[] =
-    "usage: domeblend replay TRACE [-o DIR]\n"
-    "\n"
+typedef struct {
+    const char *trace, *dir;
+} replay_args;
+
+static const opts_opt replay_opts_table[] = {
+    {OPTS_POS("TRACE", replay_args, trace)},
+    {OPTS_STRING_OPT("-o", "DIR", replay_args, dir,
+                     "output folder, created if missing (default out)"),
+     .needs = "a folder"},
+};
+
+const opts_spec cmd_replay_spec = OPTS_SPEC(
+    "replay", replay_opts_table,
     "Replays a bus trace (docs/registers.md, \"Trace\"; '-' reads stdin) into\n"
     "fresh boards as its head declares and writes DIR/NAME.png per board:\n"
     "its video memory as an 8-bit palette PNG whose PLTE is its palette.\n"
     "Prints one line per board:\n"
     "  board=NAME port=0xBASE raster=WxH accesses=N read_mismatches=M errors=E\n"
     "\n"
-    "  -o DIR  output folder, created if missing (default: out)\n"
-    "\n"
     "Exit status: 0 replayed (read mismatches only warn), 2 bad trace or\n"
-    "usage, 3 a PNG could not be written.\n";
+    "usage, 3 a PNG could not be written.\n");
 
 /* The invalid accesses of one replay, for stderr. */
 typedef struct {
@@ -133,11 +140,11 @@ static void replay_print_board(const trace_replay *r, int i)
 int cmd_replay(int argc, char **argv)
 {
     static const char default_dir[] = REPLAY_DEFAULT_DIR;
-    const char *trace = NULL, *dir = default_dir;
-    const args_opt opts[] = {{"-o", &dir, "a folder"}};
-    int n, rc = args_scan(argc, argv, replay_usage, opts, 1, &trace, 1, 1, &n);
-    if (rc != ARGS_GO_ON)
+    replay_args a = {.trace = NULL, .dir = default_dir};
+    int rc = opts_parse(&cmd_replay_spec, argc, argv, &a);
+    if (rc != OPTS_GO_ON)
         return rc;
+    const char *trace = a.trace, *dir = a.dir;
     trace_replay r;
     if ((rc = replay_load(trace, &r)) != EXIT_OK)
         return rc;
