@@ -54,8 +54,7 @@ static char *gen_text(const dome_gen_opts *o, size_t *len)
     size_t n = 0;
     FILE *f = open_memstream(&buf, &n);
     assert_non_null(f);
-    char err[256] = "";
-    assert_int_equal(dome_gen_write(o, f, err, sizeof err), 0);
+    assert_int_equal(dome_gen_write(o, f, NULL), DB_OK);
     assert_int_equal(fclose(f), 0);
     *len = n;
     return buf;
@@ -584,19 +583,18 @@ static void gen_rejects_options_out_of_range(void **state)
 {
     (void)state;
     dome_gen_opts o;
-    char err[512];
+    db_error err = {0};
     dome_gen_defaults(&o);
     o.offset[0] = 0.8;
     o.offset[1] = 0.8;
-    err[0] = '\0';
-    assert_int_equal(dome_gen_write(&o, stdout, err, sizeof err), -1);
-    assert_non_null(strstr(err, "offset"));
+    assert_int_equal(dome_gen_write(&o, stdout, &err), DB_ERR_INPUT);
+    assert_non_null(strstr(err.msg, "offset"));
     dome_gen_defaults(&o);
     o.step = 120;
-    assert_int_equal(dome_gen_write(&o, stdout, err, sizeof err), -1);
+    assert_int_equal(dome_gen_write(&o, stdout, &err), DB_ERR_INPUT);
     dome_gen_defaults(&o);
     o.band = 0;
-    assert_int_equal(dome_gen_write(&o, stdout, err, sizeof err), -1);
+    assert_int_equal(dome_gen_write(&o, stdout, &err), DB_ERR_INPUT);
 }
 
 static void gen_command_parses_options_and_writes_atomically(void **state)

@@ -34,11 +34,11 @@ static void gen_scene(int raster, const double drift[3], scene *s)
     g.raster = raster;
     if (drift)
         memcpy(g.drift, drift, sizeof g.drift);
-    char err[320];
+    db_error err;
     dome_optics op;
-    int rc = render_gen_scene(&g, s, &op, err, sizeof err);
+    int rc = render_gen_scene(&g, s, &op, &err);
     if (rc != 0)
-        print_error("gen: %s\n", err);
+        print_error("gen: %s\n", err.msg);
     assert_int_equal(rc, 0);
 }
 
@@ -46,12 +46,12 @@ static void gen_scene(int raster, const double drift[3], scene *s)
 static uint8_t *blend_mode(const scene *s, render_opts o, render_figures fig[], int *ok)
 {
     render_rig r;
-    char err[320];
-    assert_int_equal(render_rig_open(&r, s, &o, err, sizeof err), 0);
+    db_error err;
+    assert_int_equal(render_rig_open(&r, s, &o, &err), 0);
     /* render_blend itself asserts board == direct fill (the oracle). */
-    *ok = render_blend(&r, s, &o, 0, err, sizeof err) == 0;
+    *ok = render_blend(&r, s, &o, 0, &err) == 0;
     if (!*ok)
-        print_error("blend: %s\n", err);
+        print_error("blend: %s\n", err.msg);
     size_t npx = (size_t)s->w * (size_t)s->h;
     uint8_t *mem = malloc(npx * (size_t)s->nch);
     assert_non_null(mem);
@@ -150,10 +150,10 @@ static void reblend(const scene *a, const scene *b, render_figures *inc, render_
 {
     render_opts o = {.poke = DRV_POKE_SPAN};
     render_rig r;
-    char err[320];
-    assert_int_equal(render_rig_open(&r, a, &o, err, sizeof err), 0);
-    assert_int_equal(render_blend(&r, a, &o, 0, err, sizeof err), 0);
-    assert_int_equal(render_blend(&r, b, &o, 1, err, sizeof err), 0);
+    db_error err;
+    assert_int_equal(render_rig_open(&r, a, &o, &err), 0);
+    assert_int_equal(render_blend(&r, a, &o, 0, &err), 0);
+    assert_int_equal(render_blend(&r, b, &o, 1, &err), 0);
     render_figures fb[SCENE_MAX_CHANNELS];
     int ok;
     uint8_t *fresh = blend_mode(b, o, fb, &ok);
@@ -227,9 +227,9 @@ static void test_palette_reload_equals_reblend(void **state)
     s.ramp = ramps[0];
     render_opts pal = {.poke = DRV_POKE_SPAN, .gain = GAIN_IN_PALETTE};
     render_rig rp;
-    char err[320];
-    assert_int_equal(render_rig_open(&rp, &s, &pal, err, sizeof err), 0);
-    assert_int_equal(render_blend(&rp, &s, &pal, 0, err, sizeof err), 0);
+    db_error err;
+    assert_int_equal(render_rig_open(&rp, &s, &pal, &err), 0);
+    assert_int_equal(render_blend(&rp, &s, &pal, 0, &err), 0);
     size_t npx = (size_t)s.w * (size_t)s.h;
     uint8_t *in = malloc(npx * 3), *o1 = malloc(npx * 3), *o2 = malloc(npx * 3);
     assert_non_null(in);
@@ -245,8 +245,8 @@ static void test_palette_reload_equals_reblend(void **state)
         vmb_multiply(&rp.gc[0], in, o1);
         render_opts mem = {.poke = DRV_POKE_SPAN, .gain = GAIN_IN_MEMORY};
         render_rig rm;
-        assert_int_equal(render_rig_open(&rm, &s, &mem, err, sizeof err), 0);
-        assert_int_equal(render_blend(&rm, &s, &mem, 0, err, sizeof err), 0);
+        assert_int_equal(render_rig_open(&rm, &s, &mem, &err), 0);
+        assert_int_equal(render_blend(&rm, &s, &mem, 0, &err), 0);
         vmb_multiply(&rm.gc[0], in, o2);
         assert_memory_equal(o1, o2, npx * 3);
         render_rig_close(&rm);

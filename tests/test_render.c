@@ -84,10 +84,9 @@ static void test_render_pngs_hold_board_memory(void **state)
     assert_int_equal(cli_load_scene(scene_path, &s, &s_o), EXIT_OK);
     render_rig rig;
     render_opts o = {.poke = DRV_POKE_SPAN, .gain = GAIN_IN_PALETTE};
-    char msg[320];
     db_error err;
-    assert_int_equal(render_rig_open(&rig, &s, &o, msg, sizeof msg), 0);
-    assert_int_equal(render_blend(&rig, &s, &o, 0, msg, sizeof msg), 0);
+    assert_int_equal(render_rig_open(&rig, &s, &o, &err), 0);
+    assert_int_equal(render_blend(&rig, &s, &o, 0, &err), 0);
     for (int c = 0; c < s.nch; c++) {
         snprintf(png, sizeof png, "%s/%s.png", out, s.ch[c].name);
         pngio_image img;

@@ -235,16 +235,18 @@ static uint8_t *stab_blend(const scene *s, blend_method m, drv_poke_mode poke, c
 {
     render_opts o = {.poke = poke, .override_method = 1, .method = m};
     render_rig r;
-    char err[STAB_MSG];
-    if (render_rig_open(&r, s, &o, err, sizeof err) != 0)
-        fail_msg("rig: %s", err);
+    db_error err;
+    if (render_rig_open(&r, s, &o, &err) != 0)
+        fail_msg("rig: %s", err.msg);
     uint8_t *mem = NULL;
-    if (render_blend(&r, s, &o, 0, msg, STAB_MSG) == 0) {
+    if (render_blend(&r, s, &o, 0, &err) == DB_OK) {
         size_t npx = (size_t)s->w * (size_t)s->h;
         mem = malloc(npx * (size_t)s->nch);
         assert_non_null(mem);
         for (int c = 0; c < s->nch; c++)
             memcpy(mem + npx * (size_t)c, r.gc[c].vmem, npx);
+    } else {
+        snprintf(msg, STAB_MSG, "%s", err.msg);
     }
     render_rig_close(&r);
     return mem;
@@ -722,11 +724,11 @@ static void test_odd_raster_1023_by_1025(void **state)
  * channel against dome_reference over the pixels its lens lights. */
 static void stab_dome(const char *label, const dome_gen_opts *g, stab_case *k)
 {
-    char err[STAB_MSG];
+    db_error err;
     memset(k, 0, sizeof *k);
     k->label = label;
-    if (render_gen_scene(g, &k->s, &k->o, err, sizeof err) != 0)
-        fail_msg("%s: gen: %s", label, err);
+    if (render_gen_scene(g, &k->s, &k->o, &err) != 0)
+        fail_msg("%s: gen: %s", label, err.msg);
     stab_run_all(k);
     float *kref = malloc(k->npx * sizeof *kref);
     uint8_t *lit = malloc(k->npx);

@@ -63,17 +63,17 @@ static void set_ramp(scene *s, blend_ramp_kind k)
     s->ramp = r;
 }
 
-static int apply_once(render_rig *r, const scene *s, drv_poke_mode poke, render_figures *f,
-                      char *err, size_t errlen)
+static db_status apply_once(render_rig *r, const scene *s, drv_poke_mode poke, render_figures *f,
+                            db_error *err)
 {
     render_opts o = {.poke = poke};
     /* A fresh, reset board each time: the full (non-incremental) apply. */
     drv_reset(&r->drv[0]);
     drv_cost_clear(&r->drv[0].cost);
-    if (render_blend(r, s, &o, 0, err, errlen) != 0)
-        return -1;
-    *f = r->fig[0];
-    return 0;
+    db_status st = render_blend(r, s, &o, 0, err);
+    if (st == DB_OK)
+        *f = r->fig[0];
+    return st;
 }
 
 int cmd_bench(int argc, char **argv)
@@ -87,11 +87,9 @@ int cmd_bench(int argc, char **argv)
     g.raster = (int)a.raster;
     scene s;
     dome_optics op;
-    char err[320];
-    if (render_gen_scene(&g, &s, &op, err, sizeof err) != 0) {
-        cli_error("bench: %s", err);
-        return EXIT_BAD_INPUT;
-    }
+    db_error err;
+    if (render_gen_scene(&g, &s, &op, &err) != DB_OK)
+        return cli_fail("bench", &err);
     set_ramp(&s, (blend_ramp_kind)a.ramp);
     if (a.method >= 0)
         s.method = (blend_method)a.method;
@@ -100,10 +98,9 @@ int cmd_bench(int argc, char **argv)
     one.nch = 1;
     render_rig r;
     render_opts o = {.poke = DRV_POKE_SPAN};
-    if (render_rig_open(&r, &one, &o, err, sizeof err) != 0) {
-        cli_error("bench: %s", err);
+    if (render_rig_open(&r, &one, &o, &err) != DB_OK) {
         scene_free(&s);
-        return EXIT_IO;
+        return cli_fail("bench", &err);
     }
     int n = (int)a.repeat, rc = EXIT_OK;
     double *t_memset = calloc((size_t)n, sizeof(double)), *t_plan = calloc((size_t)n, sizeof(double));
@@ -122,20 +119,17 @@ int cmd_bench(int argc, char **argv)
         double t0 = render_now_us();
         memset(r.direct, i & 0xFF, npx);
         t_memset[i] = render_now_us() - t0;
-        if (apply_once(&r, &one, DRV_POKE_SPAN, &span, err, sizeof err) != 0) {
-            cli_error("bench: %s", err);
-            rc = EXIT_BAD_INPUT;
+        if (apply_once(&r, &one, DRV_POKE_SPAN, &span, &err) != DB_OK) {
+            rc = cli_fail("bench", &err);
             break;
         }
         t_plan[i] = span.plan_us;
         t_fill[i] = span.fill_us;
         t_bus[i] = span.bus_us;
     }
-    if (rc == EXIT_OK && (apply_once(&r, &one, DRV_POKE_AUTO, &autom, err, sizeof err) != 0
-                          || apply_once(&r, &one, DRV_POKE_PIXEL, &pixel, err, sizeof err) != 0)) {
-        cli_error("bench: %s", err);
-        rc = EXIT_BAD_INPUT;
-    }
+    if (rc == EXIT_OK && (apply_once(&r, &one, DRV_POKE_AUTO, &autom, &err) != DB_OK
+                          || apply_once(&r, &one, DRV_POKE_PIXEL, &pixel, &err) != DB_OK))
+        rc = cli_fail("bench", &err);
     for (int i = 0; i < nref && rc == EXIT_OK; i++) {
         double t0 = render_now_us();
         dome_reference(&one, &op, 0, kref);

@@ -48,7 +48,7 @@ const opts_spec cmd_gen_spec = OPTS_SPEC(
 int cmd_gen(int argc, char **argv)
 {
     gen_args a = {.out = NULL};
-    char err[512];
+    db_error e;
     dome_gen_defaults(&a.o);
     int rc = opts_parse(&cmd_gen_spec, argc, argv, &a);
     if (rc != OPTS_GO_ON)
@@ -57,25 +57,18 @@ int cmd_gen(int argc, char **argv)
     const char *out = a.out;
     /* Option values that pass one by one may still fail together (|offset|,
      * the drift rotation): a usage error, before any file is touched. */
-    if (dome_gen_validate(&o, err, sizeof err) != 0) {
-        cli_error("gen: %s", err);
-        return EXIT_BAD_INPUT;
-    }
-    if (!out) {
-        if (dome_gen_write(&o, stdout, err, sizeof err) != 0) {
-            cli_error("gen: stdout: %s", err);
-            return EXIT_IO;
-        }
-        return EXIT_OK;
-    }
+    if (dome_gen_validate(&o, &e) != DB_OK)
+        return cli_fail("gen", &e);
+    if (!out)
+        return dome_gen_write(&o, stdout, &e) == DB_OK ? EXIT_OK : cli_fail("gen: stdout", &e);
     atomic_file af;
-    db_error e;
     if (atomic_open(&af, out, &e) != DB_OK)
         return cli_fail("gen", &e);
-    if (dome_gen_write(&o, af.f, err, sizeof err) != 0) {
+    if (dome_gen_write(&o, af.f, &e) != DB_OK) {
         atomic_abort(&af);
-        cli_error("gen: %s: %s", out, err);
-        return EXIT_IO;
+        char what[4200];
+        snprintf(what, sizeof what, "gen: %s", out);
+        return cli_fail(what, &e);
     }
     if (atomic_commit(&af, &e) != DB_OK)
         return cli_fail("gen", &e);

@@ -291,13 +291,6 @@ static int same_boards(const scene *a, const scene *b)
     return 1;
 }
 
-/* A scene whose geometry gives no plan is bad input; running out of memory
- * while planning is not the scene's fault (docs/cli.md, exit status 3). */
-static int blend_exit(int render_blend_rc)
-{
-    return render_blend_rc == RENDER_FAIL_INPUT ? EXIT_BAD_INPUT : EXIT_IO;
-}
-
 /* 1 when the trace goes to standard output ("--trace -"). */
 static int trace_to_stdout(const render_args *a)
 {
@@ -309,7 +302,6 @@ static int trace_to_stdout(const render_args *a)
 static int run_staged(const render_args *a, const scene *s, const dome_optics *op,
                       const scene *old, const uint8_t *input, atomic_dir *set)
 {
-    char msg[320];
     db_error err;
     atomic_file trace = {0};
     render_opts o = a->o;
@@ -326,19 +318,17 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
     if (o.trace)
         rc = write_trace_head(a, s, o.trace);
     render_rig r;
-    int brc, rig_open = 0;
-    if (rc == EXIT_OK && render_rig_open(&r, s, &o, msg, sizeof msg) != 0) {
-        cli_error("%s", msg);
-        rc = EXIT_IO;
+    int rig_open = 0;
+    /* A scene whose geometry gives no plan is bad input; running out of
+     * memory while planning is not the scene's fault (docs/errors.md). */
+    if (rc == EXIT_OK && render_rig_open(&r, s, &o, &err) != DB_OK) {
+        rc = cli_fail(NULL, &err);
     } else if (rc == EXIT_OK) {
         rig_open = 1;
-        if (old && (brc = render_blend(&r, old, &o, 0, msg, sizeof msg)) != 0) {
-            cli_error("%s: %s", a->from, msg);
-            rc = blend_exit(brc);
-        } else if ((brc = render_blend(&r, s, &o, old != NULL, msg, sizeof msg)) != 0) {
-            cli_error("%s: %s", a->scene, msg);
-            rc = blend_exit(brc);
-        }
+        if (old && render_blend(&r, old, &o, 0, &err) != DB_OK)
+            rc = cli_fail(a->from, &err);
+        else if (render_blend(&r, s, &o, old != NULL, &err) != DB_OK)
+            rc = cli_fail(a->scene, &err);
     }
     channel_ref ref[SCENE_MAX_CHANNELS];
     int has_dome = 0;

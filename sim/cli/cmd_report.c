@@ -78,21 +78,23 @@ static double time_memset(uint8_t *buf, size_t n)
 }
 
 /* Blends s with method m and fills row; kref holds both channels' references. */
-static int measure(const scene *s, const dome_optics *op, blend_method m, float *const kref[2], report_row *row,
-                   char *err, size_t errlen)
+static db_status measure(const scene *s, const dome_optics *op, blend_method m,
+                         float *const kref[2], report_row *row, db_error *err)
 {
     render_rig r;
     /* auto: the cheapest correct bus path of each method (docs/driver.md). */
     render_opts o = {.poke = DRV_POKE_AUTO, .override_method = 1, .method = m};
-    if (render_rig_open(&r, s, &o, err, errlen) != 0)
-        return -1;
+    db_status st = render_rig_open(&r, s, &o, err);
+    if (st != DB_OK)
+        return st;
     /* Twice: the first grows the plan's buffers; the figures are the second's
      * (as a driver re-blending after a drift would see them). */
-    for (int pass = 0; pass < 2; pass++)
-        if (render_blend(&r, s, &o, 0, err, errlen) != 0) {
-            render_rig_close(&r);
-            return -1;
-        }
+    for (int pass = 0; pass < 2 && st == DB_OK; pass++)
+        st = render_blend(&r, s, &o, 0, err);
+    if (st != DB_OK) {
+        render_rig_close(&r);
+        return st;
+    }
     size_t npx = (size_t)s->w * (size_t)s->h;
     row->memset_us = time_memset(r.direct, npx);
     row->max_err = row->rms_err = row->over1_pct = 0;
@@ -120,12 +122,9 @@ static int measure(const scene *s, const dome_optics *op, blend_method m, float 
     dome_view_input in[SCENE_MAX_CHANNELS];
     for (int c = 0; c < s->nch; c++)
         in[c] = (dome_view_input){s->w, s->h, r.gc[c].vmem, r.gc[c].pal};
-    db_error e;
-    int rc = dome_seam(s, op, in, &row->seam_dev_pct, NULL, NULL, &e) == DB_OK ? 0 : -1;
-    if (rc != 0)
-        snprintf(err, errlen, "%s", e.msg);
+    st = dome_seam(s, op, in, &row->seam_dev_pct, NULL, NULL, err);
     render_rig_close(&r);
-    return rc;
+    return st;
 }
 
 /* The columns of report.csv and report.md, and the figures of each stdout line. */
@@ -304,7 +303,7 @@ int cmd_report(int argc, char **argv)
         return EXIT_IO;
     }
     int n = 0, rc = EXIT_OK;
-    char err[320];
+    db_error err;
     for (int ri = 0; ri < nr && rc == EXIT_OK; ri++) {
         for (size_t g = 0; g < NGEOM && rc == EXIT_OK; g++) {
             const geometry *geo = &geometries[g];
@@ -319,8 +318,8 @@ int cmd_report(int argc, char **argv)
             memcpy(go.drift, geo->drift, sizeof go.drift);
             scene s;
             dome_optics op;
-            if (render_gen_scene(&go, &s, &op, err, sizeof err) != 0) {
-                cli_error("report: %s: %s", geo->name, err);
+            if (render_gen_scene(&go, &s, &op, &err) != DB_OK) {
+                cli_error("report: %s: %s", geo->name, err.msg);
                 rc = EXIT_IO;
                 break;
             }
@@ -337,8 +336,9 @@ int cmd_report(int argc, char **argv)
                 row->geom = geo->name;
                 row->method = scene_method_name((blend_method)m);
                 row->raster = rasters[ri];
-                if (measure(&s, &op, (blend_method)m, kref, row, err, sizeof err) != 0) {
-                    cli_error("report: %s %s %d: %s", geo->name, row->method, rasters[ri], err);
+                if (measure(&s, &op, (blend_method)m, kref, row, &err) != DB_OK) {
+                    cli_error("report: %s %s %d: %s", geo->name, row->method, rasters[ri],
+                              err.msg);
                     rc = EXIT_IO;
                     break;
                 }

@@ -99,11 +99,11 @@ int main(int argc, char **argv)
     int rc = main_dispatch(argc, argv);
     /* Output that never reached its file (a full disk, a closed pipe) is a
      * failure even when the command itself succeeded. */
-    if (fflush(stdout) != 0 || ferror(stdout)) {
+    if ((fflush(stdout) != 0 || ferror(stdout)) && (rc == EXIT_OK || rc == EXIT_DIFFERENT)) {
+        /* A command that failed has said why already: one line a cause. */
         int e = errno ? errno : EIO;
         cli_error("stdout: %s", strerror(e));
-        if (rc == EXIT_OK || rc == EXIT_DIFFERENT)
-            rc = EXIT_IO;
+        rc = EXIT_IO;
     }
     return rc;
 }

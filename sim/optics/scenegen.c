@@ -9,6 +9,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <errno.h>
 #include <string.h>
 
 #include "sim/io/atomic.h"
@@ -38,7 +39,7 @@ static int gen_rows(const dome_gen_opts *o)
 
 /* The ranges gen accepts: those of the scene parser, plus a loop of 4 or
  * more rows. 0, or -1 with err. */
-static int gen_check(const dome_gen_opts *o, char *err, size_t errlen)
+static int gen_check(const dome_gen_opts *o, db_error *err)
 {
     const char *bad = NULL;
     double off2 = o->offset[0] * o->offset[0] + o->offset[1] * o->offset[1] +
@@ -61,7 +62,7 @@ static int gen_check(const dome_gen_opts *o, char *err, size_t errlen)
                fabs(o->drift[1]) < 1e6 && fabs(o->drift[2]) <= 360.0))
         bad = "drift must be DX,DY below 1e6 px and ROT within +-360 degrees";
     if (bad) {
-        snprintf(err, errlen, "%s", bad);
+        db_fail(err, DB_ERR_INPUT, 0, NULL, "%s", bad);
         return -1;
     }
     return 0;
@@ -141,7 +142,7 @@ static double off_axis_deg(const dome_projector *p, const double v[3])
 
 /* Every band edge must lie in both lens fields: a band the lens does not
  * show cannot be blended. 0, or -1 with err naming the fov it needs. */
-static int gen_fov_check(const dome_gen_opts *o, char *err, size_t errlen)
+static int gen_fov_check(const dome_gen_opts *o, db_error *err)
 {
     for (int side = 1; side >= -1; side -= 2) {
         dome_lens sp;
@@ -156,7 +157,7 @@ static int gen_fov_check(const dome_gen_opts *o, char *err, size_t errlen)
                 need = fmax(need, 2 * off_axis_deg(&p, v));
             }
         if (need > o->fov + 1e-9) {
-            snprintf(err, errlen, "channel %s: the band leaves the %.6g deg lens field "
+            db_fail(err, DB_ERR_INPUT, 0, NULL, "channel %s: the band leaves the %.6g deg lens field "
                      "(--fov must be at least %.2f)", side > 0 ? "A" : "B", o->fov,
                      ceil(need * 100) / 100);
             return -1;
@@ -166,9 +167,9 @@ static int gen_fov_check(const dome_gen_opts *o, char *err, size_t errlen)
 }
 
 /* All of gen's checks: each value, then how they fit together. */
-int dome_gen_validate(const dome_gen_opts *o, char *err, size_t errlen)
+db_status dome_gen_validate(const dome_gen_opts *o, db_error *err)
 {
-    return gen_check(o, err, errlen) != 0 ? -1 : gen_fov_check(o, err, errlen);
+    return gen_check(o, err) != 0 || gen_fov_check(o, err) != 0 ? DB_ERR_INPUT : DB_OK;
 }
 
 /* One channel block. The indicators are the perceived raster positions of
@@ -176,7 +177,7 @@ int dome_gen_validate(const dome_gen_opts *o, char *err, size_t errlen)
  * o->stale through the model before the drift while the projector line
  * keeps it. 0, or -1 with err (out of memory). */
 static int gen_channel(const dome_gen_opts *o, FILE *f, const char *name, int port, int side,
-                       char *err, size_t errlen)
+                       db_error *err)
 {
     dome_lens sp, seen;
     dome_projector meas;
@@ -189,7 +190,7 @@ static int gen_channel(const dome_gen_opts *o, FILE *f, const char *name, int po
     int n = gen_rows(o);
     double (*pt)[4] = malloc((size_t)n * sizeof *pt);
     if (!pt) {
-        snprintf(err, errlen, "out of memory");
+        db_fail(err, DB_ERR_NOMEM, 0, NULL, "out of memory");
         return -1;
     }
     double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
@@ -232,10 +233,10 @@ static int gen_channel(const dome_gen_opts *o, FILE *f, const char *name, int po
     return 0;
 }
 
-int dome_gen_write(const dome_gen_opts *o, FILE *f, char *err, size_t errlen)
+db_status dome_gen_write(const dome_gen_opts *o, FILE *f, db_error *err)
 {
-    if (dome_gen_validate(o, err, errlen) != 0)
-        return -1;
+    if (dome_gen_validate(o, err) != DB_OK)
+        return DB_ERR_INPUT;
     double radius = gen_radius(o);
     fprintf(f, "domeblend-scene 1\n# domeblend gen --raster %d", o->raster);
     put_key(f, "--fov", &o->fov, 1, ',');
@@ -251,14 +252,12 @@ int dome_gen_write(const dome_gen_opts *o, FILE *f, char *err, size_t errlen)
         fprintf(f, "# stale: channel A's indicators were measured before its drift.\n");
     fprintf(f, "raster %d %d\nkmax 255\nramp linear\nmethod quadrant\nresponse gamma 1 black 0\n",
             o->raster, o->raster);
-    if (gen_channel(o, f, "A", 0x300, +1, err, errlen) != 0
-        || gen_channel(o, f, "B", 0x310, -1, err, errlen) != 0)
-        return -1;
-    if (fflush(f) != 0 || ferror(f)) {
-        snprintf(err, errlen, "write error");
-        return -1;
-    }
-    return 0;
+    if (gen_channel(o, f, "A", 0x300, +1, err) != 0
+        || gen_channel(o, f, "B", 0x310, -1, err) != 0)
+        return DB_ERR_NOMEM;
+    if (fflush(f) != 0 || ferror(f))
+        return db_fail(err, DB_ERR_IO, 0, NULL, "%s", strerror(errno ? errno : EIO));
+    return DB_OK;
 }
 
 /* ---- the command */

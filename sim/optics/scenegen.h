@@ -9,6 +9,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "base/status.h"
+
 /* Options of `gen` (docs/cli.md). radius <= 0 means 0.48 * raster. */
 typedef struct {
     int raster;         /* W = H, default 1024 */
@@ -24,12 +26,12 @@ typedef struct {
 
 void dome_gen_defaults(dome_gen_opts *o);
 
-/* Writes the whole two-channel scene of o to f. Returns 0; -1 with err
- * (options out of range, a write error). */
-int dome_gen_write(const dome_gen_opts *o, FILE *f, char *err, size_t errlen);
+/* Writes the whole two-channel scene of o to f. DB_OK; or DB_ERR_INPUT
+ * (options out of range), DB_ERR_NOMEM or DB_ERR_IO (a write error) with err. */
+db_status dome_gen_write(const dome_gen_opts *o, FILE *f, db_error *err);
 
 /* All of gen's checks: each value, then how they fit together (the lens
- * field must hold the band). 0, or -1 with err. */
-int dome_gen_validate(const dome_gen_opts *o, char *err, size_t errlen);
+ * field must hold the band). DB_OK, or DB_ERR_INPUT with err. */
+db_status dome_gen_validate(const dome_gen_opts *o, db_error *err);
 
 #endif

@@ -43,32 +43,29 @@ void render_gain_lut(const scene *s, const render_opts *o, uint8_t lut[256])
                                             : (uint8_t)i;
 }
 
-int render_rig_open(render_rig *r, const scene *s, const render_opts *o,
-                    char *err, size_t errlen)
+db_status render_rig_open(render_rig *r, const scene *s, const render_opts *o, db_error *err)
 {
     memset(r, 0, sizeof *r);
     isa_bus_init(&r->bus);
     blend_plan_init(&r->plan);
     r->direct = malloc((size_t)s->w * (size_t)s->h);
-    if (!r->direct) {
-        snprintf(err, errlen, "out of memory for a %dx%d raster", s->w, s->h);
-        return -1;
-    }
+    if (!r->direct)
+        return db_fail(err, DB_ERR_NOMEM, 0, NULL, "out of memory for a %dx%d raster", s->w,
+                       s->h);
     /* Touched once here, so that fill_us times the fill, not page faults. */
     memset(r->direct, 0, (size_t)s->w * (size_t)s->h);
     for (int c = 0; c < s->nch; c++) {
         db_error e;
         if (gc_init(&r->gc[c], s->w, s->h, &e) != DB_OK) {
-            snprintf(err, errlen, "channel %s: %s", s->ch[c].name, e.msg);
             render_rig_close(r);
-            return -1;
+            return db_fail(err, e.status, 0, NULL, "channel %s: %s", s->ch[c].name, e.msg);
         }
         r->nboards = c + 1;
         uint16_t port = (uint16_t)scene_channel_port(s, c);
         if (gc_attach(&r->gc[c], &r->bus, port, s->ch[c].name) != 0) {
-            snprintf(err, errlen, "channel %s: port 0x%03X is taken", s->ch[c].name, port);
             render_rig_close(r);
-            return -1;
+            return db_fail(err, DB_ERR_INPUT, 0, NULL, "channel %s: port 0x%03X is taken",
+                           s->ch[c].name, port);
         }
     }
     if (o->trace) {
@@ -81,9 +78,8 @@ int render_rig_open(render_rig *r, const scene *s, const render_opts *o,
         db_error e;
         drv_board *d = &r->drv[c];
         if (drv_open(d, &r->bus, (uint16_t)scene_channel_port(s, c), s->w, s->h, &e) != DB_OK) {
-            snprintf(err, errlen, "channel %s: %s", s->ch[c].name, e.msg);
             render_rig_close(r);
-            return -1;
+            return db_fail(err, e.status, 0, NULL, "channel %s: %s", s->ch[c].name, e.msg);
         }
         if (o->has_timing)
             d->timing = o->timing;
@@ -92,7 +88,7 @@ int render_rig_open(render_rig *r, const scene *s, const render_opts *o,
         else
             drv_load_gain_palette(d, DRV_TRIM_NONE);
     }
-    return 0;
+    return DB_OK;
 }
 
 void render_rig_close(render_rig *r)
@@ -147,49 +143,44 @@ static uint64_t plan_band_px(const blend_plan *p, const scene *s, const render_o
     return band;
 }
 
-int render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
-                 char *err, size_t errlen)
+db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
+                       db_error *err)
 {
     size_t npx = (size_t)s->w * (size_t)s->h;
     for (int c = 0; c < s->nch; c++) {
         render_figures *f = &r->fig[c];
         blend_channel ch;
         blend_pt *pts;
-        if (channel_input(s, c, o, &pts, &ch) != 0) {
-            snprintf(err, errlen, "channel %s: out of memory", s->ch[c].name);
-            return RENDER_FAIL_INTERNAL;
-        }
+        if (channel_input(s, c, o, &pts, &ch) != 0)
+            return db_fail(err, DB_ERR_NOMEM, 0, NULL, "channel %s: out of memory",
+                           s->ch[c].name);
         db_error be;
         double t0 = render_now_us();
-        int rc = blend_plan_build(&ch, &r->plan, &be);
+        db_status st = blend_plan_build(&ch, &r->plan, &be);
         double t1 = render_now_us();
         free(pts);
-        if (rc != 0) {
-            snprintf(err, errlen, "channel %s: %s%s%s", s->ch[c].name, be.field,
-                     be.field[0] ? ": " : "", be.msg);
-            return rc == DB_ERR_NOMEM ? RENDER_FAIL_INTERNAL : RENDER_FAIL_INPUT;
-        }
+        if (st != DB_OK)
+            return db_fail(err, st, 0, NULL, "channel %s: %s%s%s", s->ch[c].name, be.field,
+                           be.field[0] ? ": " : "", be.msg);
         blend_plan_rasterize(&r->plan, r->direct);
         double t2 = render_now_us();
         drv_board *d = &r->drv[c];
         d->incremental = incremental;
-        if (drv_apply_plan(d, &r->plan, o->poke, &f->cost, NULL) != DB_OK) {
-            snprintf(err, errlen, "channel %s: plan raster differs from the board", s->ch[c].name);
-            return RENDER_FAIL_INTERNAL;
-        }
+        if (drv_apply_plan(d, &r->plan, o->poke, &f->cost, NULL) != DB_OK)
+            return db_fail(err, DB_ERR_IO, 0, NULL,
+                           "channel %s: plan raster differs from the board", s->ch[c].name);
         double t3 = render_now_us();
         f->plan = r->plan.stats;
         f->plan_us = t1 - t0;
         f->fill_us = t2 - t1;
         f->bus_us = t3 - t2;
-        if (memcmp(r->gc[c].vmem, r->direct, npx) != 0 || r->gc[c].status != 0) {
-            snprintf(err, errlen, "channel %s: internal error: the board differs from the direct fill "
-                     "(status 0x%02X)", s->ch[c].name, r->gc[c].status);
-            return RENDER_FAIL_INTERNAL;
-        }
+        if (memcmp(r->gc[c].vmem, r->direct, npx) != 0 || r->gc[c].status != 0)
+            return db_fail(err, DB_ERR_IO, 0, NULL,
+                           "channel %s: internal error: the board differs from the direct fill "
+                           "(status 0x%02X)", s->ch[c].name, r->gc[c].status);
         f->band_px = plan_band_px(&r->plan, s, o);
     }
-    return 0;
+    return DB_OK;
 }
 
 void render_apply_figures(const render_figures *f, fig_row *row)
@@ -208,27 +199,22 @@ void render_apply_figures(const render_figures *f, fig_row *row)
     fig_real(row, FIG_BUS_US, f->bus_us);
 }
 
-int render_gen_scene(const dome_gen_opts *g, scene *s, dome_optics *o, char *err, size_t errlen)
+db_status render_gen_scene(const dome_gen_opts *g, scene *s, dome_optics *o, db_error *err)
 {
     char *buf = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);
-    if (!f) {
-        snprintf(err, errlen, "out of memory");
-        return -1;
-    }
-    int rc = dome_gen_write(g, f, err, errlen);
-    if (fclose(f) != 0 && rc == 0) {
-        snprintf(err, errlen, "out of memory");
-        rc = -1;
-    }
-    if (rc == 0) {
+    if (!f)
+        return db_fail(err, DB_ERR_NOMEM, 0, NULL, "out of memory");
+    db_status st = dome_gen_write(g, f, err);
+    if (fclose(f) != 0 && st == DB_OK)
+        st = db_fail(err, DB_ERR_NOMEM, 0, NULL, "out of memory");
+    if (st == DB_OK) {
         db_error be;
-        if (dome_optics_parse(buf, len, s, o, &be) != 0) {
-            snprintf(err, errlen, "generated scene:%ld: %s: %s", be.line, be.field, be.msg);
-            rc = -1;
-        }
+        st = dome_optics_parse(buf, len, s, o, &be);
+        if (st != DB_OK)
+            db_fail(err, st, 0, NULL, "generated scene:%ld: %s: %s", be.line, be.field, be.msg);
     }
     free(buf);
-    return rc;
+    return st;
 }

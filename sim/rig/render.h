@@ -67,29 +67,25 @@ typedef struct {
 /* Seats one board per channel of s on a fresh bus (ports from the scene),
  * opens the drivers, loads the palettes. With o->trace, every bus access
  * from here on is traced, and an invalid one is followed by its cause as a
- * comment (trace_writer). 0, or -1 with err. */
-int render_rig_open(render_rig *r, const scene *s, const render_opts *o,
-                    char *err, size_t errlen);
+ * comment (trace_writer). DB_OK, or the status with err. */
+db_status render_rig_open(render_rig *r, const scene *s, const render_opts *o, db_error *err);
 void render_rig_close(render_rig *r);
-
-/* Failure returns of render_blend: callers that only test != 0 see both. */
-#define RENDER_FAIL_INPUT    (-1)   /* a plan the scene's geometry cannot give */
-#define RENDER_FAIL_INTERNAL (-2)   /* out of memory, an internal mismatch */
 
 /* Blends every channel of s into the rig; with incremental set, the driver
  * writes only what differs from what the boards hold. Checks that each
- * board ends byte-identical to the direct fill of its plan. 0, or
- * RENDER_FAIL_INPUT / RENDER_FAIL_INTERNAL with err. */
-int render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
-                 char *err, size_t errlen);
+ * board ends byte-identical to the direct fill of its plan. DB_OK, or
+ * DB_ERR_INPUT (a plan the scene's geometry cannot give), DB_ERR_NOMEM or
+ * DB_ERR_IO (an internal mismatch) with err. */
+db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
+                       db_error *err);
 
 /* Gain level of each stored byte of channel c (identity, or the ramp of
  * the palette): the K the multiplier applies, before trims. */
 void render_gain_lut(const scene *s, const render_opts *o, uint8_t lut[256]);
 
 /* Parses the scene `gen` would write for o (bench and report use it).
- * 0, or -1 with err. */
-int render_gen_scene(const dome_gen_opts *g, scene *s, dome_optics *o, char *err, size_t errlen);
+ * DB_OK, or the status with err. */
+db_status render_gen_scene(const dome_gen_opts *g, scene *s, dome_optics *o, db_error *err);
 
 /* Appends the figures of one channel's plan and apply to row, in the
  * order render prints them: band_px eval_px runs runs_written runs_skipped
