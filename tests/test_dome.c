@@ -606,28 +606,28 @@ static void gen_command_parses_options_and_writes_atomically(void **state)
     close(fd);
     char *ok[] = {"gen", "--raster", "256", "--fov", "186", "--step", "30", "--offset", "0.01,0,0",
                   "--drift", "1,2,0.5", "--stale", "-o", path};
-    assert_int_equal(cmd_gen(14, ok), EXIT_OK);
+    assert_int_equal(cmd_gen(14, ok), CLI_EXIT_OK);
     scene s;
     dome_optics s_o;
-    assert_int_equal(cli_load_scene(path, &s, &s_o), EXIT_OK);
+    assert_int_equal(cli_load_scene(path, &s, &s_o), CLI_EXIT_OK);
     assert_int_equal(s.w, 256);
     assert_int_equal(s.ch[0].nrows, 12);
     assert_true(s_o.lens[0].pos[0] == 0.01 && s_o.lens[1].pos[0] == -0.01);
     assert_true(s_o.lens[0].drift[1] == 2.0);
     scene_free(&s);
     char *bad1[] = {"gen", "--offset", "0.1,0.2"};
-    assert_int_equal(cmd_gen(3, bad1), EXIT_BAD_INPUT);
+    assert_int_equal(cmd_gen(3, bad1), CLI_EXIT_BAD_INPUT);
     char *bad2[] = {"gen", "--raster", "1"};
-    assert_int_equal(cmd_gen(3, bad2), EXIT_BAD_INPUT);
+    assert_int_equal(cmd_gen(3, bad2), CLI_EXIT_BAD_INPUT);
     char *bad3[] = {"gen", "--frobnicate"};
-    assert_int_equal(cmd_gen(2, bad3), EXIT_BAD_INPUT);
+    assert_int_equal(cmd_gen(2, bad3), CLI_EXIT_BAD_INPUT);
     char *bad4[] = {"gen", "--offset", "0.8,0.8,0", "-o", path};
-    assert_int_equal(cmd_gen(5, bad4), EXIT_BAD_INPUT);
+    assert_int_equal(cmd_gen(5, bad4), CLI_EXIT_BAD_INPUT);
     /* The failed run left the earlier file whole. */
-    assert_int_equal(cli_load_scene(path, &s, &s_o), EXIT_OK);
+    assert_int_equal(cli_load_scene(path, &s, &s_o), CLI_EXIT_OK);
     scene_free(&s);
     char *bad5[] = {"gen", "--step"};
-    assert_int_equal(cmd_gen(2, bad5), EXIT_BAD_INPUT);
+    assert_int_equal(cmd_gen(2, bad5), CLI_EXIT_BAD_INPUT);
     unlink(path);
 }
 

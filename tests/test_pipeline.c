@@ -123,7 +123,7 @@ static void test_paths_identical_on_default_fixture(void **state)
     (void)state;
     scene s;
     dome_optics s_o;
-    assert_int_equal(cli_load_scene("fixtures/dome-2e6.scene", &s, &s_o), EXIT_OK);
+    assert_int_equal(cli_load_scene("fixtures/dome-2e6.scene", &s, &s_o), CLI_EXIT_OK);
     for (int m = BLEND_QUADRANT; m <= BLEND_NORMAL; m++) {
         s.method = (blend_method)m;
         all_paths_identical(&s, scene_method_name(s.method));

@@ -81,7 +81,7 @@ static void test_render_pngs_hold_board_memory(void **state)
     cli_result_free(&r);
     scene s;
     dome_optics s_o;
-    assert_int_equal(cli_load_scene(scene_path, &s, &s_o), EXIT_OK);
+    assert_int_equal(cli_load_scene(scene_path, &s, &s_o), CLI_EXIT_OK);
     render_rig rig;
     render_opts o = {.poke = DRV_POKE_SPAN, .gain = GAIN_IN_PALETTE};
     db_error err;

@@ -443,7 +443,7 @@ static void stab_fixture(const char *name, stab_case *k)
     k->label = name;
     snprintf(path, sizeof path, STAB_DIR "/%s.scene", name);
     stab_read_expect(path, &k->ex);
-    if (cli_load_scene(path, &k->s, &k->o) != EXIT_OK)
+    if (cli_load_scene(path, &k->s, &k->o) != CLI_EXIT_OK)
         fail_msg("%s: does not load", path);
     stab_run_all(k);
 }
@@ -910,7 +910,7 @@ static void test_largest_raster_plans_and_fills_directly(void **state)
     stab_expect ex;
     stab_read_expect(STAB_DIR "/raster-16384.scene", &ex);
     assert_false(ex.refused);
-    if (cli_load_scene(STAB_DIR "/raster-16384.scene", &s, &s_o) != EXIT_OK)
+    if (cli_load_scene(STAB_DIR "/raster-16384.scene", &s, &s_o) != CLI_EXIT_OK)
         fail_msg("raster-16384.scene does not load");
     for (int m = 0; m < STAB_NMETHODS; m++) {
         blend_stats st;

@@ -26,12 +26,12 @@ void cli_error(const char *fmt, ...)
 int cli_exit(db_status st)
 {
     switch (st) {
-    case DB_OK: return EXIT_OK;
-    case DB_ERR_INPUT: return EXIT_BAD_INPUT;
+    case DB_OK: return CLI_EXIT_OK;
+    case DB_ERR_INPUT: return CLI_EXIT_BAD_INPUT;
     case DB_ERR_NOMEM:
-    case DB_ERR_IO: return EXIT_IO;
+    case DB_ERR_IO: return CLI_EXIT_IO;
     }
-    return EXIT_IO;
+    return CLI_EXIT_IO;
 }
 
 int cli_fail(const char *prefix, const db_error *err)
@@ -50,23 +50,23 @@ int cli_load_scene(const char *path, scene *s, dome_optics *o)
     if (file_read_all(path, SCENE_FILE_MAX, &text, &len) != 0) {
         int e = errno;
         cli_error("%s: %s", path, strerror(e));
-        return e == ENOENT || e == EFBIG || e == EISDIR ? EXIT_BAD_INPUT : EXIT_IO;
+        return e == ENOENT || e == EFBIG || e == EISDIR ? CLI_EXIT_BAD_INPUT : CLI_EXIT_IO;
     }
     db_error err;
     int rc = dome_optics_parse(text, len, s, o, &err);
     free(text);
     if (rc != 0 && err.status == DB_ERR_NOMEM) {
         cli_error("%s: out of memory", path);
-        return EXIT_IO;
+        return CLI_EXIT_IO;
     }
     if (rc != 0) {
         if (err.field[0])
             cli_error("%s:%ld: %s: %s", path, err.line, err.field, err.msg);
         else
             cli_error("%s:%ld: %s", path, err.line, err.msg);
-        return EXIT_BAD_INPUT;
+        return CLI_EXIT_BAD_INPUT;
     }
-    return EXIT_OK;
+    return CLI_EXIT_OK;
 }
 
 int cli_parse_int(const char *cmd, const char *opt, const char *text, long lo, long hi,

@@ -12,10 +12,10 @@
 #include "sim/cli/opts.h"
 
 enum {
-    EXIT_OK = 0,
-    EXIT_DIFFERENT = 1,     /* diff found differences */
-    EXIT_BAD_INPUT = 2,     /* bad input or usage */
-    EXIT_IO = 3             /* I/O or internal failure */
+    CLI_EXIT_OK = 0,
+    CLI_EXIT_DIFFERENT = 1,     /* diff found differences */
+    CLI_EXIT_BAD_INPUT = 2,     /* bad input or usage */
+    CLI_EXIT_IO = 3             /* I/O or internal failure */
 };
 
 /* Each takes argv after the command name (argv[0] is the command) and
@@ -42,9 +42,9 @@ int cli_exit(db_status st);
  * cli_exit(err->status) (an unset status counts as DB_ERR_IO). */
 int cli_fail(const char *prefix, const db_error *err);
 
-/* Reads and parses a scene file with its optics. Returns EXIT_OK; or prints
- * "domeblend: FILE:LINE: field: message" and returns EXIT_BAD_INPUT
- * (EXIT_IO when the file cannot be read). */
+/* Reads and parses a scene file with its optics. Returns CLI_EXIT_OK; or prints
+ * "domeblend: FILE:LINE: field: message" and returns CLI_EXIT_BAD_INPUT
+ * (CLI_EXIT_IO when the file cannot be read). */
 int cli_load_scene(const char *path, scene *s, dome_optics *o);
 
 /* The value parsers of every option (sim/cli/opts.c): 0 on success, else

@@ -102,7 +102,7 @@ int cmd_bench(int argc, char **argv)
         scene_free(&s);
         return cli_fail("bench", &err);
     }
-    int n = (int)a.repeat, rc = EXIT_OK;
+    int n = (int)a.repeat, rc = CLI_EXIT_OK;
     double *t_memset = calloc((size_t)n, sizeof(double)), *t_plan = calloc((size_t)n, sizeof(double));
     double *t_fill = calloc((size_t)n, sizeof(double)), *t_bus = calloc((size_t)n, sizeof(double));
     double *t_ref = calloc((size_t)n, sizeof(double));
@@ -111,11 +111,11 @@ int cmd_bench(int argc, char **argv)
     int nref = n < 3 ? n : 3;  /* the oracle is slow on purpose */
     if (!t_memset || !t_plan || !t_fill || !t_bus || !t_ref || !kref) {
         cli_error("bench: out of memory");
-        rc = EXIT_IO;
+        rc = CLI_EXIT_IO;
         goto out;
     }
     size_t npx = (size_t)s.w * (size_t)s.h;
-    for (int i = 0; i < n && rc == EXIT_OK; i++) {
+    for (int i = 0; i < n && rc == CLI_EXIT_OK; i++) {
         double t0 = render_now_us();
         memset(r.direct, i & 0xFF, npx);
         t_memset[i] = render_now_us() - t0;
@@ -127,15 +127,15 @@ int cmd_bench(int argc, char **argv)
         t_fill[i] = span.fill_us;
         t_bus[i] = span.bus_us;
     }
-    if (rc == EXIT_OK && (apply_once(&r, &one, DRV_POKE_AUTO, &autom, &err) != DB_OK
+    if (rc == CLI_EXIT_OK && (apply_once(&r, &one, DRV_POKE_AUTO, &autom, &err) != DB_OK
                           || apply_once(&r, &one, DRV_POKE_PIXEL, &pixel, &err) != DB_OK))
         rc = cli_fail("bench", &err);
-    for (int i = 0; i < nref && rc == EXIT_OK; i++) {
+    for (int i = 0; i < nref && rc == CLI_EXIT_OK; i++) {
         double t0 = render_now_us();
         dome_reference(&one, &op, 0, kref);
         t_ref[i] = render_now_us() - t0;
     }
-    if (rc == EXIT_OK) {
+    if (rc == CLI_EXIT_OK) {
         double ms = median(t_memset, n), plan = median(t_plan, n), fill = median(t_fill, n);
         fig_row row;
         fig_row_clear(&row);

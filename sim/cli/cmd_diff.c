@@ -41,14 +41,14 @@ const opts_spec cmd_diff_spec = OPTS_SPEC(
     "Exit status: 0 same indices, 1 indices differ (the palette does not\n"
     "count), 2 bad input or usage, 3 the difference image could not be written.\n");
 
-/* Reads path and checks that it is an indexed PNG. EXIT_OK or EXIT_BAD_INPUT. */
+/* Reads path and checks that it is an indexed PNG. CLI_EXIT_OK or CLI_EXIT_BAD_INPUT. */
 static int diff_load(const char *path, pngio_image *img)
 {
     db_error err;
     pngio_want want = {.indexed = 1};
     if (pngio_read(path, &want, img, &err) != DB_OK)
         return cli_fail(NULL, &err);
-    return EXIT_OK;
+    return CLI_EXIT_OK;
 }
 
 /* Entries i < max(npal) where one palette lacks i or the colours differ;
@@ -80,21 +80,21 @@ static void diff_pixel_rgb(uint8_t a, uint8_t b, uint8_t *rgb)
     rgb[1] = rgb[2] = 0;
 }
 
-/* Writes the difference image. EXIT_OK or EXIT_IO. */
+/* Writes the difference image. CLI_EXIT_OK or CLI_EXIT_IO. */
 static int diff_write_image(const char *path, const pngio_image *a, const pngio_image *b)
 {
     size_t npx = (size_t)a->w * (size_t)a->h;
     uint8_t *rgb = malloc(npx * 3);
     if (!rgb) {
         cli_error("%s: out of memory", path);
-        return EXIT_IO;
+        return CLI_EXIT_IO;
     }
     for (size_t i = 0; i < npx; i++)
         diff_pixel_rgb(a->idx[i], b->idx[i], rgb + 3 * i);
     db_error err;
     db_status st = pngio_write_rgb(path, a->w, a->h, rgb, NULL, &err);
     free(rgb);
-    return st == DB_OK ? EXIT_OK : cli_fail(NULL, &err);
+    return st == DB_OK ? CLI_EXIT_OK : cli_fail(NULL, &err);
 }
 
 /* Prints the report of two same-size images; returns the number of
@@ -127,20 +127,20 @@ int cmd_diff(int argc, char **argv)
         return rc;
     const char *files[2] = {args.a, args.b}, *out = args.out;
     pngio_image a, b;
-    if ((rc = diff_load(files[0], &a)) != EXIT_OK)
+    if ((rc = diff_load(files[0], &a)) != CLI_EXIT_OK)
         return rc;
-    if ((rc = diff_load(files[1], &b)) != EXIT_OK) {
+    if ((rc = diff_load(files[1], &b)) != CLI_EXIT_OK) {
         pngio_image_free(&a);
         return rc;
     }
     if (a.w != b.w || a.h != b.h) {
         cli_error("%s: %dx%d but %s: %dx%d", files[0], a.w, a.h, files[1], b.w, b.h);
-        rc = EXIT_BAD_INPUT;
+        rc = CLI_EXIT_BAD_INPUT;
     } else {
-        rc = diff_report(&a, &b) ? EXIT_DIFFERENT : EXIT_OK;
+        rc = diff_report(&a, &b) ? CLI_EXIT_DIFFERENT : CLI_EXIT_OK;
         if (out) {
             int wrc = diff_write_image(out, &a, &b);
-            if (wrc != EXIT_OK)
+            if (wrc != CLI_EXIT_OK)
                 rc = wrc;
         }
     }

@@ -60,7 +60,7 @@ int cmd_gen(int argc, char **argv)
     if (dome_gen_validate(&o, &e) != DB_OK)
         return cli_fail("gen", &e);
     if (!out)
-        return dome_gen_write(&o, stdout, &e) == DB_OK ? EXIT_OK : cli_fail("gen: stdout", &e);
+        return dome_gen_write(&o, stdout, &e) == DB_OK ? CLI_EXIT_OK : cli_fail("gen: stdout", &e);
     atomic_file af;
     if (atomic_open(&af, out, &e) != DB_OK)
         return cli_fail("gen", &e);
@@ -72,5 +72,5 @@ int cmd_gen(int argc, char **argv)
     }
     if (atomic_commit(&af, &e) != DB_OK)
         return cli_fail("gen", &e);
-    return EXIT_OK;
+    return CLI_EXIT_OK;
 }

@@ -98,10 +98,10 @@ static int read_input(const char *path, const scene *s, uint8_t **rgb)
     pngio_want want = {.w = s->w, .h = s->h, .what = "the scene's raster"};
     if (pngio_read(path, &want, &img, &err) != DB_OK)
         return cli_fail(NULL, &err);
-    int rc = EXIT_OK;
+    int rc = CLI_EXIT_OK;
     if (!(*rgb = malloc((size_t)s->w * (size_t)s->h * 3))) {
         cli_error("%s: out of memory", path);
-        rc = EXIT_IO;
+        rc = CLI_EXIT_IO;
     } else {
         pngio_to_rgb(&img, *rgb);
     }
@@ -147,7 +147,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
         uint8_t *rgb = malloc(npx * 3);
         if (!rgb) {
             cli_error("out of memory for the input image");
-            return EXIT_IO;
+            return CLI_EXIT_IO;
         }
         for (int c = 0; c < s->nch; c++) {
             if (input)
@@ -182,7 +182,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
             free(kref);
             free(levels);
             cli_error("out of memory for the reference");
-            return EXIT_IO;
+            return CLI_EXIT_IO;
         }
         if (dome_reference(s, op, c, kref) != 0)
             continue;
@@ -205,7 +205,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
             return output_error(a, dir, "dome view: ", &err);
         *has_dome = 1;
     }
-    return EXIT_OK;
+    return CLI_EXIT_OK;
 }
 
 /* The figures of channel c (docs/cli.md, "Figures"). */
@@ -260,7 +260,7 @@ static void print_figures(const render_args *a, const scene *s, const render_rig
     }
 }
 
-/* Writes the trace's head into f. EXIT_OK, or EXIT_IO after a message. */
+/* Writes the trace's head into f. CLI_EXIT_OK, or CLI_EXIT_IO after a message. */
 static int write_trace_head(const render_args *a, const scene *s, FILE *f)
 {
     trace_board_decl decl[SCENE_MAX_CHANNELS];
@@ -274,9 +274,9 @@ static int write_trace_head(const render_args *a, const scene *s, FILE *f)
     db_error e;
     if (trace_write_head(f, decl, s->nch, &e) != DB_OK) {
         cli_error("%s: %s", a->trace, e.msg);
-        return EXIT_IO;
+        return CLI_EXIT_IO;
     }
-    return EXIT_OK;
+    return CLI_EXIT_OK;
 }
 
 /* The old scene must seat on the same boards as the new one. */
@@ -305,7 +305,7 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
     db_error err;
     atomic_file trace = {0};
     render_opts o = a->o;
-    int rc = EXIT_OK;
+    int rc = CLI_EXIT_OK;
     if (atomic_dir_open(set, a->dir, &err) != DB_OK)
         return cli_fail(NULL, &err);
     if (trace_to_stdout(a)) {
@@ -321,9 +321,9 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
     int rig_open = 0;
     /* A scene whose geometry gives no plan is bad input; running out of
      * memory while planning is not the scene's fault (docs/errors.md). */
-    if (rc == EXIT_OK && render_rig_open(&r, s, &o, &err) != DB_OK) {
+    if (rc == CLI_EXIT_OK && render_rig_open(&r, s, &o, &err) != DB_OK) {
         rc = cli_fail(NULL, &err);
-    } else if (rc == EXIT_OK) {
+    } else if (rc == CLI_EXIT_OK) {
         rig_open = 1;
         if (old && render_blend(&r, old, &o, 0, &err) != DB_OK)
             rc = cli_fail(a->from, &err);
@@ -333,20 +333,20 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
     channel_ref ref[SCENE_MAX_CHANNELS];
     int has_dome = 0;
     double seam_dev = 0;
-    if (rc == EXIT_OK)
+    if (rc == CLI_EXIT_OK)
         rc = write_outputs(a, atomic_dir_stage(set), input, s, op, &r, ref, &has_dome, &seam_dev);
-    if (rc == EXIT_OK && trace.f && atomic_dir_adopt(set, &trace, &err) != DB_OK)
+    if (rc == CLI_EXIT_OK && trace.f && atomic_dir_adopt(set, &trace, &err) != DB_OK)
         rc = cli_fail(NULL, &err);
-    if (rc == EXIT_OK && trace_to_stdout(a) && (fflush(stdout) != 0 || ferror(stdout))) {
+    if (rc == CLI_EXIT_OK && trace_to_stdout(a) && (fflush(stdout) != 0 || ferror(stdout))) {
         cli_error("stdout: %s", strerror(errno ? errno : EIO));
-        rc = EXIT_IO;
+        rc = CLI_EXIT_IO;
     }
-    if (rc == EXIT_OK && atomic_dir_commit(set, &err) != DB_OK)
+    if (rc == CLI_EXIT_OK && atomic_dir_commit(set, &err) != DB_OK)
         rc = output_error(a, atomic_dir_stage(set), "", &err);
     atomic_abort(&trace);
     /* Figures once the outputs are there; beside a trace on stdout they go
      * to stderr, so that stdout is the trace alone. */
-    if (rc == EXIT_OK)
+    if (rc == CLI_EXIT_OK)
         print_figures(a, s, &r, ref, has_dome, seam_dev, trace_to_stdout(a) ? stderr : stdout);
     if (rig_open)
         render_rig_close(&r);
@@ -357,17 +357,17 @@ static int run(const render_args *a, const scene *s, const dome_optics *op, cons
 {
     int created;
     if (cli_make_dir_created(a->dir, a->dir == default_dir, &created) != 0)
-        return EXIT_IO;
+        return CLI_EXIT_IO;
     uint8_t *input = NULL;
-    int rc = EXIT_OK;
+    int rc = CLI_EXIT_OK;
     if (a->input && strcmp(a->input, "pattern") != 0)
         rc = read_input(a->input, s, &input);
     atomic_dir set = {0};
-    if (rc == EXIT_OK)
+    if (rc == CLI_EXIT_OK)
         rc = run_staged(a, s, op, old, input, &set);
     atomic_dir_abort(&set);
     /* A failed run leaves no folder it made. */
-    if (rc != EXIT_OK)
+    if (rc != CLI_EXIT_OK)
         cli_remove_made_dir(a->dir, created);
     free(input);
     return rc;
@@ -382,11 +382,11 @@ int cmd_render(int argc, char **argv)
     scene s, old;
     dome_optics op, old_op;
     rc = cli_load_scene(a.scene, &s, &op);
-    if (rc != EXIT_OK)
+    if (rc != CLI_EXIT_OK)
         return rc;
     if (a.from) {
         rc = cli_load_scene(a.from, &old, &old_op);
-        if (rc != EXIT_OK) {
+        if (rc != CLI_EXIT_OK) {
             scene_free(&s);
             return rc;
         }
@@ -394,7 +394,7 @@ int cmd_render(int argc, char **argv)
             cli_error("%s: --from %s: the scenes must have the same raster and channels", a.scene, a.from);
             scene_free(&old);
             scene_free(&s);
-            return EXIT_BAD_INPUT;
+            return CLI_EXIT_BAD_INPUT;
         }
     }
     rc = run(&a, &s, &op, a.from ? &old : NULL);

@@ -68,8 +68,8 @@ static void replay_print_cause(void *ctx, long line, const char *board, const gc
 }
 
 /* Replays the trace at path ('-': stdin) into *r, explaining its invalid
- * accesses on stderr. EXIT_OK, or a message and EXIT_BAD_INPUT (missing or
- * bad trace) / EXIT_IO (unreadable, out of memory). */
+ * accesses on stderr. CLI_EXIT_OK, or a message and CLI_EXIT_BAD_INPUT (missing or
+ * bad trace) / CLI_EXIT_IO (unreadable, out of memory). */
 static int replay_load(const char *path, trace_replay *r)
 {
     int is_stdin = !strcmp(path, "-");
@@ -77,14 +77,14 @@ static int replay_load(const char *path, trace_replay *r)
     if (!f) {
         int e = errno;
         cli_error("%s: %s", path, strerror(e));
-        return e == ENOENT || e == EISDIR ? EXIT_BAD_INPUT : EXIT_IO;
+        return e == ENOENT || e == EISDIR ? CLI_EXIT_BAD_INPUT : CLI_EXIT_IO;
     }
     /* fopen takes a folder; its first read would only say "read error". */
     struct stat st;
     if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
         cli_error("%s: %s", path, strerror(EISDIR));
         fclose(f);
-        return EXIT_BAD_INPUT;
+        return CLI_EXIT_BAD_INPUT;
     }
     db_error err;
     replay_causes causes = {path, 0};
@@ -101,12 +101,12 @@ static int replay_load(const char *path, trace_replay *r)
             cli_error("%s: %s", path, err.msg);
         /* A board whose memory cannot be had is not a bad trace
          * (docs/errors.md: exit 3). */
-        return err.status == DB_ERR_NOMEM ? EXIT_IO : EXIT_BAD_INPUT;
+        return err.status == DB_ERR_NOMEM ? CLI_EXIT_IO : CLI_EXIT_BAD_INPUT;
     }
-    return EXIT_OK;
+    return CLI_EXIT_OK;
 }
 
-/* Writes board i as NAME.png into the stage. EXIT_OK, or the exit status
+/* Writes board i as NAME.png into the stage. CLI_EXIT_OK, or the exit status
  * after a message naming the output in dir. */
 static int replay_dump_board(const trace_replay *r, int i, const char *stage, const char *dir)
 {
@@ -115,7 +115,7 @@ static int replay_dump_board(const trace_replay *r, int i, const char *stage, co
     char path[4096];
     if (snprintf(path, sizeof path, "%s/%s.png", stage, d->name) >= (int)sizeof path) {
         cli_error("%s/%s.png: %s", dir, d->name, strerror(ENAMETOOLONG));
-        return EXIT_IO;
+        return CLI_EXIT_IO;
     }
     db_error err;
     if (pngio_write_indexed(path, gc->w, gc->h, gc->vmem, gc->pal, NULL, &err) != DB_OK) {
@@ -123,7 +123,7 @@ static int replay_dump_board(const trace_replay *r, int i, const char *stage, co
                                                                        : err.msg);
         return cli_exit(err.status);
     }
-    return EXIT_OK;
+    return CLI_EXIT_OK;
 }
 
 /* The line of board i. */
@@ -146,25 +146,25 @@ int cmd_replay(int argc, char **argv)
         return rc;
     const char *trace = a.trace, *dir = a.dir;
     trace_replay r;
-    if ((rc = replay_load(trace, &r)) != EXIT_OK)
+    if ((rc = replay_load(trace, &r)) != CLI_EXIT_OK)
         return rc;
     if (cli_make_dir(dir, dir == default_dir) != 0) {
         trace_replay_free(&r);
-        return EXIT_IO;
+        return CLI_EXIT_IO;
     }
     /* Every board's dump lands together or none does; figures after. */
     atomic_dir set;
     db_error err;
     if (atomic_dir_open(&set, dir, &err) != DB_OK)
         rc = cli_fail(NULL, &err);
-    for (int i = 0; i < r.nboards && rc == EXIT_OK; i++)
+    for (int i = 0; i < r.nboards && rc == CLI_EXIT_OK; i++)
         rc = replay_dump_board(&r, i, atomic_dir_stage(&set), dir);
-    if (rc == EXIT_OK && atomic_dir_commit(&set, &err) != DB_OK)
+    if (rc == CLI_EXIT_OK && atomic_dir_commit(&set, &err) != DB_OK)
         rc = cli_fail(NULL, &err);
     atomic_dir_abort(&set);
-    for (int i = 0; i < r.nboards && rc == EXIT_OK; i++)
+    for (int i = 0; i < r.nboards && rc == CLI_EXIT_OK; i++)
         replay_print_board(&r, i);
-    if (rc == EXIT_OK && r.read_mismatches > 0)
+    if (rc == CLI_EXIT_OK && r.read_mismatches > 0)
         cli_error("warning: %s: %llu read(s) differ from the model, the first at line %ld",
                   trace, (unsigned long long)r.read_mismatches, r.first_mismatch_line);
     trace_replay_free(&r);

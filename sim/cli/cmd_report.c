@@ -296,16 +296,16 @@ int cmd_report(int argc, char **argv)
     const int *rasters = a.rasters;
     int nr = a.nr;
     if (cli_make_dir(dir, dir == default_dir) != 0)
-        return EXIT_IO;
+        return CLI_EXIT_IO;
     report_row *rows = calloc(NGEOM * 3 * 8, sizeof *rows);
     if (!rows) {
         cli_error("report: out of memory");
-        return EXIT_IO;
+        return CLI_EXIT_IO;
     }
-    int n = 0, rc = EXIT_OK;
+    int n = 0, rc = CLI_EXIT_OK;
     db_error err;
-    for (int ri = 0; ri < nr && rc == EXIT_OK; ri++) {
-        for (size_t g = 0; g < NGEOM && rc == EXIT_OK; g++) {
+    for (int ri = 0; ri < nr && rc == CLI_EXIT_OK; ri++) {
+        for (size_t g = 0; g < NGEOM && rc == CLI_EXIT_OK; g++) {
             const geometry *geo = &geometries[g];
             dome_gen_opts go;
             dome_gen_defaults(&go);
@@ -320,18 +320,18 @@ int cmd_report(int argc, char **argv)
             dome_optics op;
             if (render_gen_scene(&go, &s, &op, &err) != DB_OK) {
                 cli_error("report: %s: %s", geo->name, err.msg);
-                rc = EXIT_IO;
+                rc = CLI_EXIT_IO;
                 break;
             }
             size_t npx = (size_t)s.w * (size_t)s.h;
             float *kref[2] = {malloc(npx * sizeof(float)), malloc(npx * sizeof(float))};
             if (!kref[0] || !kref[1]) {
                 cli_error("report: out of memory");
-                rc = EXIT_IO;
+                rc = CLI_EXIT_IO;
             }
-            for (int c = 0; c < 2 && rc == EXIT_OK; c++)
+            for (int c = 0; c < 2 && rc == CLI_EXIT_OK; c++)
                 dome_reference(&s, &op, c, kref[c]);
-            for (int m = BLEND_QUADRANT; m <= BLEND_NORMAL && rc == EXIT_OK; m++) {
+            for (int m = BLEND_QUADRANT; m <= BLEND_NORMAL && rc == CLI_EXIT_OK; m++) {
                 report_row *row = &rows[n];
                 row->geom = geo->name;
                 row->method = scene_method_name((blend_method)m);
@@ -339,7 +339,7 @@ int cmd_report(int argc, char **argv)
                 if (measure(&s, &op, (blend_method)m, kref, row, &err) != DB_OK) {
                     cli_error("report: %s %s %d: %s", geo->name, row->method, rasters[ri],
                               err.msg);
-                    rc = EXIT_IO;
+                    rc = CLI_EXIT_IO;
                     break;
                 }
                 print_row(row);
@@ -352,18 +352,18 @@ int cmd_report(int argc, char **argv)
         }
     }
     char path[4200];
-    if (rc == EXIT_OK) {
+    if (rc == CLI_EXIT_OK) {
         snprintf(path, sizeof path, "%s/report.csv", dir);
         if (write_file(path, write_csv, rows, n) != 0)
-            rc = EXIT_IO;
+            rc = CLI_EXIT_IO;
     }
-    if (rc == EXIT_OK) {
+    if (rc == CLI_EXIT_OK) {
         char md[4200];
         snprintf(md, sizeof md, "%s/report.md", dir);
         if (write_file(md, write_md, rows, n) != 0)
-            rc = EXIT_IO;
+            rc = CLI_EXIT_IO;
     }
-    if (rc == EXIT_OK && write_plot(dir, path) != 0)
+    if (rc == CLI_EXIT_OK && write_plot(dir, path) != 0)
         cli_error("report: gnuplot failed or is missing (apt-get install gnuplot-nox); "
                   "%s/report.png not written", dir);
     free(rows);

@@ -57,28 +57,28 @@ static int main_dispatch(int argc, char **argv)
 {
     if (argc < 2) {
         main_usage(stderr);
-        return EXIT_BAD_INPUT;
+        return CLI_EXIT_BAD_INPUT;
     }
     const char *arg = argv[1];
     if (!strcmp(arg, "--help") || !strcmp(arg, "-h")) {
         main_usage(stdout);
-        return EXIT_OK;
+        return CLI_EXIT_OK;
     }
     if (!strcmp(arg, "--version")) {
         puts("domeblend " DOMEBLEND_VERSION);
-        return EXIT_OK;
+        return CLI_EXIT_OK;
     }
     /* "domeblend help CMD" is "domeblend CMD --help". */
     if (!strcmp(arg, "help")) {
         if (argc < 3) {
             main_usage(stdout);
-            return EXIT_OK;
+            return CLI_EXIT_OK;
         }
         const main_command *c = main_find(argv[2]);
         if (!c) {
             cli_error("unknown command '%s'", argv[2]);
             main_usage(stderr);
-            return EXIT_BAD_INPUT;
+            return CLI_EXIT_BAD_INPUT;
         }
         char *help_argv[] = {argv[2], "--help", NULL};
         return c->run(2, help_argv);
@@ -87,7 +87,7 @@ static int main_dispatch(int argc, char **argv)
     if (!c) {
         cli_error(arg[0] == '-' ? "unknown option '%s'" : "unknown command '%s'", arg);
         main_usage(stderr);
-        return EXIT_BAD_INPUT;
+        return CLI_EXIT_BAD_INPUT;
     }
     return c->run(argc - 1, argv + 1);
 }
@@ -99,11 +99,11 @@ int main(int argc, char **argv)
     int rc = main_dispatch(argc, argv);
     /* Output that never reached its file (a full disk, a closed pipe) is a
      * failure even when the command itself succeeded. */
-    if ((fflush(stdout) != 0 || ferror(stdout)) && (rc == EXIT_OK || rc == EXIT_DIFFERENT)) {
+    if ((fflush(stdout) != 0 || ferror(stdout)) && (rc == CLI_EXIT_OK || rc == CLI_EXIT_DIFFERENT)) {
         /* A command that failed has said why already: one line a cause. */
         int e = errno ? errno : EIO;
         cli_error("stdout: %s", strerror(e));
-        rc = EXIT_IO;
+        rc = CLI_EXIT_IO;
     }
     return rc;
 }

@@ -133,7 +133,7 @@ int opts_parse(const opts_spec *spec, int argc, char **argv, void *args)
     const char *cmd = spec->cmd;
     if (wants_help(spec, argc, argv)) {
         opts_help(spec, stdout);
-        return EXIT_OK;
+        return CLI_EXIT_OK;
     }
     int options = 1, npos = 0;
     for (int i = 1; i < argc; i++) {
@@ -146,7 +146,7 @@ int opts_parse(const opts_spec *spec, int argc, char **argv, void *args)
             const opts_opt *o = find(spec, s);
             if (!o) {
                 cli_error("%s: unknown option '%s' (see domeblend %s --help)", cmd, s, cmd);
-                return EXIT_BAD_INPUT;
+                return CLI_EXIT_BAD_INPUT;
             }
             if (!takes_value(o)) {
                 parse_value(spec, o, s, NULL, args);    /* a flag: cannot fail */
@@ -155,16 +155,16 @@ int opts_parse(const opts_spec *spec, int argc, char **argv, void *args)
             if (i + 1 >= argc) {
                 char names[NAMES_MAX];
                 cli_error("%s: %s needs %s", cmd, s, needs(o, names, sizeof names));
-                return EXIT_BAD_INPUT;
+                return CLI_EXIT_BAD_INPUT;
             }
             if (parse_value(spec, o, s, argv[++i], args) != 0)
-                return EXIT_BAD_INPUT;
+                return CLI_EXIT_BAD_INPUT;
             continue;
         }
         const opts_opt *a = positional(spec, npos);
         if (!a) {
             cli_error("%s: unexpected argument '%s' (see domeblend %s --help)", cmd, s, cmd);
-            return EXIT_BAD_INPUT;
+            return CLI_EXIT_BAD_INPUT;
         }
         parse_value(spec, a, NULL, s, args);            /* a string: cannot fail */
         npos++;
@@ -172,7 +172,7 @@ int opts_parse(const opts_spec *spec, int argc, char **argv, void *args)
     const opts_opt *missing = positional(spec, npos);
     if (missing) {
         cli_error("%s: no %s given (see domeblend %s --help)", cmd, missing->metavar, cmd);
-        return EXIT_BAD_INPUT;
+        return CLI_EXIT_BAD_INPUT;
     }
     return OPTS_GO_ON;
 }

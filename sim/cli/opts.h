@@ -103,8 +103,8 @@ typedef struct opts_spec {
  * args, whose defaults the caller has set. Options and positional
  * arguments may come in any order; "--" ends the options, "-" alone is an
  * argument (stdin). -h or --help anywhere among the options (not as an
- * option's value) prints opts_help on stdout and returns EXIT_OK. Returns
- * OPTS_GO_ON; or EXIT_BAD_INPUT after one message on stderr: an unknown
+ * option's value) prints opts_help on stdout and returns CLI_EXIT_OK. Returns
+ * OPTS_GO_ON; or CLI_EXIT_BAD_INPUT after one message on stderr: an unknown
  * option, a missing or bad value, a missing or an extra argument. */
 int opts_parse(const opts_spec *spec, int argc, char **argv, void *args);
 
