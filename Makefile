@@ -121,7 +121,7 @@ report: $(BUILD)/domeblend
 	$(BUILD)/domeblend report -o out/report
 
 # The installed library is the blend stack alone: no libpng, no simulator.
-CORE_HDR := base/status.h blend/blend.h blend/scene.h hw/isa.h hw/gc.h hw/vmb.h hw/trace.h \
+CORE_HDR := base/status.h base/names.h blend/blend.h blend/scene.h hw/isa.h hw/gc.h hw/vmb.h hw/trace.h \
             driver/driver.h
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig
