@@ -78,6 +78,9 @@ $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_HELPER_OBJ) $(SIM_LIB) $(CORE_LI
 	@mkdir -p $(dir $@)
 	$(CC) $(DB_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(PNG_LIBS) $(LDLIBS)
 
+# Tests that build PNG files byte by byte use zlib directly.
+$(BUILD)/tests/test_outputs: LDLIBS += -lz
+
 # Every test binary runs from the top folder; the CLI tests find the binary
 # through DOMEBLEND. One line per binary, then a closing count.
 # VALGRIND=1 runs the end-to-end tests (E2E_TESTS) with every domeblend

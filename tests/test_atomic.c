@@ -9,7 +9,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "sim/io/atomic.h"
 #include "tests/support/tmpdir.h"
@@ -259,6 +262,155 @@ static void test_open_refuses_a_path_too_long_for_the_temp_name(void **state)
     assert_null(a.f);
 }
 
+/* Writes text into a new file of the set's stage. */
+static void stage_put(const atomic_dir *d, const char *name, const char *text)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", atomic_dir_stage(d), name);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    fputs(text, f);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* A target in the way (a folder) fails the commit before any rename: the
+ * older files stay, no new one appears, the stage is gone. */
+static void test_set_checks_every_target_before_the_first_rename(void **state)
+{
+    tmpdir *t = *state;
+    char path[1024];
+    db_error err = {0};
+    assert_int_equal(tmpdir_put(t, "A.png", "oldA", 4), 0);
+    assert_int_equal(mkdir(tmpdir_file(t, "dome.png", path, sizeof path), 0777), 0);
+    atomic_dir d;
+    assert_int_equal(atomic_dir_open(&d, t->path, &err), DB_OK);
+    stage_put(&d, "A.png", "newA");
+    stage_put(&d, "B.png", "newB");
+    stage_put(&d, "dome.png", "newdome");
+    assert_int_equal(atomic_dir_commit(&d, &err), DB_ERR_IO);
+    assert_non_null(strstr(err.msg, "dome.png: rename: Is a directory"));
+    assert_file_is(tmpdir_file(t, "A.png", path, sizeof path), "oldA");
+    assert_int_equal(tmpdir_count(t, "B.png"), 0);
+    assert_int_equal(tmpdir_count(t, ".domeblend-stage"), 0);
+}
+
+/* A rename that fails after others succeeded puts them back: the old file
+ * from its kept link, a new one removed. The adopted trace's folder is
+ * removed under the set to make its rename fail. */
+static void test_set_rolls_back_a_failed_rename(void **state)
+{
+    tmpdir *t = *state;
+    char path[1024], sub[1024], trace[1100];
+    db_error err = {0};
+    assert_int_equal(tmpdir_put(t, "A.png", "oldA", 4), 0);
+    assert_int_equal(mkdir(tmpdir_file(t, "sub", sub, sizeof sub), 0777), 0);
+    snprintf(trace, sizeof trace, "%s/bus.trace", sub);
+    atomic_dir d;
+    assert_int_equal(atomic_dir_open(&d, t->path, &err), DB_OK);
+    stage_put(&d, "A.png", "newA");
+    stage_put(&d, "B.png", "newB");
+    atomic_file tr;
+    assert_int_equal(atomic_open(&tr, trace, &err), DB_OK);
+    fputs("domeblend-trace 1\n", tr.f);
+    assert_int_equal(atomic_dir_adopt(&d, &tr, &err), DB_OK);
+    /* The trace's temporary and folder vanish: its rename must fail. */
+    char cmd[2300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", sub);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(atomic_dir_commit(&d, &err), DB_ERR_IO);
+    assert_non_null(strstr(err.msg, "bus.trace: rename"));
+    assert_file_is(tmpdir_file(t, "A.png", path, sizeof path), "oldA");
+    assert_int_equal(tmpdir_count(t, "B.png"), 0);
+    assert_int_equal(tmpdir_count(t, ".domeblend-stage"), 0);
+    assert_int_equal(tmpdir_count(t, ".kept."), 0);
+    assert_int_equal(tmpdir_count(t, ""), 1);
+}
+
+/* The adopted file lands with the set, and only then. */
+static void test_set_commits_an_adopted_file_with_it(void **state)
+{
+    tmpdir *t = *state;
+    char path[1024], trace[1024];
+    db_error err = {0};
+    assert_int_equal(tmpdir_put(t, "bus.trace", "old", 3), 0);
+    tmpdir_file(t, "bus.trace", trace, sizeof trace);
+    atomic_dir d;
+    assert_int_equal(atomic_dir_open(&d, t->path, &err), DB_OK);
+    stage_put(&d, "A.png", "newA");
+    atomic_file tr;
+    assert_int_equal(atomic_open(&tr, trace, &err), DB_OK);
+    fputs("new", tr.f);
+    assert_int_equal(atomic_dir_adopt(&d, &tr, &err), DB_OK);
+    assert_file_is(trace, "old");
+    assert_int_equal(atomic_dir_commit(&d, &err), DB_OK);
+    assert_file_is(trace, "new");
+    assert_file_is(tmpdir_file(t, "A.png", path, sizeof path), "newA");
+    assert_int_equal(tmpdir_count(t, ".tmp."), 0);
+    assert_int_equal(tmpdir_count(t, ".domeblend-stage"), 0);
+}
+
+/* SIGTERM in the middle of a set removes its stage and temporaries, and the
+ * process ends by the signal (a shell sees 143). */
+static void test_signal_removes_what_was_staged(void **state)
+{
+    tmpdir *t = *state;
+    char trace[1024];
+    tmpdir_file(t, "bus.trace", trace, sizeof trace);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        atomic_cleanup_on_signals();
+        atomic_dir d;
+        atomic_file tr, png;
+        char path[1100];
+        if (atomic_dir_open(&d, t->path, NULL) != DB_OK || atomic_open(&tr, trace, NULL) != DB_OK)
+            _exit(99);
+        snprintf(path, sizeof path, "%s/A.png", atomic_dir_stage(&d));
+        if (atomic_open(&png, path, NULL) != DB_OK || atomic_commit(&png, NULL) != DB_OK)
+            _exit(98);
+        snprintf(path, sizeof path, "%s/B.png", atomic_dir_stage(&d));
+        if (atomic_open(&png, path, NULL) != DB_OK)     /* still being written */
+            _exit(97);
+        raise(SIGTERM);
+        _exit(96);
+    }
+    int st;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    assert_true(WIFSIGNALED(st));
+    assert_int_equal(WTERMSIG(st), SIGTERM);
+    assert_int_equal(tmpdir_count(t, ""), 0);
+}
+
+/* A stage or temporary left by a process that no longer exists is removed
+ * by the next run in that folder; a live process's is kept. */
+static void test_stale_stages_of_dead_processes_are_swept(void **state)
+{
+    tmpdir *t = *state;
+    pid_t dead = fork();
+    assert_true(dead >= 0);
+    if (dead == 0)
+        _exit(0);
+    assert_int_equal(waitpid(dead, NULL, 0), dead);
+    char name[256], path[1024], inner[1300];
+    snprintf(name, sizeof name, ".domeblend-stage.%ld.AbCdEf", (long)dead);
+    assert_int_equal(mkdir(tmpdir_file(t, name, path, sizeof path), 0777), 0);
+    snprintf(inner, sizeof inner, "%s/A.png", path);
+    FILE *f = fopen(inner, "wb");
+    assert_non_null(f);
+    fclose(f);
+    snprintf(name, sizeof name, "bus.trace.tmp.%ld.XyZ123", (long)dead);
+    assert_int_equal(tmpdir_put(t, name, "x", 1), 0);
+    snprintf(name, sizeof name, "bus.trace.tmp.%ld.XyZ123", (long)getppid());
+    assert_int_equal(tmpdir_put(t, name, "x", 1), 0);
+    atomic_dir d;
+    db_error err = {0};
+    assert_int_equal(atomic_dir_open(&d, t->path, &err), DB_OK);
+    assert_int_equal(tmpdir_count(t, ".domeblend-stage"), 1);   /* our own */
+    assert_int_equal(tmpdir_count(t, ".tmp."), 1);              /* the live one */
+    atomic_dir_abort(&d);
+    assert_int_equal(tmpdir_count(t, ""), 1);
+}
+
 int main(void)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, tmpdir_setup, tmpdir_teardown)
@@ -274,6 +426,11 @@ int main(void)
         T(test_commit_reports_a_late_write_error),
         T(test_file_mode_follows_the_umask),
         T(test_open_refuses_a_path_too_long_for_the_temp_name),
+        T(test_set_checks_every_target_before_the_first_rename),
+        T(test_set_rolls_back_a_failed_rename),
+        T(test_set_commits_an_adopted_file_with_it),
+        T(test_signal_removes_what_was_staged),
+        T(test_stale_stages_of_dead_processes_are_swept),
     };
 #undef T
     return cmocka_run_group_tests(tests, NULL, NULL);

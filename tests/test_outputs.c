@@ -1,0 +1,298 @@
+/*
+ * tests/test_outputs.c — the outputs of a run end to end (docs/cli.md,
+ * "Outputs"): render's PNGs and trace land together or not at all, figures
+ * only after them; a failed render leaves no folder it made; `--trace -`
+ * is the trace alone on stdout; input PNGs are judged from their header
+ * before decoding; a palette PNG's tRNS counts as an RGBA file's alpha.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <zlib.h>
+
+#include "sim/io/png.h"
+#include "tests/support/cli_check.h"
+#include "tests/support/tmpdir.h"
+
+#define expect_status(r, status) expect_status_at(r, status, __LINE__)
+static void expect_status_at(const cli_result *r, int status, int line)
+{
+    if (r->status != status)
+        fail_msg("line %d: exit %d, want %d\nstdout:\n%s\nstderr:\n%s", line, r->status, status,
+                 r->out, r->err);
+}
+
+/* A generated 96 x 96 dome scene at DIR/s.scene. */
+static void gen_scene(const tmpdir *t, char *path, size_t cap)
+{
+    tmpdir_file(t, "s.scene", path, cap);
+    cli_result r;
+    CLI_RUN(&r, "gen", "--raster", "96", "-o", path);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+}
+
+/* The whole content of path (fails the test when unreadable). */
+static char *slurp(const char *path, size_t *len)
+{
+    char *b = tmpdir_slurp(path, len);
+    if (!b)
+        fail_msg("cannot read %s", path);
+    return b;
+}
+
+static void assert_same_file(const char *path, const char *data, size_t len)
+{
+    size_t n;
+    char *now = slurp(path, &n);
+    assert_int_equal(n, len);
+    assert_memory_equal(now, data, len);
+    free(now);
+}
+
+/* One output in the way (out/dome.png a folder) fails the whole set: the
+ * trace and every PNG stay as the earlier run left them, nothing is
+ * printed on stdout, nothing is left staged. */
+static void test_render_outputs_land_together_or_not_at_all(void **state)
+{
+    tmpdir *t = *state;
+    char s[600], out[600], trace[600], a_png[700], b_png[700], dome[700];
+    gen_scene(t, s, sizeof s);
+    tmpdir_file(t, "out", out, sizeof out);
+    tmpdir_file(t, "bus.trace", trace, sizeof trace);
+    cli_result r;
+    CLI_RUN(&r, "render", s, "-o", out, "--trace", trace);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    snprintf(a_png, sizeof a_png, "%s/A.png", out);
+    snprintf(b_png, sizeof b_png, "%s/B.png", out);
+    snprintf(dome, sizeof dome, "%s/dome.png", out);
+    size_t la, lb, lt;
+    char *a0 = slurp(a_png, &la), *b0 = slurp(b_png, &lb), *t0 = slurp(trace, &lt);
+    assert_int_equal(remove(dome), 0);
+    assert_int_equal(mkdir(dome, 0777), 0);
+    CLI_RUN(&r, "render", s, "-o", out, "--trace", trace, "--method", "normal");
+    expect_status(&r, 3);
+    cli_check_contains(r.err, "dome.png: rename: Is a directory");
+    assert_int_equal(r.outlen, 0);
+    cli_result_free(&r);
+    assert_same_file(a_png, a0, la);
+    assert_same_file(b_png, b0, lb);
+    assert_same_file(trace, t0, lt);
+    tmpdir o;
+    tmpdir_file(t, "out", o.path, sizeof o.path);
+    assert_int_equal(tmpdir_count(&o, ".domeblend-stage"), 0);
+    assert_int_equal(tmpdir_count(&o, ".kept."), 0);
+    assert_int_equal(tmpdir_count(t, ".tmp."), 0);
+    free(a0);
+    free(b0);
+    free(t0);
+}
+
+/* A render that fails removes the -o folder it made (and only that). */
+static void test_failed_render_removes_the_folder_it_made(void **state)
+{
+    tmpdir *t = *state;
+    char s[600], out[600];
+    gen_scene(t, s, sizeof s);
+    tmpdir_file(t, "fresh", out, sizeof out);
+    cli_result r;
+    CLI_RUN(&r, "render", s, "-o", out, "--trace", "/dev/full");
+    expect_status(&r, 3);
+    cli_check_contains(r.err, "domeblend: /dev/full: not a regular file");
+    cli_result_free(&r);
+    struct stat st;
+    assert_int_not_equal(stat(out, &st), 0);
+    assert_int_equal(tmpdir_count(t, ""), 1);   /* s.scene alone */
+}
+
+/* --trace - puts the trace alone on stdout (replay reads it from stdin and
+ * rebuilds the same boards); the figures go to stderr. */
+static void test_trace_to_stdout_replays(void **state)
+{
+    tmpdir *t = *state;
+    char s[600], out[600], rep[600], trace[600], a[700], b[700];
+    gen_scene(t, s, sizeof s);
+    tmpdir_file(t, "out", out, sizeof out);
+    tmpdir_file(t, "rep", rep, sizeof rep);
+    tmpdir_file(t, "stdout.trace", trace, sizeof trace);
+    cli_result r;
+    CLI_RUN(&r, "render", s, "-o", out, "--trace", "-");
+    expect_status(&r, 0);
+    assert_memory_equal(r.out, "domeblend-trace 1\n", 18);
+    assert_null(strstr(r.out, "channel="));
+    cli_check_contains(r.err, "channel=A ");
+    assert_int_equal(tmpdir_put(t, "stdout.trace", r.out, r.outlen), 0);
+    cli_result_free(&r);
+    cli_check_run(&r, trace, "replay", "-", "-o", rep, (const char *)NULL);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    snprintf(a, sizeof a, "%s/A.png", out);
+    snprintf(b, sizeof b, "%s/A.png", rep);
+    CLI_RUN(&r, "diff", a, b);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+}
+
+/* A PNG chunk: length, type, data, CRC. */
+static void put_chunk(FILE *f, const char *type, const uint8_t *data, uint32_t len)
+{
+    uint8_t be[4] = {(uint8_t)(len >> 24), (uint8_t)(len >> 16), (uint8_t)(len >> 8),
+                     (uint8_t)len};
+    fwrite(be, 1, 4, f);
+    fwrite(type, 1, 4, f);
+    if (len)
+        fwrite(data, 1, len, f);
+    uLong crc = crc32(0, (const Bytef *)type, 4);
+    if (len)
+        crc = crc32(crc, data, len);
+    uint8_t c[4] = {(uint8_t)(crc >> 24), (uint8_t)(crc >> 16), (uint8_t)(crc >> 8),
+                    (uint8_t)crc};
+    fwrite(c, 1, 4, f);
+}
+
+/* A small file that claims a 16384 x 16384 interlaced RGBA image. */
+static void write_huge_header_png(const char *path)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    static const uint8_t sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+    fwrite(sig, 1, 8, f);
+    uint8_t ihdr[13] = {0, 0, 0x40, 0, 0, 0, 0x40, 0, 8, 6, 0, 0, 1};
+    put_chunk(f, "IHDR", ihdr, 13);
+    static uint8_t zeros[1 << 16];
+    uint8_t *z = malloc(1 << 17);
+    assert_non_null(z);
+    uLongf zl = 1 << 17;
+    assert_int_equal(compress(z, &zl, zeros, sizeof zeros), Z_OK);
+    put_chunk(f, "IDAT", z, (uint32_t)zl);
+    put_chunk(f, "IEND", NULL, 0);
+    free(z);
+    assert_int_equal(fclose(f), 0);
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ts.tv_nsec / 1e9;
+}
+
+/* A file that cannot be used is refused from its header, undecoded: the
+ * wrong size for --input, not indexed for diff. (Decoding this one would
+ * take seconds and gigabytes: the time bound is far above a header read.) */
+static void test_input_pngs_are_refused_from_the_header(void **state)
+{
+    tmpdir *t = *state;
+    char s[600], out[600], huge[600], a[700];
+    gen_scene(t, s, sizeof s);
+    tmpdir_file(t, "out", out, sizeof out);
+    tmpdir_file(t, "huge.png", huge, sizeof huge);
+    write_huge_header_png(huge);
+    cli_result r;
+    double t0 = now_s();
+    CLI_RUN(&r, "render", s, "-o", out, "--input", huge);
+    expect_status(&r, 2);
+    cli_check_contains(r.err, "16384x16384, but the scene's raster is 96x96");
+    cli_result_free(&r);
+    CLI_RUN(&r, "render", s, "-o", out);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    snprintf(a, sizeof a, "%s/A.png", out);
+    CLI_RUN(&r, "diff", a, huge);
+    expect_status(&r, 2);
+    cli_check_contains(r.err, "huge.png: not an indexed PNG");
+    cli_result_free(&r);
+    assert_true(now_s() - t0 < 20.0);
+}
+
+/* A palette image with tRNS is the same input as the RGBA image it
+ * stands for: both composited over black, so both multiplier outputs
+ * are byte for byte the same. */
+static void test_palette_transparency_counts_as_alpha(void **state)
+{
+    tmpdir *t = *state;
+    char s[600], pal_png[600], rgba_png[600], o1[600], o2[600], p1[700], p2[700];
+    gen_scene(t, s, sizeof s);
+    tmpdir_file(t, "pal.png", pal_png, sizeof pal_png);
+    tmpdir_file(t, "rgba.png", rgba_png, sizeof rgba_png);
+    const int w = 96, h = 96;
+    /* Palette: 4 colours with alphas 255, 128, 0, 64; RGBA: the same pixels. */
+    static const uint8_t plte[12] = {200, 100, 50, 10, 250, 90, 255, 255, 255, 30, 60, 240};
+    static const uint8_t trns[4] = {255, 128, 0, 64};
+    for (int k = 0; k < 2; k++) {
+        FILE *f = fopen(k ? rgba_png : pal_png, "wb");
+        assert_non_null(f);
+        static const uint8_t sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+        fwrite(sig, 1, 8, f);
+        uint8_t ihdr[13] = {0, 0, 0, (uint8_t)w, 0, 0, 0, (uint8_t)h, 8, (uint8_t)(k ? 6 : 3),
+                            0, 0, 0};
+        put_chunk(f, "IHDR", ihdr, 13);
+        if (!k) {
+            put_chunk(f, "PLTE", plte, 12);
+            put_chunk(f, "tRNS", trns, 4);
+        }
+        size_t stride = 1 + (size_t)w * (k ? 4 : 1);
+        uint8_t *raw = calloc((size_t)h, stride);
+        assert_non_null(raw);
+        for (int y = 0; y < h; y++)
+            for (int x = 0; x < w; x++) {
+                int i = (x / 8 + y / 8) % 4;
+                uint8_t *p = raw + (size_t)y * stride + 1 + (size_t)x * (k ? 4 : 1);
+                if (k) {
+                    memcpy(p, plte + 3 * i, 3);
+                    p[3] = trns[i];
+                } else {
+                    p[0] = (uint8_t)i;
+                }
+            }
+        uLongf zl = compressBound((uLong)(h * stride));
+        uint8_t *z = malloc(zl);
+        assert_non_null(z);
+        assert_int_equal(compress(z, &zl, raw, (uLong)(h * stride)), Z_OK);
+        put_chunk(f, "IDAT", z, (uint32_t)zl);
+        put_chunk(f, "IEND", NULL, 0);
+        free(z);
+        free(raw);
+        assert_int_equal(fclose(f), 0);
+    }
+    tmpdir_file(t, "o1", o1, sizeof o1);
+    tmpdir_file(t, "o2", o2, sizeof o2);
+    cli_result r;
+    CLI_RUN(&r, "render", s, "-o", o1, "--input", pal_png);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    CLI_RUN(&r, "render", s, "-o", o2, "--input", rgba_png);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    snprintf(p1, sizeof p1, "%s/A.out.png", o1);
+    snprintf(p2, sizeof p2, "%s/A.out.png", o2);
+    pngio_image i1, i2;
+    assert_int_equal(pngio_read(p1, NULL, &i1, NULL), DB_OK);
+    assert_int_equal(pngio_read(p2, NULL, &i2, NULL), DB_OK);
+    assert_memory_equal(i1.rgb, i2.rgb, (size_t)w * h * 3);
+    pngio_image_free(&i1);
+    pngio_image_free(&i2);
+}
+
+int main(void)
+{
+#define T(f) cmocka_unit_test_setup_teardown(f, tmpdir_setup, tmpdir_teardown)
+    const struct CMUnitTest tests[] = {
+        T(test_render_outputs_land_together_or_not_at_all),
+        T(test_failed_render_removes_the_folder_it_made),
+        T(test_trace_to_stdout_replays),
+        T(test_input_pngs_are_refused_from_the_header),
+        T(test_palette_transparency_counts_as_alpha),
+    };
+#undef T
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
