@@ -29,6 +29,10 @@ CFLAGS  ?=
 # `make deps`), never while make reads this file.
 PNG_CFLAGS    = $(shell pkg-config --cflags libpng 2>/dev/null)
 PNG_LIBS      = $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng)
+NETTLE_CFLAGS = $(shell pkg-config --cflags nettle 2>/dev/null)
+NETTLE_LIBS   = $(shell pkg-config --libs nettle 2>/dev/null || echo -lnettle)
+# What the simulator links beyond libc and libm: libpng, nettle (SHA-256).
+SIM_LIBS      = $(PNG_LIBS) $(NETTLE_LIBS)
 CMOCKA_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 CMOCKA_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
 DB_CFLAGS := -std=c11 -Wall -Wextra -Werror $(OPT) -I. -D_POSIX_C_SOURCE=200809L \
@@ -56,7 +60,7 @@ all: $(BUILD)/domeblend $(CORE_LIB)
 deps:
 	@sh mk/deps.sh
 
-$(BUILD)/obj/sim/%.o: XCFLAGS = $(PNG_CFLAGS)
+$(BUILD)/obj/sim/%.o: XCFLAGS = $(PNG_CFLAGS) $(NETTLE_CFLAGS)
 $(BUILD)/obj/tests/%.o: XCFLAGS = $(CMOCKA_CFLAGS) $(PNG_CFLAGS)
 
 $(BUILD)/obj/%.o: %.c
@@ -72,11 +76,11 @@ $(SIM_LIB): $(SIM_OBJ)
 	rm -f $@ && ar rcs $@ $^
 
 $(BUILD)/domeblend: $(BUILD)/obj/sim/cli/main.o $(SIM_LIB) $(CORE_LIB)
-	$(CC) $(DB_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) $(LDLIBS)
+	$(CC) $(DB_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(SIM_LIBS) $(LDLIBS)
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_HELPER_OBJ) $(SIM_LIB) $(CORE_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(DB_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(PNG_LIBS) $(LDLIBS)
+	$(CC) $(DB_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(SIM_LIBS) $(LDLIBS)
 
 # Tests that build PNG files byte by byte use zlib directly.
 $(BUILD)/tests/test_outputs: LDLIBS += -lz

@@ -8,7 +8,8 @@ have_pc() { pkg-config --exists "$1" 2>/dev/null; }
 command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
 command -v pkg-config >/dev/null 2>&1 && ! have_pc libpng && need="$need libpng-dev"
 command -v pkg-config >/dev/null 2>&1 && ! have_pc cmocka && need="$need libcmocka-dev"
-if ! command -v pkg-config >/dev/null 2>&1; then need="$need libpng-dev libcmocka-dev"; fi
+command -v pkg-config >/dev/null 2>&1 && ! have_pc nettle && need="$need nettle-dev"
+if ! command -v pkg-config >/dev/null 2>&1; then need="$need libpng-dev libcmocka-dev nettle-dev"; fi
 for extra in "$@"; do
     case "$extra" in
         gnuplot) command -v gnuplot >/dev/null 2>&1 || need="$need gnuplot-nox" ;;

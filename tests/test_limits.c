@@ -345,7 +345,7 @@ static void test_allocation_failure_exits_3_and_leaves_older_outputs(void **stat
     cli_check_contains(r.err, "domeblend: ");
     assert_int_equal(r.outlen, 0);
     cli_result_free(&r);
-    expect_outputs_untouched(out, &before, 2);
+    expect_outputs_untouched(out, &before, 3);   /* A.png, B.png, render.json */
     outputs_free(&before);
 }
 
@@ -409,7 +409,7 @@ static int sweep_below_least_limit(const char *s, const char *out, int with_inpu
         if (!known && nseen < 8)
             snprintf(seen[nseen++], sizeof seen[0], "%s", r.err);
         cli_result_free(&r);
-        expect_outputs_untouched(out, &before, with_input ? 4 : 2);
+        expect_outputs_untouched(out, &before, with_input ? 5 : 3);
     }
     print_message("%s: least limit %zu KiB; %d failures below it, messages:\n",
                   with_input ? "with --input" : "plain", hi / KIB, fails);

@@ -283,6 +283,70 @@ static void test_palette_transparency_counts_as_alpha(void **state)
     pngio_image_free(&i2);
 }
 
+/* The first n bytes of needle in hay, or NULL. */
+static const char *find_bytes(const char *hay, size_t len, const char *needle, size_t n)
+{
+    for (size_t i = 0; i + n <= len; i++)
+        if (memcmp(hay + i, needle, n) == 0)
+            return hay + i;
+    return NULL;
+}
+
+/* DIR/render.json says what made the outputs: the command, the scene and
+ * its SHA-256, the figures, every file written; a later render into the same
+ * folder removes the files the earlier one listed and it does not write;
+ * each PNG carries the scene and the command in its text chunks. */
+static void test_manifest_lists_the_run_and_clears_stale_outputs(void **state)
+{
+    tmpdir *t = *state;
+    char s[600], out[600], path[700], cmd[1400];
+    gen_scene(t, s, sizeof s);
+    tmpdir_file(t, "out", out, sizeof out);
+    cli_result r;
+    CLI_RUN(&r, "render", s, "-o", out, "--input", "pattern");
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    snprintf(path, sizeof path, "%s/A.out.png", out);
+    struct stat st;
+    assert_int_equal(stat(path, &st), 0);
+    CLI_RUN(&r, "render", s, "-o", out);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    assert_int_not_equal(stat(path, &st), 0);   /* stale: the first run's only */
+    tmpdir o;
+    tmpdir_file(t, "out", o.path, sizeof o.path);
+    assert_int_equal(tmpdir_count(&o, ""), 5);  /* A B dome seam render.json */
+    snprintf(path, sizeof path, "%s/render.json", out);
+    size_t len;
+    char *m = slurp(path, &len);
+    snprintf(cmd, sizeof cmd, "\"command\":[\"domeblend\",\"render\",\"%s\",\"-o\",\"%s\"]", s,
+             out);
+    cli_check_contains(m, cmd);
+    cli_check_contains(m, "\"files\":[\"A.png\",\"B.png\",\"dome.png\",\"seam.png\","
+                          "\"render.json\"]");
+    cli_check_contains(m, "\"channels\":[{\"channel\":\"A\",\"port\":\"0x300\"");
+    cli_check_contains(m, "\"dome\":{\"seam_dev_pct\":");
+    /* The scene's SHA-256 as coreutils computes it. */
+    snprintf(cmd, sizeof cmd, "sha256sum '%s'", s);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    char hex[65] = "";
+    assert_int_equal(fscanf(p, "%64s", hex), 1);
+    pclose(p);
+    char want[128];
+    snprintf(want, sizeof want, "\"sha256\":\"%s\"", hex);
+    cli_check_contains(m, want);
+    free(m);
+    /* tEXt chunks: keyword NUL text, uncompressed, so plain in the file. */
+    snprintf(path, sizeof path, "%s/A.png", out);
+    char *png = slurp(path, &len);
+    const char *src = find_bytes(png, len, "Source", 7);
+    assert_non_null(src);
+    assert_memory_equal(src + 7, s, strlen(s));
+    assert_non_null(find_bytes(png, len, "Software\0domeblend ", 19));
+    free(png);
+}
+
 int main(void)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, tmpdir_setup, tmpdir_teardown)
@@ -292,6 +356,7 @@ int main(void)
         T(test_trace_to_stdout_replays),
         T(test_input_pngs_are_refused_from_the_header),
         T(test_palette_transparency_counts_as_alpha),
+        T(test_manifest_lists_the_run_and_clears_stale_outputs),
     };
 #undef T
     return cmocka_run_group_tests(tests, NULL, NULL);

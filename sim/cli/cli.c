@@ -23,6 +23,11 @@ void cli_error(const char *fmt, ...)
     va_end(ap);
 }
 
+const char *cli_errno_text(int e)
+{
+    return e == ENOMEM ? "out of memory" : strerror(e);
+}
+
 int cli_exit(db_status st)
 {
     switch (st) {
@@ -49,7 +54,7 @@ int cli_load_scene(const char *path, scene *s, dome_optics *o)
     size_t len;
     if (file_read_all(path, SCENE_FILE_MAX, &text, &len) != 0) {
         int e = errno;
-        cli_error("%s: %s", path, strerror(e));
+        cli_error("%s: %s", path, cli_errno_text(e));
         return e == ENOENT || e == EFBIG || e == EISDIR ? CLI_EXIT_BAD_INPUT : CLI_EXIT_IO;
     }
     db_error err;

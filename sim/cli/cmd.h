@@ -34,6 +34,10 @@ extern const opts_spec cmd_render_spec, cmd_gen_spec, cmd_replay_spec, cmd_diff_
 /* Prints "domeblend: " + message + newline to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
+/* strerror(e), but "out of memory" for ENOMEM: one wording for a failed
+ * allocation wherever it happens (docs/errors.md). */
+const char *cli_errno_text(int e);
+
 /* The exit status of a status: the one place they are mapped
  * (docs/errors.md): DB_OK 0, DB_ERR_INPUT 2, DB_ERR_NOMEM and DB_ERR_IO 3. */
 int cli_exit(db_status st);

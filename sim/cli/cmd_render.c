@@ -8,11 +8,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "hw/trace.h"
 #include "hw/vmb.h"
 #include "sim/io/atomic.h"
+#include "sim/io/file.h"
+#include "sim/io/json.h"
 #include "sim/cli/cmd.h"
 #include "sim/optics/reference.h"
 #include "sim/optics/seam.h"
@@ -20,6 +23,8 @@
 #include "sim/io/png.h"
 #include "sim/rig/figures.h"
 #include "sim/rig/render.h"
+
+#define RENDER_MANIFEST "render.json"
 
 /* The default output folder (its parents are made; a given -o needs its parent). */
 static const char default_dir[] = "out";
@@ -31,6 +36,9 @@ typedef struct {
     int method;             /* scene_method_names; -1: the scene's */
     double timing[2];       /* IO_US, FILL_PX_US; -1: the board's default */
     render_opts o;          /* from the above */
+    int argc;               /* the command line, for the manifest and the PNGs */
+    char **argv;
+    char command[1024];     /* "domeblend render ..." */
 } render_args;
 
 static const opts_opt render_opts_table[] = {
@@ -114,6 +122,27 @@ typedef struct {
     dome_error e;
 } channel_ref;
 
+/* The names this run writes into DIR (the manifest's "files"). */
+#define RENDER_MAX_FILES (3 * SCENE_MAX_CHANNELS + 4)
+typedef struct {
+    int n;
+    char name[RENDER_MAX_FILES][SCENE_NAME_MAX + 16];
+} out_files;
+
+static void out_files_add(out_files *f, const char *name)
+{
+    if (f->n < RENDER_MAX_FILES)
+        snprintf(f->name[f->n++], sizeof f->name[0], "%s", name);
+}
+
+/* The text chunks of every PNG: what made it. */
+static pngio_meta png_meta(const render_args *a)
+{
+    pngio_meta m = {3, {"Software", "Source", "Comment"},
+                    {"domeblend " DOMEBLEND_VERSION, a->scene, a->command}};
+    return m;
+}
+
 /* Prints a write error of a file in the staging folder under the name the
  * user asked for: "out/A.png: ...", not "out/.domeblend-stage.N.XXXXXX/A.png";
  * returns the exit status of err. */
@@ -132,16 +161,18 @@ static int output_error(const render_args *a, const char *stage, const char *wha
  * reference figures. input: the user image, or NULL for the pattern. */
 static int write_outputs(const render_args *a, const char *dir, const uint8_t *input,
                          const scene *s, const dome_optics *op, render_rig *r, channel_ref *ref,
-                         int *has_dome, double *seam_dev)
+                         int *has_dome, double *seam_dev, out_files *files)
 {
     char path[4096];
     db_error err;
     size_t npx = (size_t)s->w * (size_t)s->h;
+    pngio_meta meta = png_meta(a);
     for (int c = 0; c < s->nch; c++) {
         snprintf(path, sizeof path, "%s/%s.png", dir, s->ch[c].name);
-        if (pngio_write_indexed(path, s->w, s->h, r->gc[c].vmem, r->gc[c].pal, NULL, &err) !=
+        if (pngio_write_indexed(path, s->w, s->h, r->gc[c].vmem, r->gc[c].pal, &meta, &err) !=
             DB_OK)
             return output_error(a, dir, "", &err);
+        out_files_add(files, strrchr(path, '/') + 1);
     }
     if (a->input) {
         uint8_t *rgb = malloc(npx * 3);
@@ -156,10 +187,11 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
                 dome_pattern(s, op, c, rgb);
             vmb_multiply(&r->gc[c], rgb, rgb);
             snprintf(path, sizeof path, "%s/%s.out.png", dir, s->ch[c].name);
-            if (pngio_write_rgb(path, s->w, s->h, rgb, NULL, &err) != DB_OK) {
+            if (pngio_write_rgb(path, s->w, s->h, rgb, &meta, &err) != DB_OK) {
                 free(rgb);
                 return output_error(a, dir, "", &err);
             }
+            out_files_add(files, strrchr(path, '/') + 1);
         }
         free(rgb);
     }
@@ -203,6 +235,8 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
         snprintf(seam_png, sizeof seam_png, "%s/seam.png", dir);
         if (dome_seam(s, op, in, seam_dev, dome_png, seam_png, &err) != DB_OK)
             return output_error(a, dir, "dome view: ", &err);
+        out_files_add(files, "dome.png");
+        out_files_add(files, "seam.png");
         *has_dome = 1;
     }
     return CLI_EXIT_OK;
@@ -231,14 +265,15 @@ static void channel_figures(const render_args *a, const scene *s, const render_r
 }
 
 static void print_figures(const render_args *a, const scene *s, const render_rig *r,
-                          const channel_ref *ref, int has_dome, double seam_dev, FILE *out)
+                          const channel_ref *ref, int has_dome, double seam_dev, int json,
+                          FILE *out)
 {
     fig_row row;
-    if (a->json)
+    if (json)
         fprintf(out, "{\"channels\":[");
     for (int c = 0; c < s->nch; c++) {
         channel_figures(a, s, r, ref, c, &row);
-        if (a->json) {
+        if (json) {
             fprintf(out, "%s", c ? "," : "");
             fig_print_json(out, &row);
         } else {
@@ -247,7 +282,7 @@ static void print_figures(const render_args *a, const scene *s, const render_rig
     }
     fig_row_clear(&row);
     fig_real(&row, FIG_SEAM_DEV_PCT, seam_dev);
-    if (a->json) {
+    if (json) {
         fprintf(out, "]");
         if (has_dome) {
             fprintf(out, ",\"dome\":");
@@ -289,6 +324,92 @@ static int same_boards(const scene *a, const scene *b)
             || scene_channel_port(a, c) != scene_channel_port(b, c))
             return 0;
     return 1;
+}
+
+/* Writes DIR/render.json into the stage: what made this set of outputs
+ * (docs/cli.md, "The manifest"). EXIT_OK or the exit status after a message. */
+static int write_manifest(const render_args *a, const char *stage, const scene *s,
+                          const render_rig *r, const channel_ref *ref, int has_dome,
+                          double seam_dev, const out_files *files)
+{
+    char path[4200], sha[65];
+    if (file_sha256_hex(a->scene, sha) != 0) {
+        cli_error("%s: %s", a->scene, cli_errno_text(errno));
+        return CLI_EXIT_IO;
+    }
+    snprintf(path, sizeof path, "%s/" RENDER_MANIFEST, stage);
+    atomic_file mf;
+    db_error err;
+    if (atomic_open(&mf, path, &err) != DB_OK)
+        return output_error(a, stage, "", &err);
+    FILE *f = mf.f;
+    fputs("{\"domeblend\":\"" DOMEBLEND_VERSION "\",\"command\":[\"domeblend\"", f);
+    for (int i = 0; i < a->argc; i++) {
+        fputc(',', f);
+        json_put_string(f, a->argv[i]);
+    }
+    fputs("],\"scene\":{\"path\":", f);
+    json_put_string(f, a->scene);
+    fprintf(f, ",\"sha256\":\"%s\"}", sha);
+    if (a->trace) {
+        fputs(",\"trace\":", f);
+        json_put_string(f, a->trace);
+    }
+    fputs(",\"figures\":", f);
+    print_figures(a, s, r, ref, has_dome, seam_dev, 1, f);
+    fputs(",\"files\":[", f);
+    for (int k = 0; k < files->n; k++) {
+        if (k)
+            fputc(',', f);
+        json_put_string(f, files->name[k]);
+    }
+    fputs("]}\n", f);
+    if (atomic_commit(&mf, &err) != DB_OK)
+        return output_error(a, stage, "", &err);
+    return CLI_EXIT_OK;
+}
+
+/* The files an earlier run's manifest in dir lists: read before the commit
+ * replaces it. */
+typedef struct {
+    out_files old;
+} stale_ctx;
+
+static void stale_add(void *ctx, const char *name)
+{
+    out_files_add(&((stale_ctx *)ctx)->old, name);
+}
+
+static void read_old_manifest(const char *dir, out_files *old)
+{
+    char path[4200], *text;
+    size_t len;
+    old->n = 0;
+    snprintf(path, sizeof path, "%s/" RENDER_MANIFEST, dir);
+    if (file_read_all(path, 1u << 20, &text, &len) != 0)
+        return;
+    stale_ctx c = {.old = {0}};
+    char name[256];
+    if (json_string_array(text, "files", name, sizeof name, stale_add, &c) > 0)
+        *old = c.old;
+    free(text);
+}
+
+/* Removes from dir what the earlier manifest listed and this run did not
+ * write: a plain name of a regular file, never a path or a hidden file. */
+static void remove_stale(const char *dir, const out_files *old, const out_files *now)
+{
+    for (int i = 0; i < old->n; i++) {
+        const char *name = old->name[i];
+        int kept = strchr(name, '/') != NULL || name[0] == '.' || name[0] == '\0';
+        for (int k = 0; !kept && k < now->n; k++)
+            kept = strcmp(name, now->name[k]) == 0;
+        char path[4200];
+        struct stat st;
+        snprintf(path, sizeof path, "%s/%s", dir, name);
+        if (!kept && lstat(path, &st) == 0 && S_ISREG(st.st_mode))
+            unlink(path);
+    }
 }
 
 /* 1 when the trace goes to standard output ("--trace -"). */
@@ -333,8 +454,15 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
     channel_ref ref[SCENE_MAX_CHANNELS];
     int has_dome = 0;
     double seam_dev = 0;
+    out_files files = {0}, earlier;
     if (rc == CLI_EXIT_OK)
-        rc = write_outputs(a, atomic_dir_stage(set), input, s, op, &r, ref, &has_dome, &seam_dev);
+        rc = write_outputs(a, atomic_dir_stage(set), input, s, op, &r, ref, &has_dome, &seam_dev,
+                           &files);
+    if (rc == CLI_EXIT_OK) {
+        out_files_add(&files, RENDER_MANIFEST);
+        rc = write_manifest(a, atomic_dir_stage(set), s, &r, ref, has_dome, seam_dev, &files);
+    }
+    read_old_manifest(a->dir, &earlier);
     if (rc == CLI_EXIT_OK && trace.f && atomic_dir_adopt(set, &trace, &err) != DB_OK)
         rc = cli_fail(NULL, &err);
     if (rc == CLI_EXIT_OK && trace_to_stdout(a) && (fflush(stdout) != 0 || ferror(stdout))) {
@@ -343,11 +471,14 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
     }
     if (rc == CLI_EXIT_OK && atomic_dir_commit(set, &err) != DB_OK)
         rc = output_error(a, atomic_dir_stage(set), "", &err);
+    if (rc == CLI_EXIT_OK)
+        remove_stale(a->dir, &earlier, &files);
     atomic_abort(&trace);
     /* Figures once the outputs are there; beside a trace on stdout they go
      * to stderr, so that stdout is the trace alone. */
     if (rc == CLI_EXIT_OK)
-        print_figures(a, s, &r, ref, has_dome, seam_dev, trace_to_stdout(a) ? stderr : stdout);
+        print_figures(a, s, &r, ref, has_dome, seam_dev, a->json,
+                      trace_to_stdout(a) ? stderr : stdout);
     if (rig_open)
         render_rig_close(&r);
     return rc;
@@ -379,6 +510,11 @@ int cmd_render(int argc, char **argv)
     int rc = parse_args(argc, argv, &a);
     if (rc != OPTS_GO_ON)
         return rc;
+    a.argc = argc;
+    a.argv = argv;
+    size_t n = (size_t)snprintf(a.command, sizeof a.command, "domeblend");
+    for (int i = 0; i < argc && n < sizeof a.command; i++)
+        n += (size_t)snprintf(a.command + n, sizeof a.command - n, " %s", argv[i]);
     scene s, old;
     dome_optics op, old_op;
     rc = cli_load_scene(a.scene, &s, &op);

@@ -76,7 +76,7 @@ static int replay_load(const char *path, trace_replay *r)
     FILE *f = is_stdin ? stdin : fopen(path, "r");
     if (!f) {
         int e = errno;
-        cli_error("%s: %s", path, strerror(e));
+        cli_error("%s: %s", path, cli_errno_text(e));
         return e == ENOENT || e == EISDIR ? CLI_EXIT_BAD_INPUT : CLI_EXIT_IO;
     }
     /* fopen takes a folder; its first read would only say "read error". */

@@ -5,6 +5,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include <nettle/sha2.h>
+
 int file_read_all(const char *path, size_t max, char **buf, size_t *len)
 {
     FILE *f = fopen(path, "rb");
@@ -53,5 +55,29 @@ int file_read_all(const char *path, size_t max, char **buf, size_t *len)
     b[n] = '\0';
     *buf = b;
     *len = n;
+    return 0;
+}
+
+int file_sha256_hex(const char *path, char hex[65])
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return -1;
+    struct sha256_ctx ctx;
+    sha256_init(&ctx);
+    unsigned char buf[65536];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, f)) > 0)
+        sha256_update(&ctx, n, buf);
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        errno = EIO;
+        return -1;
+    }
+    uint8_t digest[SHA256_DIGEST_SIZE];
+    sha256_digest(&ctx, sizeof digest, digest);
+    for (size_t i = 0; i < sizeof digest; i++)
+        snprintf(hex + 2 * i, 3, "%02x", digest[i]);
     return 0;
 }

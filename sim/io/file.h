@@ -12,4 +12,8 @@
  * EFBIG). */
 int file_read_all(const char *path, size_t max, char **buf, size_t *len);
 
+/* The SHA-256 of a file's bytes as 64 lower-case hex digits (nettle). 0, or
+ * -1 with errno set. */
+int file_sha256_hex(const char *path, char hex[65]);
+
 #endif
