@@ -53,6 +53,20 @@ static uint8_t ramp_changed(int x, int y)
     return ramp(x, y);
 }
 
+/* A raw dump (docs/cli.md, "diff"): w * h bytes f(x, y), row 0 first. */
+static const char *make_raw(const tmpdir *t, const char *name, int w, int h,
+                            uint8_t (*f)(int x, int y), char *buf, size_t cap)
+{
+    uint8_t *idx = malloc((size_t)w * h);
+    assert_non_null(idx);
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+            idx[y * w + x] = f(x, y);
+    assert_int_equal(tmpdir_put(t, name, idx, (size_t)w * h), 0);
+    free(idx);
+    return tmpdir_file(t, name, buf, cap);
+}
+
 /* Reads path with png_read; fails the test with its message if it cannot. */
 static void read_ok(const char *path, pngio_image *img)
 {
@@ -160,7 +174,7 @@ static void test_diff_of_identical_images_exits_0(void **state)
     cli_result r;
     CLI_RUN(&r, "diff", a, b);
     assert_int_equal(r.status, 0);
-    assert_string_equal(r.out, "differ=0 total=32\n");
+    assert_string_equal(r.out, "differ=0 total=32 max_delta=0 bbox=none first=none\n");
     assert_int_equal(r.errlen, 0);
     cli_result_free(&r);
 }
@@ -175,7 +189,7 @@ static void test_diff_counts_and_lists_the_first_ten_in_row_order(void **state)
     CLI_RUN(&r, "diff", a, b);
     assert_int_equal(r.status, 1);
     assert_string_equal(r.out,
-                        "differ=12 total=32\n"
+                        "differ=12 total=32 max_delta=100 bbox=0,1,7,3 first=2,1\n"
                         "x=2 y=1 a=33 b=34\n"
                         "x=3 y=1 a=49 b=50\n"
                         "x=4 y=1 a=65 b=66\n"
@@ -203,7 +217,8 @@ static void test_diff_reports_a_palette_difference_but_indices_decide(void **sta
     cli_result r;
     CLI_RUN(&r, "diff", a, b);
     assert_int_equal(r.status, 0);
-    assert_string_equal(r.out, "differ=0 total=32\npalette differs at 2 entries (first: index 7)\n");
+    assert_string_equal(r.out, "differ=0 total=32 max_delta=0 bbox=none first=none\n"
+                               "palette differs at 2 entries (first: index 7)\n");
     cli_result_free(&r);
 }
 
@@ -275,12 +290,38 @@ static void test_diff_usage_errors_exit_2(void **state)
     cli_result_free(&r);
 }
 
-static void test_diff_writes_the_difference_image(void **state)
+/* The pixel at (x, y) of an RGB image read back. */
+static const uint8_t *rgb_at(const pngio_image *img, int x, int y)
+{
+    return img->rgb + 3 * ((size_t)y * (size_t)img->w + (size_t)x);
+}
+
+static void assert_rgb(const uint8_t *p, int r, int g, int b)
+{
+    if (p[0] != r || p[1] != g || p[2] != b)
+        fail_msg("pixel (%d, %d, %d), want (%d, %d, %d)", p[0], p[1], p[2], r, g, b);
+}
+
+/* ramp, but (2, 1) one level up, (3, 2) 60 up, (5, 3) 60 down. */
+static uint8_t ramp_1_and_60(int x, int y)
+{
+    if (x == 2 && y == 1)
+        return (uint8_t)(ramp(x, y) + 1);
+    if (x == 3 && y == 2)
+        return (uint8_t)(ramp(x, y) + 60);
+    if (x == 5 && y == 3)
+        return (uint8_t)(ramp(x, y) - 60);
+    return ramp(x, y);
+}
+
+/* docs/cli.md, "diff": the colour scale at |a - b| = 1 is blue, at 60
+ * between green (16) and yellow (64), log2 60 = 5.907: R = 255 * 0.953. */
+static void test_diff_image_colours_differences_by_size(void **state)
 {
     tmpdir *t = *state;
     char a[1024], b[1024], d[1024];
     make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
-    make_png(t, "b.png", 8, 4, ramp_changed, NULL, b, sizeof b);
+    make_png(t, "b.png", 8, 4, ramp_1_and_60, NULL, b, sizeof b);
     tmpdir_file(t, "d.png", d, sizeof d);
     cli_result r;
     CLI_RUN(&r, "diff", a, b, "-o", d);
@@ -290,18 +331,62 @@ static void test_diff_writes_the_difference_image(void **state)
     pngio_image img;
     read_ok(d, &img);
     assert_non_null(img.rgb);
-    assert_int_equal(img.w, 8);
-    assert_int_equal(img.h, 4);
-    const uint8_t *same = img.rgb + 3 * (0 * 8 + 5);      /* index 80 */
-    assert_int_equal(same[0], 20);
-    assert_int_equal(same[1], 20);
-    assert_int_equal(same[2], 20);
-    const uint8_t *near = img.rgb + 3 * (1 * 8 + 2);      /* |a - b| = 1 */
-    const uint8_t *far = img.rgb + 3 * (3 * 8 + 0);       /* |a - b| = 100 */
-    assert_true(near[0] >= 128);
-    assert_true(far[0] > near[0]);
-    assert_int_equal(near[1], 0);
-    assert_int_equal(far[2], 0);
+    assert_rgb(rgb_at(&img, 5, 0), 20, 20, 20);     /* equal, index 80: grey 80 / 4 */
+    assert_rgb(rgb_at(&img, 2, 1), 0, 0, 255);      /* |a - b| = 1 */
+    assert_rgb(rgb_at(&img, 3, 2), 243, 255, 0);    /* |a - b| = 60 */
+    assert_rgb(rgb_at(&img, 5, 3), 243, 255, 0);    /* 60 the other way */
+    pngio_image_free(&img);
+
+    /* Within the tolerance a pixel is equal in the image too. */
+    CLI_RUN(&r, "diff", a, b, "-o", d, "--tolerance", "1");
+    assert_int_equal(r.status, 1);
+    cli_result_free(&r);
+    read_ok(d, &img);
+    assert_rgb(rgb_at(&img, 2, 1), 33 / 4, 33 / 4, 33 / 4);
+    assert_rgb(rgb_at(&img, 3, 2), 243, 255, 0);
+    pngio_image_free(&img);
+}
+
+/* The legend strip: 56 rows below the image, which is widened to 320;
+ * black but for "DELTA", the bar (the scale from 1 to 255) and its ticks. */
+static void test_diff_image_has_the_legend_below(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024], d[1024];
+    make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
+    make_png(t, "b.png", 8, 4, ramp_1_and_60, NULL, b, sizeof b);
+    tmpdir_file(t, "d.png", d, sizeof d);
+    cli_result r;
+    CLI_RUN(&r, "diff", a, b, "-o", d);
+    assert_int_equal(r.status, 1);
+    cli_result_free(&r);
+
+    pngio_image img;
+    read_ok(d, &img);
+    assert_int_equal(img.w, 320);
+    assert_int_equal(img.h, 4 + 56);
+    assert_rgb(rgb_at(&img, 8, 0), 0, 0, 0);        /* right of the image */
+    for (int x = 0; x < img.w; x++)
+        for (int y = 4; y < 4 + 8; y++)
+            assert_rgb(rgb_at(&img, x, y), 0, 0, 0);    /* above the bar */
+    /* The bar, rows 12..31, x 80..295: its ends are 1 (blue) and 255 (red). */
+    const uint8_t *lo = rgb_at(&img, 80, 20), *hi = rgb_at(&img, 295, 20);
+    assert_true(lo[0] == 0 && lo[1] < 8 && lo[2] == 255);
+    assert_true(hi[0] == 255 && hi[1] < 8 && hi[2] == 0);
+    assert_rgb(rgb_at(&img, 79, 20), 0, 0, 0);
+    assert_rgb(rgb_at(&img, 296, 20), 0, 0, 0);
+    /* Ticks (6 px below the bar at 1, 4, 16, 64, 255) and text, in white. */
+    assert_rgb(rgb_at(&img, 80, 33), 255, 255, 255);
+    assert_rgb(rgb_at(&img, 80 + 54, 33), 255, 255, 255);   /* 4: a quarter of 216 px */
+    int white_text = 0, white_label = 0;
+    for (int y = 12; y < 32; y++)
+        for (int x = 0; x < 80; x++)
+            white_text += rgb_at(&img, x, y)[0] == 255;
+    for (int y = 42; y < 56; y++)
+        for (int x = 0; x < img.w; x++)
+            white_label += rgb_at(&img, x, y)[0] == 255;
+    assert_true(white_text > 0);
+    assert_true(white_label > 0);
     pngio_image_free(&img);
 }
 
@@ -315,6 +400,262 @@ static void test_diff_that_cannot_write_its_image_exits_3(void **state)
     CLI_RUN(&r, "diff", a, a, "-o", d);
     assert_int_equal(r.status, 3);
     cli_check_contains(r.err, "no/such/d.png");
+    cli_result_free(&r);
+}
+
+static uint8_t zero(int x, int y)
+{
+    (void)x;
+    (void)y;
+    return 0;
+}
+
+/* The legend's 56 rows fit up to 16328 rows of comparison (the PNG limit is
+ * 16384); a taller image is written without it, with a warning. */
+static void test_diff_image_too_tall_for_the_legend_warns(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], d[1024], want[1200];
+    pngio_image img;
+    tmpdir_file(t, "d.png", d, sizeof d);
+    make_raw(t, "fits.raw", 1, 16328, zero, a, sizeof a);
+    cli_result r;
+    CLI_RUN(&r, "diff", a, a, "--raw", "1x16328", "-o", d);
+    assert_int_equal(r.status, 0);
+    assert_int_equal(r.errlen, 0);
+    cli_result_free(&r);
+    read_ok(d, &img);
+    assert_int_equal(img.w, 320);
+    assert_int_equal(img.h, 16384);
+    pngio_image_free(&img);
+
+    make_raw(t, "tall.raw", 1, 16329, zero, a, sizeof a);
+    CLI_RUN(&r, "diff", a, a, "--raw", "1x16329", "-o", d);
+    assert_int_equal(r.status, 0);
+    snprintf(want, sizeof want,
+             "domeblend: warning: %s: no legend (16329 + 56 rows would pass the 16384-row limit)\n",
+             d);
+    assert_string_equal(r.err, want);
+    cli_result_free(&r);
+    read_ok(d, &img);
+    assert_int_equal(img.w, 1);
+    assert_int_equal(img.h, 16329);
+    pngio_image_free(&img);
+}
+
+/* ---- diff of raw dumps ------------------------------------------------------ */
+
+static void test_diff_of_a_raw_dump_equal_to_its_png_exits_0(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024], want[2400];
+    make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
+    make_raw(t, "b.raw", 8, 4, ramp, b, sizeof b);
+    cli_result r;
+    CLI_RUN(&r, "diff", a, b, "--raw", "8x4");
+    assert_int_equal(r.status, 0);
+    snprintf(want, sizeof want,
+             "differ=0 total=32 max_delta=0 bbox=none first=none\n"
+             "palette not compared: %s is a raw dump\n", b);
+    assert_string_equal(r.out, want);
+    assert_int_equal(r.errlen, 0);
+    cli_result_free(&r);
+    /* Either side may be the raw one, both too. */
+    CLI_RUN(&r, "diff", b, a, "--raw", "8x4");
+    assert_int_equal(r.status, 0);
+    cli_result_free(&r);
+    CLI_RUN(&r, "diff", b, b, "--raw", "8x4");
+    assert_int_equal(r.status, 0);
+    snprintf(want, sizeof want,
+             "differ=0 total=32 max_delta=0 bbox=none first=none\n"
+             "palette not compared: %s and %s are raw dumps\n", b, b);
+    assert_string_equal(r.out, want);
+    cli_result_free(&r);
+}
+
+static void test_diff_of_a_raw_dump_that_differs_exits_1(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024], want[2400];
+    make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
+    make_raw(t, "b.raw", 8, 4, ramp_1_and_60, b, sizeof b);
+    cli_result r;
+    CLI_RUN(&r, "diff", a, b, "--raw", "8x4");
+    assert_int_equal(r.status, 1);
+    snprintf(want, sizeof want,
+             "differ=3 total=32 max_delta=60 bbox=2,1,5,3 first=2,1\n"
+             "x=2 y=1 a=33 b=34\n"
+             "x=3 y=2 a=50 b=110\n"
+             "x=5 y=3 a=83 b=23\n"
+             "palette not compared: %s is a raw dump\n", b);
+    assert_string_equal(r.out, want);
+    cli_result_free(&r);
+}
+
+static void test_diff_reads_a_raw_dump_from_stdin(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024], c[1024];
+    make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
+    make_raw(t, "b.raw", 8, 4, ramp_1_and_60, b, sizeof b);
+    cli_result r;
+    cli_check_run(&r, b, "diff", a, "-", "--raw", "8x4", (const char *)NULL);
+    assert_int_equal(r.status, 1);
+    cli_check_contains(r.out, "differ=3 total=32 max_delta=60 bbox=2,1,5,3 first=2,1\n");
+    cli_check_contains(r.out, "palette not compared: stdin is a raw dump\n");
+    cli_result_free(&r);
+    /* stdin from a file is measured as the file is (a pipe: test_raw.c). */
+    make_raw(t, "c.raw", 8, 5, ramp, c, sizeof c);
+    cli_check_run(&r, c, "diff", "-", a, "--raw", "8x4", (const char *)NULL);
+    assert_int_equal(r.status, 2);
+    assert_int_equal(r.outlen, 0);
+    assert_string_equal(r.err, "domeblend: stdin: 40 bytes, but --raw 8x4 needs 32\n");
+    cli_result_free(&r);
+}
+
+static void test_diff_refuses_a_raw_dump_of_the_wrong_size(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024], want[2400];
+    make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
+    make_raw(t, "b.raw", 8, 4, ramp, b, sizeof b);
+    cli_result r;
+    CLI_RUN(&r, "diff", a, b, "--raw", "1024x1024");
+    assert_int_equal(r.status, 2);
+    assert_int_equal(r.outlen, 0);
+    /* The PNG is refused first: --raw is the size of both sides. */
+    snprintf(want, sizeof want, "domeblend: %s: 8x4, but --raw is 1024x1024\n", a);
+    assert_string_equal(r.err, want);
+    cli_result_free(&r);
+    CLI_RUN(&r, "diff", b, b, "--raw", "1024x1024");
+    assert_int_equal(r.status, 2);
+    snprintf(want, sizeof want, "domeblend: %s: 32 bytes, but --raw 1024x1024 needs 1048576\n", b);
+    assert_string_equal(r.err, want);
+    cli_result_free(&r);
+    CLI_RUN(&r, "diff", b, a, "--raw", "4x8");     /* 32 bytes, but 4x8 is not 8x4 */
+    assert_int_equal(r.status, 2);
+    snprintf(want, sizeof want, "domeblend: %s: 8x4, but --raw is 4x8\n", a);
+    assert_string_equal(r.err, want);
+    cli_result_free(&r);
+}
+
+static void test_diff_needs_raw_for_a_file_that_is_not_a_png(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024], want[2400];
+    make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
+    make_raw(t, "b.raw", 8, 4, ramp, b, sizeof b);
+    cli_result r;
+    CLI_RUN(&r, "diff", a, b);
+    assert_int_equal(r.status, 2);
+    snprintf(want, sizeof want, "domeblend: %s: not a PNG file (a raw dump needs --raw WxH)\n", b);
+    assert_string_equal(r.err, want);
+    cli_result_free(&r);
+    cli_check_run(&r, b, "diff", a, "-", (const char *)NULL);
+    assert_int_equal(r.status, 2);
+    assert_string_equal(r.err,
+                        "domeblend: diff: - (stdin) is read as a raw dump: give --raw WxH\n");
+    cli_result_free(&r);
+}
+
+static void test_diff_tolerance_makes_small_deltas_equal(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024];
+    make_png(t, "a.png", 8, 4, ramp, NULL, a, sizeof a);
+    make_png(t, "b.png", 8, 4, ramp_changed, NULL, b, sizeof b);
+    cli_result r;
+    CLI_RUN(&r, "diff", a, b, "--tolerance", "1");
+    assert_int_equal(r.status, 1);
+    assert_string_equal(r.out,
+                        "differ=6 total=32 max_delta=100 bbox=0,3,5,3 first=0,3\n"
+                        "x=0 y=3 a=3 b=103\n"
+                        "x=1 y=3 a=19 b=119\n"
+                        "x=2 y=3 a=35 b=135\n"
+                        "x=3 y=3 a=51 b=151\n"
+                        "x=4 y=3 a=67 b=167\n"
+                        "x=5 y=3 a=83 b=183\n");
+    cli_result_free(&r);
+    CLI_RUN(&r, "diff", a, b, "--tolerance", "99");
+    assert_int_equal(r.status, 1);
+    cli_check_contains(r.out, "differ=6 ");
+    cli_result_free(&r);
+    /* Within 100 levels all are equal: exit 0; max_delta still says 100. */
+    CLI_RUN(&r, "diff", a, b, "--tolerance", "100");
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.out, "differ=0 total=32 max_delta=100 bbox=none first=none\n");
+    cli_result_free(&r);
+}
+
+/* 4 x 2: deltas 0 2 2 0 / 200 200 0 1, both ways round. */
+static uint8_t hist_a(int x, int y)
+{
+    static const uint8_t v[2][4] = {{10, 10, 10, 10}, {200, 0, 5, 7}};
+    return v[y][x];
+}
+
+static uint8_t hist_b(int x, int y)
+{
+    static const uint8_t v[2][4] = {{10, 12, 8, 10}, {0, 200, 5, 8}};
+    return v[y][x];
+}
+
+static void test_diff_histogram_lists_every_delta_exactly(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024];
+    make_png(t, "a.png", 4, 2, hist_a, NULL, a, sizeof a);
+    make_png(t, "b.png", 4, 2, hist_b, NULL, b, sizeof b);
+    cli_result r;
+    CLI_RUN(&r, "diff", a, b, "--histogram");
+    assert_int_equal(r.status, 1);
+    assert_string_equal(r.out,
+                        "differ=5 total=8 max_delta=200 bbox=0,0,3,1 first=1,0\n"
+                        "x=1 y=0 a=10 b=12\n"
+                        "x=2 y=0 a=10 b=8\n"
+                        "x=0 y=1 a=200 b=0\n"
+                        "x=1 y=1 a=0 b=200\n"
+                        "x=3 y=1 a=7 b=8\n"
+                        "delta=0 px=3\n"
+                        "delta=1 px=1\n"
+                        "delta=2 px=2\n"
+                        "delta=200 px=2\n");
+    cli_result_free(&r);
+    /* The histogram is of every pixel, whatever the tolerance. */
+    CLI_RUN(&r, "diff", a, b, "--histogram", "--tolerance", "2");
+    assert_int_equal(r.status, 1);
+    cli_check_contains(r.out, "differ=2 total=8 max_delta=200 bbox=0,1,1,1 first=0,1\n");
+    cli_check_contains(r.out, "delta=0 px=3\ndelta=1 px=1\ndelta=2 px=2\ndelta=200 px=2\n");
+    cli_result_free(&r);
+}
+
+/* 8 x 6: the first differing pixel (5, 2) is not the box's corner; the box
+ * takes x0 from row 4 and x1 from row 3, where the delta is 5 (3 elsewhere). */
+static uint8_t box_b(int x, int y)
+{
+    if (x == 7 && y == 3)
+        return (uint8_t)(ramp(x, y) + 5);
+    int hit = (x == 5 && y == 2) || (x == 1 && y == 4);
+    return (uint8_t)(ramp(x, y) + (hit ? 3 : 0));
+}
+
+static void test_diff_bbox_and_first_are_exact(void **state)
+{
+    tmpdir *t = *state;
+    char a[1024], b[1024];
+    make_raw(t, "a.raw", 8, 6, ramp, a, sizeof a);
+    make_raw(t, "b.raw", 8, 6, box_b, b, sizeof b);
+    cli_result r;
+    CLI_RUN(&r, "diff", a, b, "--raw", "8x6");
+    assert_int_equal(r.status, 1);
+    const char *line = "differ=3 total=48 max_delta=5 bbox=1,2,7,4 first=5,2\n";
+    assert_memory_equal(r.out, line, strlen(line));
+    cli_result_free(&r);
+    /* One pixel beyond the tolerance: the box is that pixel. */
+    CLI_RUN(&r, "diff", a, b, "--raw", "8x6", "--tolerance", "3");
+    assert_int_equal(r.status, 1);
+    line = "differ=1 total=48 max_delta=5 bbox=7,3,7,3 first=7,3\n";
+    assert_memory_equal(r.out, line, strlen(line));
     cli_result_free(&r);
 }
 
@@ -534,7 +875,17 @@ int main(void)
         T(test_diff_refuses_an_rgb_png),
         T(test_diff_missing_file_exits_2_with_message),
         T(test_diff_usage_errors_exit_2),
-        T(test_diff_writes_the_difference_image),
+        T(test_diff_image_colours_differences_by_size),
+        T(test_diff_image_has_the_legend_below),
+        T(test_diff_image_too_tall_for_the_legend_warns),
+        T(test_diff_of_a_raw_dump_equal_to_its_png_exits_0),
+        T(test_diff_of_a_raw_dump_that_differs_exits_1),
+        T(test_diff_reads_a_raw_dump_from_stdin),
+        T(test_diff_refuses_a_raw_dump_of_the_wrong_size),
+        T(test_diff_needs_raw_for_a_file_that_is_not_a_png),
+        T(test_diff_tolerance_makes_small_deltas_equal),
+        T(test_diff_histogram_lists_every_delta_exactly),
+        T(test_diff_bbox_and_first_are_exact),
         T(test_diff_that_cannot_write_its_image_exits_3),
         T(test_replay_writes_each_boards_video_memory_and_palette),
         T(test_replay_reads_a_trace_from_stdin),

@@ -592,6 +592,7 @@ typedef struct {
 #define T_HEAD "domeblend-trace 1\nboard A 0x300 64 64\n"
 #define REPLAY {"replay", "FILE", "-o", "OUT"}
 #define DIFF {"diff", "OTHER", "FILE"}
+#define DIFF_RAW64 {"diff", "OTHER", "FILE", "--raw", "64x64"}
 
 static const error_case error_cases[] = {
     /* scene */
@@ -701,7 +702,10 @@ static const error_case error_cases[] = {
      RUN_NO_MEMORY, REPLAY, 3, "domeblend: FILE:2: board A: out of memory for 16384x16384 video memory"},
     /* png */
     {"png", NULL, MK_NONE, MK_PNG64, 0, DIFF, 2, "domeblend: FILE: No such file or directory"},
-    {"png", "domeblend-scene 1\n", MK_TEXT, MK_PNG64, 0, DIFF, 2, "domeblend: FILE: not a PNG file"},
+    {"png", "domeblend-scene 1\n", MK_TEXT, MK_SCENE, 0,
+     {"render", "OTHER", "-o", "OUT", "--input", "FILE"}, 2, "domeblend: FILE: not a PNG file"},
+    {"png", "domeblend-scene 1\n", MK_TEXT, MK_PNG64, 0, DIFF, 2,
+     "domeblend: FILE: not a PNG file (a raw dump needs --raw WxH)"},
     {"png", NULL, MK_PNG_CUT20, MK_PNG64, 0, DIFF, 2, "domeblend: FILE: truncated"},
     {"png", NULL, MK_PNG_CUT_IDAT, MK_PNG64, 0, DIFF, 2, "domeblend: FILE: truncated"},
     {"png", NULL, MK_PNG_WIDE, MK_PNG64, 0, DIFF, 2,
@@ -709,6 +713,11 @@ static const error_case error_cases[] = {
     {"png", NULL, MK_PNG_BAD_CRC, MK_PNG64, 0, DIFF, 2, "domeblend: FILE: IHDR: CRC error"},
     {"png", NULL, MK_PNG_RGB, MK_PNG64, 0, DIFF, 2, "domeblend: FILE: not an indexed PNG"},
     {"png", NULL, MK_PNG32, MK_PNG64, 0, DIFF, 2, "domeblend: OTHER: 64x64 but FILE: 32x32"},
+    {"png", "0123456789", MK_TEXT, MK_PNG64, 0, DIFF_RAW64, 2,
+     "domeblend: FILE: 10 bytes, but --raw 64x64 needs 4096"},
+    {"png", NULL, MK_DIR, MK_PNG64, 0, DIFF_RAW64, 2, "domeblend: FILE: Is a directory"},
+    {"png", NULL, MK_PNG32, MK_PNG64, 0, DIFF_RAW64, 2,
+     "domeblend: FILE: 32x32, but --raw is 64x64"},
     {"png", NULL, MK_PNG32, MK_SCENE, 0, {"render", "OTHER", "-o", "OUT", "--input", "FILE"}, 2,
      "domeblend: FILE: 32x32, but the scene's raster is 64x64"},
     {"png", NULL, MK_SCENE, 0, RUN_FULL_DISK, RENDER, 3, "domeblend: OUT/A.png: write: File too large"},
@@ -744,6 +753,16 @@ static const error_case error_cases[] = {
     {"cli", NULL, 0, 0, 0, {"diff", "--x", "a", "b"}, 2,
      "domeblend: diff: unknown option '--x' (see domeblend diff --help)"},
     {"cli", NULL, 0, 0, 0, {"replay", "t", "-o"}, 2, "domeblend: replay: -o needs a folder"},
+    {"cli", NULL, 0, 0, 0, {"diff", "a", "b", "--raw", "64"}, 2,
+     "domeblend: diff: --raw: '64' is not WxH"},
+    {"cli", NULL, 0, 0, 0, {"diff", "a", "b", "--raw", "64x16385"}, 2,
+     "domeblend: diff: --raw H: 16385 is out of range 1..16384"},
+    {"cli", NULL, 0, 0, 0, {"diff", "a", "b", "--tolerance", "256"}, 2,
+     "domeblend: diff: --tolerance: 256 is out of range 0..255"},
+    {"cli", NULL, 0, 0, 0, {"diff", "a", "-"}, 2,
+     "domeblend: diff: - (stdin) is read as a raw dump: give --raw WxH"},
+    {"cli", NULL, 0, 0, 0, {"diff", "-", "-", "--raw", "64x64"}, 2,
+     "domeblend: diff: only one side can be - (stdin)"},
     {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "-o", "OUT/no/such"}, 3,
      "domeblend: OUT/no/such: No such file or directory"},
     {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "-o", "FILE"}, 3, "domeblend: FILE: not a directory"},

@@ -1,55 +1,156 @@
 /*
- * sim/cli/cmd_diff.c — `domeblend diff A.png B.png [-o DIFF.png]`: compares two
- * video memory dumps index by index (docs/cli.md, "diff").
+ * sim/cli/cmd_diff.c — `domeblend diff A B`: compares two video memory
+ * dumps index by index, each an indexed PNG or a raw read-back of a board
+ * (docs/cli.md, "diff").
  *
  * The pixel indices decide: they are what the board stores, and the golden
  * model of a replacement board is judged on them. A palette difference is
  * reported on its own line but does not change the exit status, because a
  * dump read back from real hardware often carries a palette that was loaded
- * separately (or not at all).
+ * separately (or not at all: a raw dump has none).
  */
 #include "sim/cli/cmd.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
+#include "sim/io/canvas.h"
 #include "sim/io/png.h"
+#include "sim/io/raw.h"
 
 #define DIFF_SHOW_MAX 10    /* coordinate lines printed, first in row order */
 
+/* The legend strip below the difference image (docs/cli.md, "diff"). */
+#define DIFF_LEGEND_H     56    /* rows added below the image */
+#define DIFF_LEGEND_MIN_W 320   /* the image is widened to at least this */
+#define DIFF_BAR_X        80    /* the bar's left end; "DELTA" left of it */
+#define DIFF_BAR_MARGIN   24    /* right of the bar, room for the "255" label */
+#define DIFF_BAR_DY       8     /* bar top below the image's last row */
+#define DIFF_LOG2_TOP     8.0   /* the colour scale's top, log2 256 */
+
 typedef struct {
-    const char *a, *b, *out;
+    const char *a, *b, *out, *raw;
+    int tolerance, histogram;
 } diff_args;
 
 static const opts_opt diff_opts_table[] = {
     {OPTS_POS("A.png", diff_args, a)},
     {OPTS_POS("B.png", diff_args, b)},
     {OPTS_STRING_OPT("-o", "DIFF.png", diff_args, out,
-                     "write an RGB difference image (see above)"),
+                     "write an RGB difference image with its legend (see above)"),
      .needs = "a file name"},
+    {OPTS_STRING_OPT("--raw", "WxH", diff_args, raw,
+                     "read a side that is not a PNG (or -, stdin) as W*H raw bytes")},
+    {OPTS_INT_OPT("--tolerance", "D", diff_args, tolerance, 0, 255,
+                  "pixels within D index levels count as equal (default 0)")},
+    {OPTS_FLAG_OPT("--histogram", diff_args, histogram,
+                   "print 'delta=D px=N' for every |a - b| that occurs")},
 };
 
 const opts_spec cmd_diff_spec = OPTS_SPEC(
     "diff", diff_opts_table,
-    "Compares two indexed (palette) PNGs of the same size index by index.\n"
-    "Prints 'differ=N total=M', then up to 10 lines 'x=.. y=.. a=.. b=..'\n"
-    "(the first differing pixels in row order), then 'palette differs at N\n"
-    "entries (first: index I)' when the palettes differ. The difference image\n"
-    "(-o) shows equal pixels grey at a quarter of their index, differing pixels\n"
-    "red, brighter with |a - b|.\n"
+    "Compares two video memory dumps of the same size index by index: indexed\n"
+    "(palette) PNGs, or with --raw WxH raw dumps (W*H bytes, row 0 first) for\n"
+    "any side that is not a PNG; '-' is stdin, read as raw. Prints\n"
+    "'differ=N total=M max_delta=D bbox=X0,Y0,X1,Y1 first=X,Y' (bbox=none\n"
+    "first=none when none differs), up to 10 lines 'x=.. y=.. a=.. b=..' (the\n"
+    "first differing pixels in row order), with --histogram 'delta=D px=N',\n"
+    "then 'palette differs at N entries (first: index I)' when the palettes\n"
+    "differ, or 'palette not compared: ...' for a raw side. The difference\n"
+    "image (-o) shows equal pixels grey at a quarter of their index, differing\n"
+    "ones on a colour scale of |a - b| (1 blue, 4 cyan, 16 green, 64 yellow,\n"
+    "256 red) explained by a legend strip below it.\n"
     "\n"
-    "Exit status: 0 same indices, 1 indices differ (the palette does not\n"
-    "count), 2 bad input or usage, 3 the difference image could not be written.\n");
+    "Exit status: 0 same indices (within --tolerance), 1 indices differ (the\n"
+    "palette does not count), 2 bad input or usage, 3 the difference image\n"
+    "could not be written.\n");
 
-/* Reads path and checks that it is an indexed PNG. EXIT_OK or EXIT_BAD_INPUT. */
-static int diff_load(const char *path, pngio_image *img)
+/* One side of the comparison. A raw side has idx, w and h, no palette. */
+typedef struct {
+    const char *path;       /* as given; "-" is stdin */
+    int raw;
+    pngio_image img;
+} diff_side;
+
+/* What the comparison found. Differing means |a - b| > the tolerance. */
+typedef struct {
+    size_t differ, total;
+    unsigned max_delta;     /* over all pixels, the tolerance aside */
+    int x0, y0, x1, y1;     /* bounding box of the differing pixels, inclusive */
+    int first_x, first_y;   /* the first in row order */
+    size_t hist[256];       /* pixels per |a - b|, all pixels */
+} diff_stats;
+
+/* ---- the command line ----------------------------------------------------- */
+
+/* One side of "WxH": decimal digits (leading zeros are not octal here), in
+ * 1..GC_MAX_DIM. 0, or -1 after "diff: --raw W: ..." */
+static int diff_parse_dim(const char *digits, size_t len, const char *opt, int *out)
 {
-    db_error err;
-    pngio_want want = {.indexed = 1};
-    if (pngio_read(path, &want, img, &err) != DB_OK)
-        return cli_fail(NULL, &err);
+    while (len > 1 && digits[0] == '0') {
+        digits++;
+        len--;
+    }
+    char *text = strndup(digits, len);
+    if (!text) {
+        cli_error("diff: out of memory");
+        return -1;
+    }
+    long v;
+    int rc = cli_parse_int("diff", opt, text, 1, GC_MAX_DIM, &v);
+    free(text);
+    if (rc == 0)
+        *out = (int)v;
+    return rc;
+}
+
+/* --raw's value: decimal W, 'x', decimal H. EXIT_OK or EXIT_BAD_INPUT. */
+static int diff_parse_raw(const char *text, int *w, int *h)
+{
+    static const char digits[] = "0123456789";
+    size_t lw = strspn(text, digits);
+    size_t lh = text[lw] == 'x' ? strspn(text + lw + 1, digits) : 0;
+    if (lw == 0 || lh == 0 || text[lw + 1 + lh] != '\0') {
+        cli_error("diff: --raw: '%s' is not WxH", text);
+        return EXIT_BAD_INPUT;
+    }
+    if (diff_parse_dim(text, lw, "--raw W", w) != 0 ||
+        diff_parse_dim(text + lw + 1, lh, "--raw H", h) != 0)
+        return EXIT_BAD_INPUT;
     return EXIT_OK;
 }
+
+/* ---- reading -------------------------------------------------------------- */
+
+/* Reads one side: a raw dump when --raw gave rw x rh and the file does not
+ * begin with the PNG signature (stdin always), else an indexed PNG (of
+ * rw x rh when given). EXIT_OK, or the exit status after the message. */
+static int diff_load(diff_side *s, int rw, int rh)
+{
+    db_error err;
+    db_status st;
+    int png = rawio_is_png(s->path);
+    if (png == 0 && rw == 0) {
+        /* The likeliest reason: a board's read-back given without --raw. */
+        cli_error("%s: not a PNG file (a raw dump needs --raw WxH)", s->path);
+        return EXIT_BAD_INPUT;
+    }
+    /* One that cannot be read: the raw reader says why under --raw. */
+    s->raw = rw > 0 && png != 1;
+    if (s->raw) {
+        st = rawio_read(s->path, rw, rh, "--raw", &s->img.idx, &err);
+        s->img.w = rw;
+        s->img.h = rh;
+    } else {
+        pngio_want want = {.indexed = 1, .w = rw, .h = rh, .what = "--raw"};
+        st = pngio_read(s->path, &want, &s->img, &err);
+    }
+    return st == DB_OK ? EXIT_OK : cli_fail(NULL, &err);
+}
+
+/* ---- comparing ------------------------------------------------------------ */
 
 /* Entries i < max(npal) where one palette lacks i or the colours differ;
  * *first is the lowest such index (-1: none). */
@@ -66,85 +167,185 @@ static int diff_palettes(const pngio_image *a, const pngio_image *b, int *first)
     return count;
 }
 
-/* The difference image (docs/cli.md, "diff"): equal pixels grey at index / 4, so the
- * blend stays faintly visible as context; differing pixels red from 128
- * (|a - b| = 1 must still stand out) to 255 (|a - b| = 255). */
-static void diff_pixel_rgb(uint8_t a, uint8_t b, uint8_t *rgb)
+static unsigned diff_delta(uint8_t a, uint8_t b)
 {
-    if (a == b) {
+    return a > b ? (unsigned)(a - b) : (unsigned)(b - a);
+}
+
+/* Compares two same-size images. */
+static void diff_compare(const pngio_image *a, const pngio_image *b, unsigned tol, diff_stats *s)
+{
+    memset(s, 0, sizeof *s);
+    s->total = (size_t)a->w * (size_t)a->h;
+    for (int y = 0; y < a->h; y++) {
+        const uint8_t *pa = a->idx + (size_t)y * (size_t)a->w;
+        const uint8_t *pb = b->idx + (size_t)y * (size_t)a->w;
+        for (int x = 0; x < a->w; x++) {
+            unsigned d = diff_delta(pa[x], pb[x]);
+            s->hist[d]++;
+            if (d > s->max_delta)
+                s->max_delta = d;
+            if (d <= tol)
+                continue;
+            if (s->differ++ == 0) {
+                s->first_x = s->x0 = s->x1 = x;
+                s->first_y = s->y0 = s->y1 = y;
+            }
+            s->x0 = x < s->x0 ? x : s->x0;
+            s->x1 = x > s->x1 ? x : s->x1;
+            s->y1 = y;
+        }
+    }
+}
+
+/* The report (docs/cli.md, "diff", "Output"). */
+static void diff_print(const diff_side *sa, const diff_side *sb, unsigned tol, int histogram,
+                       const diff_stats *s)
+{
+    const pngio_image *a = &sa->img, *b = &sb->img;
+    printf("differ=%zu total=%zu max_delta=%u", s->differ, s->total, s->max_delta);
+    if (s->differ)
+        printf(" bbox=%d,%d,%d,%d first=%d,%d\n", s->x0, s->y0, s->x1, s->y1, s->first_x,
+               s->first_y);
+    else
+        printf(" bbox=none first=none\n");
+    size_t shown = 0;
+    for (size_t i = 0; i < s->total && shown < DIFF_SHOW_MAX && shown < s->differ; i++)
+        if (diff_delta(a->idx[i], b->idx[i]) > tol) {
+            printf("x=%zu y=%zu a=%u b=%u\n", i % (size_t)a->w, i / (size_t)a->w, a->idx[i],
+                   b->idx[i]);
+            shown++;
+        }
+    for (int d = 0; histogram && d < 256; d++)
+        if (s->hist[d])
+            printf("delta=%d px=%zu\n", d, s->hist[d]);
+    if (sa->raw && sb->raw) {
+        printf("palette not compared: %s and %s are raw dumps\n", rawio_name(sa->path),
+               rawio_name(sb->path));
+    } else if (sa->raw || sb->raw) {
+        printf("palette not compared: %s is a raw dump\n",
+               rawio_name(sa->raw ? sa->path : sb->path));
+    } else {
+        int first, npal = diff_palettes(a, b, &first);
+        if (npal)
+            printf("palette differs at %d entries (first: index %d)\n", npal, first);
+    }
+}
+
+/* ---- the difference image ------------------------------------------------- */
+
+static const canvas_colour DIFF_BG = {0, 0, 0};
+static const canvas_colour DIFF_FG = {255, 255, 255};
+
+/* The colour scale at v = log2 |a - b| (0..8): blue, cyan, green, yellow,
+ * red at |a - b| = 1, 4, 16, 64, 256, mixed linearly in v between them, so
+ * that each factor of 4 is a hue step (1 and 60 levels look nothing alike). */
+static canvas_colour diff_scale(double v)
+{
+    static const canvas_colour stop[5] = {
+        {0, 0, 255}, {0, 255, 255}, {0, 255, 0}, {255, 255, 0}, {255, 0, 0}};
+    double seg = v / 2.0;
+    int k = seg <= 0.0 ? 0 : seg >= 3.0 ? 3 : (int)seg;
+    return canvas_mix(stop[k], stop[k + 1], seg - k);
+}
+
+/* One pixel: equal (within tol) grey at a / 4, so the blend stays faintly
+ * visible as context; differing on the scale. */
+static void diff_pixel_rgb(uint8_t a, uint8_t b, unsigned tol, uint8_t *rgb)
+{
+    unsigned d = diff_delta(a, b);
+    if (d <= tol) {
         rgb[0] = rgb[1] = rgb[2] = (uint8_t)(a / 4);
         return;
     }
-    unsigned d = a > b ? (unsigned)(a - b) : (unsigned)(b - a);
-    rgb[0] = (uint8_t)(128 + (d * 127 + 127) / 255);
-    rgb[1] = rgb[2] = 0;
+    canvas_colour c = diff_scale(log2((double)d));
+    rgb[0] = c.r;
+    rgb[1] = c.g;
+    rgb[2] = c.b;
 }
 
-/* Writes the difference image. EXIT_OK or EXIT_IO. */
-static int diff_write_image(const char *path, const pngio_image *a, const pngio_image *b)
+/* The legend in the strip from row y0: "DELTA", then the scale as a bar over
+ * log2 |a - b| with ticks at 1, 4, 16, 64 and 255. */
+static void diff_draw_legend(canvas *cv, int y0)
 {
-    size_t npx = (size_t)a->w * (size_t)a->h;
-    uint8_t *rgb = malloc(npx * 3);
-    if (!rgb) {
-        cli_error("%s: out of memory", path);
-        return EXIT_IO;
-    }
-    for (size_t i = 0; i < npx; i++)
-        diff_pixel_rgb(a->idx[i], b->idx[i], rgb + 3 * i);
+    const canvas_tick ticks[] = {
+        {0.0, "1"}, {2.0, "4"}, {4.0, "16"}, {6.0, "64"}, {log2(255.0), "255"}};
+    int bar_y = y0 + DIFF_BAR_DY;
+    canvas_text(cv, 8, bar_y + 3, "DELTA", DIFF_FG);
+    canvas_bar(cv, DIFF_BAR_X, bar_y, cv->w - DIFF_BAR_X - DIFF_BAR_MARGIN, 0.0, DIFF_LOG2_TOP,
+               diff_scale, ticks, (int)(sizeof ticks / sizeof ticks[0]), DIFF_FG);
+}
+
+/* Writes the difference image, the legend below it when the PNG has room
+ * for its rows. EXIT_OK or EXIT_IO. */
+static int diff_write_image(const char *path, const pngio_image *a, const pngio_image *b,
+                            unsigned tol)
+{
+    int legend = a->h + DIFF_LEGEND_H <= GC_MAX_DIM;
+    int w = legend && a->w < DIFF_LEGEND_MIN_W ? DIFF_LEGEND_MIN_W : a->w;
+    int h = legend ? a->h + DIFF_LEGEND_H : a->h;
+    if (!legend)
+        cli_error("warning: %s: no legend (%d + %d rows would pass the %d-row limit)", path,
+                  a->h, DIFF_LEGEND_H, GC_MAX_DIM);
+    canvas cv;
     db_error err;
-    db_status st = pngio_write_rgb(path, a->w, a->h, rgb, NULL, &err);
-    free(rgb);
-    return st == DB_OK ? EXIT_OK : cli_fail(NULL, &err);
+    if (canvas_new(&cv, w, h, DIFF_BG, &err) != DB_OK)
+        return cli_fail(path, &err);
+    for (int y = 0; y < a->h; y++)
+        for (int x = 0; x < a->w; x++) {
+            size_t i = (size_t)y * (size_t)a->w + (size_t)x;
+            diff_pixel_rgb(a->idx[i], b->idx[i], tol,
+                           cv.rgb + 3 * ((size_t)y * (size_t)w + (size_t)x));
+        }
+    if (legend)
+        diff_draw_legend(&cv, a->h);
+    return canvas_write(&cv, path, &err) == DB_OK ? EXIT_OK : cli_fail(NULL, &err);
 }
 
-/* Prints the report of two same-size images; returns the number of
- * differing pixels. */
-static size_t diff_report(const pngio_image *a, const pngio_image *b)
-{
-    size_t npx = (size_t)a->w * (size_t)a->h, n = 0;
-    for (size_t i = 0; i < npx; i++)
-        n += a->idx[i] != b->idx[i];
-    printf("differ=%zu total=%zu\n", n, npx);
-    size_t shown = 0;
-    for (size_t i = 0; i < npx && shown < DIFF_SHOW_MAX && shown < n; i++)
-        if (a->idx[i] != b->idx[i]) {
-            printf("x=%zu y=%zu a=%u b=%u\n", i % (size_t)a->w, i / (size_t)a->w,
-                   a->idx[i], b->idx[i]);
-            shown++;
-        }
-    int first;
-    int npal = diff_palettes(a, b, &first);
-    if (npal)
-        printf("palette differs at %d entries (first: index %d)\n", npal, first);
-    return n;
-}
+/* ---- the command ---------------------------------------------------------- */
 
 int cmd_diff(int argc, char **argv)
 {
-    diff_args args = {.a = NULL, .b = NULL, .out = NULL};
+    diff_args args = {.a = NULL, .b = NULL, .out = NULL, .raw = NULL};
     int rc = opts_parse(&cmd_diff_spec, argc, argv, &args);
     if (rc != OPTS_GO_ON)
         return rc;
-    const char *files[2] = {args.a, args.b}, *out = args.out;
-    pngio_image a, b;
-    if ((rc = diff_load(files[0], &a)) != EXIT_OK)
+    int rw = 0, rh = 0;
+    if (args.raw && (rc = diff_parse_raw(args.raw, &rw, &rh)) != EXIT_OK)
         return rc;
-    if ((rc = diff_load(files[1], &b)) != EXIT_OK) {
-        pngio_image_free(&a);
+    int stdin_a = strcmp(args.a, "-") == 0, stdin_b = strcmp(args.b, "-") == 0;
+    if (stdin_a && stdin_b) {
+        cli_error("diff: only one side can be - (stdin)");
+        return EXIT_BAD_INPUT;
+    }
+    if ((stdin_a || stdin_b) && !args.raw) {
+        cli_error("diff: - (stdin) is read as a raw dump: give --raw WxH");
+        return EXIT_BAD_INPUT;
+    }
+    diff_side a = {.path = args.a}, b = {.path = args.b};
+    unsigned tol = (unsigned)args.tolerance;
+    if ((rc = diff_load(&a, rw, rh)) != EXIT_OK)
+        return rc;
+    if ((rc = diff_load(&b, rw, rh)) != EXIT_OK) {
+        pngio_image_free(&a.img);
         return rc;
     }
-    if (a.w != b.w || a.h != b.h) {
-        cli_error("%s: %dx%d but %s: %dx%d", files[0], a.w, a.h, files[1], b.w, b.h);
+    if (a.img.w != b.img.w || a.img.h != b.img.h) {
+        cli_error("%s: %dx%d but %s: %dx%d", a.path, a.img.w, a.img.h, b.path, b.img.w,
+                  b.img.h);
         rc = EXIT_BAD_INPUT;
     } else {
-        rc = diff_report(&a, &b) ? EXIT_DIFFERENT : EXIT_OK;
-        if (out) {
-            int wrc = diff_write_image(out, &a, &b);
+        diff_stats s;
+        diff_compare(&a.img, &b.img, tol, &s);
+        diff_print(&a, &b, tol, args.histogram, &s);
+        rc = s.differ ? EXIT_DIFFERENT : EXIT_OK;
+        if (args.out) {
+            int wrc = diff_write_image(args.out, &a.img, &b.img, tol);
             if (wrc != EXIT_OK)
                 rc = wrc;
         }
     }
-    pngio_image_free(&a);
-    pngio_image_free(&b);
+    pngio_image_free(&a.img);
+    pngio_image_free(&b.img);
     return rc;
 }
