@@ -327,7 +327,7 @@ static int same_boards(const scene *a, const scene *b)
 }
 
 /* Writes DIR/render.json into the stage: what made this set of outputs
- * (docs/cli.md, "The manifest"). EXIT_OK or the exit status after a message. */
+ * (docs/cli.md, "The manifest"). CLI_EXIT_OK or the exit status after a message. */
 static int write_manifest(const render_args *a, const char *stage, const scene *s,
                           const render_rig *r, const channel_ref *ref, int has_dome,
                           double seam_dev, const out_files *files)
