@@ -224,6 +224,165 @@ static void test_trace_sink_sees_every_access_with_read_value(void **state)
     free(bus);
 }
 
+/* A device with a block read of its own: answers with a counter so the
+ * order of the bytes is visible, and records how it was called. */
+typedef struct {
+    int calls, syncs;
+    size_t last_n;
+    uint8_t next;
+    db_status sync_status;
+} block_dev;
+
+static void block_insb(void *dev, uint16_t off, uint8_t *buf, size_t n)
+{
+    block_dev *b = dev;
+    b->calls++;
+    b->last_n = n;
+    for (size_t i = 0; i < n; i++)
+        buf[i] = (uint8_t)(b->next++ + off);
+}
+
+static uint8_t block_read(void *dev, uint16_t off)
+{
+    uint8_t v;
+    block_insb(dev, off, &v, 1);
+    return v;
+}
+
+static db_status block_sync(void *dev, db_error *err)
+{
+    block_dev *b = dev;
+    b->syncs++;
+    return b->sync_status == DB_OK ? DB_OK
+                                   : db_fail(err, b->sync_status, 0, NULL, "board lost");
+}
+
+static void test_insb_without_handler_is_n_reads_in_order(void **state)
+{
+    (void)state;
+    isa_bus *bus = new_bus();
+    probe_dev p = {.tag = 0x30};
+    assert_int_equal(map_probe(bus, 0x300, 16, &p), 0);
+    uint8_t buf[5];
+    memset(buf, 0, sizeof buf);
+    isa_insb(bus, 0x304, buf, sizeof buf);
+    assert_int_equal(p.reads, 5);
+    assert_int_equal(p.last_off, 4);
+    for (size_t i = 0; i < sizeof buf; i++)
+        assert_int_equal(buf[i], 0x34);
+    isa_insb(bus, 0x304, buf, 0);   /* nothing at all */
+    assert_int_equal(p.reads, 5);
+    free(bus);
+}
+
+static void test_insb_uses_the_device_block_read_once(void **state)
+{
+    (void)state;
+    isa_bus *bus = new_bus();
+    block_dev b = {.next = 1};
+    const isa_ops ops = {.read = block_read, .insb = block_insb};
+    assert_int_equal(isa_bus_map_ops(bus, 0x310, 16, &ops, &b, "blk", NULL), DB_OK);
+    uint8_t buf[300];
+    isa_insb(bus, 0x312, buf, sizeof buf);
+    assert_int_equal(b.calls, 1);
+    assert_int_equal(b.last_n, 300);
+    for (size_t i = 0; i < sizeof buf; i++)
+        assert_int_equal(buf[i], (uint8_t)(1 + i + 2));
+    free(bus);
+}
+
+static void test_insb_of_unmapped_port_reads_ff_counted_per_byte(void **state)
+{
+    (void)state;
+    isa_bus *bus = new_bus();
+    uint8_t buf[7] = {0};
+    isa_insb(bus, 0x400, buf, sizeof buf);
+    for (size_t i = 0; i < sizeof buf; i++)
+        assert_int_equal(buf[i], ISA_UNMAPPED);
+    assert_int_equal(bus->unmapped_reads, 7);
+    /* A write-only device floats the bus too, but its port is decoded. */
+    probe_dev p = {0};
+    assert_int_equal(isa_bus_map(bus, 0x300, 2, NULL, probe_write, &p, "wo"), 0);
+    isa_insb(bus, 0x301, buf, 3);
+    assert_int_equal(buf[0] & buf[1] & buf[2], ISA_UNMAPPED);
+    assert_int_equal(bus->unmapped_reads, 7);
+    free(bus);
+}
+
+static void test_insb_traces_exactly_like_n_inb(void **state)
+{
+    (void)state;
+    isa_bus *bus = new_bus();
+    block_dev b1 = {.next = 9}, b2 = {.next = 9};
+    const isa_ops ops = {.read = block_read, .insb = block_insb};
+    assert_int_equal(isa_bus_map_ops(bus, 0x300, 16, &ops, &b1, "A", NULL), DB_OK);
+    trace_log block = {0}, single = {0};
+    uint8_t buf[3];
+    isa_bus_set_trace(bus, log_sink, &block);
+    isa_insb(bus, 0x305, buf, 3);
+    isa_insb(bus, 0x500, buf, 2);          /* unmapped */
+    bus->map[0].dev = &b2;                 /* the same device state again */
+    isa_bus_set_trace(bus, log_sink, &single);
+    for (int i = 0; i < 3; i++)
+        (void)isa_inb(bus, 0x305);
+    for (int i = 0; i < 2; i++)
+        (void)isa_inb(bus, 0x500);
+    assert_int_equal(block.n, 5);
+    assert_int_equal(single.n, 5);
+    assert_memory_equal(block.dir, single.dir, 5);
+    assert_memory_equal(block.port, single.port, sizeof block.port[0] * 5);
+    assert_memory_equal(block.val, single.val, 5);
+    assert_int_equal(block.val[0], 9 + 5);
+    assert_int_equal(block.val[2], 11 + 5);
+    assert_int_equal(block.val[4], ISA_UNMAPPED);
+    assert_int_equal(bus->unmapped_reads, 4);
+    free(bus);
+}
+
+static void test_map_ops_explains_each_refusal(void **state)
+{
+    (void)state;
+    isa_bus *bus = new_bus();
+    probe_dev p = {0};
+    db_error e;
+    assert_int_equal(map_probe(bus, 0x300, 16, &p), 0);
+    assert_int_equal(isa_bus_map_ops(bus, 0x308, 16, NULL, &p, "B", &e), DB_ERR_INPUT);
+    assert_string_equal(e.msg, "ports 0x0308..0x0317 overlap device 'probe' at 0x0300..0x030F");
+    assert_int_equal(isa_bus_map_ops(bus, 0xFFF8, 16, NULL, &p, "B", &e), DB_ERR_INPUT);
+    assert_string_equal(e.msg, "ports 0xFFF8+16 run past port 0xFFFF");
+    assert_int_equal(isa_bus_map_ops(bus, 0x400, 0, NULL, &p, "B", &e), DB_ERR_INPUT);
+    assert_string_equal(e.msg, "no ports to map at 0x0400");
+    assert_int_equal(isa_bus_map_ops(bus, 0x400, 0, NULL, &p, "B", NULL), DB_ERR_INPUT);
+    assert_int_equal(bus->nmap, 1);
+    /* NULL ops: a device that decodes its ports and floats the bus. */
+    assert_int_equal(isa_bus_map_ops(bus, 0x400, 1, NULL, &p, "B", &e), DB_OK);
+    assert_int_equal(isa_inb(bus, 0x400), ISA_UNMAPPED);
+    assert_int_equal(bus->unmapped_reads, 0);
+    free(bus);
+}
+
+static void test_sync_calls_every_device_and_returns_first_failure(void **state)
+{
+    (void)state;
+    isa_bus *bus = new_bus();
+    block_dev a = {0}, b = {.sync_status = DB_ERR_IO}, c = {.sync_status = DB_ERR_INPUT};
+    probe_dev p = {0};
+    const isa_ops ops = {.read = block_read, .sync = block_sync};
+    db_error e;
+    assert_int_equal(isa_bus_sync(bus, &e), DB_OK);    /* no device */
+    assert_int_equal(isa_bus_map_ops(bus, 0x300, 16, &ops, &a, "A", NULL), DB_OK);
+    assert_int_equal(map_probe(bus, 0x310, 16, &p), 0); /* no sync: skipped */
+    assert_int_equal(isa_bus_sync(bus, &e), DB_OK);
+    assert_int_equal(a.syncs, 1);
+    assert_int_equal(isa_bus_map_ops(bus, 0x320, 16, &ops, &b, "B", NULL), DB_OK);
+    assert_int_equal(isa_bus_map_ops(bus, 0x330, 16, &ops, &c, "C", NULL), DB_OK);
+    assert_int_equal(isa_bus_sync(bus, &e), DB_ERR_IO);
+    assert_string_equal(e.msg, "board lost");
+    assert_int_equal(a.syncs + b.syncs + c.syncs, 2 + 1 + 1);
+    assert_int_equal(isa_bus_sync(bus, NULL), DB_ERR_IO);
+    free(bus);
+}
+
 static void test_write_only_device_reads_as_unmapped_value(void **state)
 {
     (void)state;
@@ -250,6 +409,12 @@ int main(void)
         cmocka_unit_test(test_map_truncates_long_names),
         cmocka_unit_test(test_trace_sink_sees_every_access_with_read_value),
         cmocka_unit_test(test_write_only_device_reads_as_unmapped_value),
+        cmocka_unit_test(test_insb_without_handler_is_n_reads_in_order),
+        cmocka_unit_test(test_insb_uses_the_device_block_read_once),
+        cmocka_unit_test(test_insb_of_unmapped_port_reads_ff_counted_per_byte),
+        cmocka_unit_test(test_insb_traces_exactly_like_n_inb),
+        cmocka_unit_test(test_map_ops_explains_each_refusal),
+        cmocka_unit_test(test_sync_calls_every_device_and_returns_first_failure),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
