@@ -29,23 +29,21 @@ int trace_write_head(FILE *f, const trace_board_decl *boards, int n)
         return -1;
     if (fputs(TRACE_MAGIC " " TRACE_VERSION "\n", f) < 0)
         return -1;
-    for (int i = 0; i < n; i++)
-        if (fprintf(f, "board %s 0x%03X %d %d\n", boards[i].name, (unsigned)boards[i].base,
-                    boards[i].w, boards[i].h) < 0)
+    for (int i = 0; i < n; i++) {
+        char line[64];
+        wire_format_board(&boards[i], line, sizeof line);
+        if (fputs(line, f) < 0)
             return -1;
+    }
     return ferror(f) ? -1 : 0;
 }
 
 void trace_sink_file(void *ctx, char dir, uint16_t port, uint8_t value)
 {
-    static const char hex[] = "0123456789ABCDEF";
     /* "w 0xPPPP 0xVV\n": same bytes as fprintf("%c 0x%04X 0x%02X\n"). A
      * write error stays in the stream's error flag for the caller's ferror. */
-    const char line[14] = {
-        dir, ' ', '0', 'x',
-        hex[(port >> 12) & 0xF], hex[(port >> 8) & 0xF], hex[(port >> 4) & 0xF], hex[port & 0xF],
-        ' ', '0', 'x', hex[value >> 4], hex[value & 0xF], '\n',
-    };
+    char line[WIRE_ACCESS_LEN];
+    wire_format_access(line, dir, port, value);
     fwrite(line, 1, sizeof line, (FILE *)ctx);
 }
 
@@ -122,123 +120,33 @@ static void trace_tokenize(trace_reader *rd)
     }
 }
 
-/* "0x" then 1.. hex digits. *v saturates at 0xFFFFFFFF so a huge number
- * still reads as out of range. 0, or -1 on bad syntax. */
-static int trace_parse_hex(const char *s, unsigned long *v)
-{
-    if (s[0] != '0' || (s[1] != 'x' && s[1] != 'X') || s[2] == '\0')
-        return -1;
-    unsigned long acc = 0;
-    for (s += 2; *s; s++) {
-        int d;
-        if (*s >= '0' && *s <= '9')
-            d = *s - '0';
-        else if (*s >= 'a' && *s <= 'f')
-            d = *s - 'a' + 10;
-        else if (*s >= 'A' && *s <= 'F')
-            d = *s - 'A' + 10;
-        else
-            return -1;
-        acc = acc > 0x0FFFFFFFul ? 0xFFFFFFFFul : acc * 16 + (unsigned long)d;
-    }
-    *v = acc;
-    return 0;
-}
-
-/* Decimal digits; *v saturates like trace_parse_hex. 0, or -1. */
-static int trace_parse_dec(const char *s, unsigned long *v)
-{
-    if (*s == '\0')
-        return -1;
-    unsigned long acc = 0;
-    for (; *s; s++) {
-        if (*s < '0' || *s > '9')
-            return -1;
-        acc = acc > 99999999ul ? 0xFFFFFFFFul : acc * 10 + (unsigned long)(*s - '0');
-    }
-    *v = acc;
-    return 0;
-}
-
-/* [A-Za-z0-9_-]{1,ISA_NAME_MAX-1} */
-static int trace_name_ok(const char *s)
-{
-    size_t n = strlen(s);
-    if (n < 1 || n > ISA_NAME_MAX - 1)
-        return 0;
-    for (; *s; s++) {
-        char c = *s;
-        if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-              c == '_' || c == '-'))
-            return 0;
-    }
-    return 1;
-}
-
-static int trace_parse_dim(const trace_reader *rd, const char *what, const char *s, int *out,
-                           trace_error *err)
-{
-    unsigned long v;
-    if (trace_parse_dec(s, &v) < 0)
-        return trace_fail(err, rd->lineno, "bad %s '" TRACE_TOK_SHOW "': expected a number",
-                          what, s);
-    if (v < 1 || v > GC_MAX_DIM)
-        return trace_fail(err, rd->lineno, "%s " TRACE_TOK_SHOW " out of range 1..%d", what, s,
-                          GC_MAX_DIM);
-    *out = (int)v;
-    return 0;
-}
-
-/* "board NAME 0xBASE W H": checks it, then builds and maps the board. */
+/* "board NAME 0xBASE W H": checks it (the wire's board line, and against
+ * the boards before it), then builds and maps the board. */
 static int trace_add_board(const trace_reader *rd, trace_replay *r, trace_error *err)
 {
     long ln = rd->lineno;
-    if (rd->ntok != 5)
-        return trace_fail(err, ln, "expected 'board NAME 0xBASE W H'");
-    const char *name = rd->tok[1];
-    if (!trace_name_ok(name))
-        return trace_fail(err, ln, "bad board name '" TRACE_TOK_SHOW "': 1..%d of A-Z a-z 0-9 _ -",
-                          name, ISA_NAME_MAX - 1);
-    unsigned long base;
-    if (trace_parse_hex(rd->tok[2], &base) < 0)
-        return trace_fail(err, ln, "bad base port '" TRACE_TOK_SHOW "': expected 0xPPPP",
-                          rd->tok[2]);
-    if (base > 0xFFFFul)
-        return trace_fail(err, ln, "port " TRACE_TOK_SHOW " out of range", rd->tok[2]);
-    if (base + GC_PORT_COUNT > ISA_PORT_SPACE)
-        return trace_fail(err, ln, "board %s at 0x%04lX runs past port 0xFFFF", name, base);
-    int w, h;
-    if (trace_parse_dim(rd, "width", rd->tok[3], &w, err) < 0 ||
-        trace_parse_dim(rd, "height", rd->tok[4], &h, err) < 0)
-        return -1;
+    wire_board b;
+    db_error e;
+    if (wire_parse_board(rd->tok, rd->ntok, &b, &e) != DB_OK)
+        return trace_fail(err, ln, "%s", e.msg);
     if (r->nboards >= ISA_MAX_DEVICES)
         return trace_fail(err, ln, "more than %d boards", ISA_MAX_DEVICES);
-    for (int i = 0; i < r->nboards; i++) {
-        const trace_board_decl *o = &r->decl[i];
-        if (strcmp(o->name, name) == 0)
-            return trace_fail(err, ln, "board %s declared twice", name);
-        if (base < (unsigned long)o->base + GC_PORT_COUNT && o->base < base + GC_PORT_COUNT)
-            return trace_fail(err, ln, "board %s overlaps board %s", name, o->name);
-    }
+    r->decl[r->nboards] = b;
+    if (wire_check_boards(r->decl, r->nboards + 1, &e) != DB_OK)
+        return trace_fail(err, ln, "%s", e.msg);
 
     int i = r->nboards;
     char gerr[128];
-    if (gc_init(&r->gc[i], w, h, gerr, sizeof gerr) < 0) {
+    if (gc_init(&r->gc[i], b.w, b.h, gerr, sizeof gerr) < 0) {
         /* The size was checked above: what fails here is memory. */
-        trace_fail(err, ln, "board %s: %s", name, gerr);
+        trace_fail(err, ln, "board %s: %s", b.name, gerr);
         err->nomem = 1;
         return -1;
     }
-    trace_board_decl *d = &r->decl[i];
-    memset(d, 0, sizeof *d);
-    memcpy(d->name, name, strlen(name) + 1);
-    d->base = (uint16_t)base;
-    d->w = w;
-    d->h = h;
     r->nboards++;
     /* Cannot fail: the range was checked against every board above. */
-    return gc_attach(&r->gc[i], &r->bus, d->base, d->name) < 0
-               ? trace_fail(err, ln, "board %s: cannot map its ports", name)
+    return gc_attach(&r->gc[i], &r->bus, b.base, r->decl[i].name) < 0
+               ? trace_fail(err, ln, "board %s: cannot map its ports", b.name)
                : 0;
 }
 
@@ -250,22 +158,19 @@ static int trace_do_access(const trace_reader *rd, trace_replay *r, trace_error 
         return trace_fail(err, ln, "expected '%s 0xPPPP 0xVV'", rd->tok[0]);
     if (rd->ntok > 3)
         return trace_fail(err, ln, "unexpected '" TRACE_TOK_SHOW "' after the value", rd->tok[3]);
-    unsigned long port, value;
-    if (trace_parse_hex(rd->tok[1], &port) < 0)
-        return trace_fail(err, ln, "bad port '" TRACE_TOK_SHOW "': expected 0xPPPP", rd->tok[1]);
-    if (port > 0xFFFFul)
-        return trace_fail(err, ln, "port " TRACE_TOK_SHOW " out of range", rd->tok[1]);
-    if (trace_parse_hex(rd->tok[2], &value) < 0)
-        return trace_fail(err, ln, "bad value '" TRACE_TOK_SHOW "': expected 0xVV", rd->tok[2]);
-    if (value > 0xFFul)
-        return trace_fail(err, ln, "value " TRACE_TOK_SHOW " out of range", rd->tok[2]);
+    uint16_t port;
+    uint8_t value;
+    db_error e;
+    if (wire_parse_port(rd->tok[1], &port, &e) != DB_OK ||
+        wire_parse_byte(rd->tok[2], &value, &e) != DB_OK)
+        return trace_fail(err, ln, "%s", e.msg);
 
     if (rd->tok[0][0] == 'w') {
-        isa_outb(&r->bus, (uint16_t)port, (uint8_t)value);
-    } else if (isa_inb(&r->bus, (uint16_t)port) != value) {
+        isa_outb(&r->bus, port, value);
+    } else if (isa_inb(&r->bus, port) != value) {
         if (r->read_mismatches++ == 0)
             r->first_mismatch_line = ln;
-        const isa_mapping *m = isa_bus_owner(&r->bus, (uint16_t)port);
+        const isa_mapping *m = isa_bus_owner(&r->bus, port);
         for (int i = 0; m && i < r->nboards; i++)
             if (m->dev == &r->gc[i])
                 r->board_mismatches[i]++;

@@ -17,12 +17,10 @@
 
 #include "hw/gc.h"
 #include "hw/isa.h"
+#include "hw/wire.h"
 
-typedef struct {
-    char name[ISA_NAME_MAX];
-    uint16_t base;
-    int w, h;
-} trace_board_decl;
+/* A board of the head: name, base port, raster (the wire's board line). */
+typedef wire_board trace_board_decl;
 
 /* Writes the head. Returns 0, or -1 on a write error. */
 int trace_write_head(FILE *f, const trace_board_decl *boards, int n);
