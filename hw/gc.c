@@ -6,12 +6,17 @@
  * The register semantics are those of hw/gc.h and docs/registers.md. Every
  * invalid access goes through gc_error(): it sets a sticky STATUS bit,
  * counts, and returns before any memory or register changes.
+ *
+ * A board may be given faults (gc_set_fault: the defects a replacement
+ * board could have, docs/remote.md "Faults"). Each is one test of
+ * fault.set at the one place the defect acts; hw/gc_fault.c names them.
  */
 #include "hw/gc.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 /* Message into err (which may be NULL or empty). */
 static void gc_set_err(char *err, size_t errlen, const char *msg, int w, int h)
@@ -62,20 +67,76 @@ void gc_reset(gc_board *gc)
         gc->pal[i] = (gc_rgb){(uint8_t)i, (uint8_t)i, (uint8_t)i};
 }
 
+void gc_set_fault(gc_board *gc, const gc_fault *f)
+{
+    memset(&gc->fault, 0, sizeof gc->fault);
+    if (f) {
+        gc->fault = *f;
+        gc->fault.writes_seen = 0;
+    }
+}
+
+static int gc_faulty(const gc_board *gc, unsigned fault)
+{
+    return (gc->fault.set & fault) != 0;
+}
+
 /* An invalid access: sticky bit, saturating register count, model count. */
 static void gc_error(gc_board *gc, uint8_t bit)
 {
     gc->status |= bit;
-    if (gc->errcnt < 255)
-        gc->errcnt++;
+    if (gc->errcnt < 255 || gc_faulty(gc, GC_FAULT_ERRCNT_WRAPS))
+        gc->errcnt++; /* uint8_t: a wrapping fault goes 255 -> 0 */
     gc->stats.errors++;
 }
 
 /* Replaces the low (hi == 0) or high byte of a 16-bit address register. */
-static uint16_t gc_set_byte(uint16_t reg, int hi, uint8_t v)
+static uint16_t gc_set_byte(const gc_board *gc, uint16_t reg, int hi, uint8_t v)
 {
+    if (hi && gc_faulty(gc, GC_FAULT_HI_CLEARS_LO))
+        return (uint16_t)((unsigned)v << 8);
     return hi ? (uint16_t)((reg & 0x00FFu) | ((unsigned)v << 8))
               : (uint16_t)((reg & 0xFF00u) | v);
+}
+
+/* What video memory keeps of a pixel value v: v, on a board without a
+ * stuck bit. DATA and FILL both store through it. */
+static uint8_t gc_stored(const gc_board *gc, uint8_t v)
+{
+    if (gc_faulty(gc, GC_FAULT_STUCK_BIT))
+        return (uint8_t)(v & ~(1u << (gc->fault.stuck_bit & 7)));
+    return v;
+}
+
+/* X after a successful DATA access: X + 1 (docs/registers.md, "Pixel
+ * access"), never wrapped. */
+static void gc_data_advance(gc_board *gc)
+{
+    if (gc->fault.set == 0) {
+        gc->x++;
+        return;
+    }
+    if (gc_faulty(gc, GC_FAULT_NO_AUTOINC))
+        return;
+    gc->x++;
+    if (gc_faulty(gc, GC_FAULT_X_WRAPS) && gc->x >= gc->w) {
+        gc->x = 0;
+        gc->y++;
+    }
+}
+
+/* The faults every access meets: SLOW waits, DROP loses the write (1). */
+static int gc_fault_access(gc_board *gc, int write)
+{
+    if (gc_faulty(gc, GC_FAULT_SLOW) && gc->fault.slow_us > 0) {
+        struct timespec ts = {(time_t)(gc->fault.slow_us / 1000000u),
+                              (long)(gc->fault.slow_us % 1000000u) * 1000L};
+        while (nanosleep(&ts, &ts) != 0)
+            ; /* interrupted: sleep the rest */
+    }
+    if (write && gc_faulty(gc, GC_FAULT_DROP) && gc->fault.drop_every > 0)
+        return ++gc->fault.writes_seen % gc->fault.drop_every == 0;
+    return 0;
 }
 
 /* The one definition of "the pixel DATA addresses": NULL when (X, Y) is off
@@ -94,8 +155,8 @@ static void gc_data_write(gc_board *gc, uint8_t v)
         gc_error(gc, GC_ST_ADDR);
         return;
     }
-    *px = v;
-    gc->x++;
+    *px = gc_stored(gc, v);
+    gc_data_advance(gc);
     gc->stats.data_pixels++;
 }
 
@@ -106,7 +167,7 @@ static uint8_t gc_data_read(gc_board *gc)
         gc_error(gc, GC_ST_ADDR);
         return 0xFF;
     }
-    gc->x++;
+    gc_data_advance(gc);
     gc->stats.data_pixels++;
     return *px;
 }
@@ -122,8 +183,13 @@ static void gc_fill(gc_board *gc, uint8_t v)
         return;
     }
     size_t n = (size_t)gc->xend - gc->x + 1;
-    memset(&gc->vmem[(size_t)gc->y * (size_t)gc->w + gc->x], v, n);
-    gc->x = (uint16_t)(gc->xend + 1);
+    uint16_t x_after = (uint16_t)(gc->xend + 1);
+    if (gc_faulty(gc, GC_FAULT_FILL_EXCLUSIVE)) {
+        n--;
+        x_after = gc->xend;
+    }
+    memset(&gc->vmem[(size_t)gc->y * (size_t)gc->w + gc->x], gc_stored(gc, v), n);
+    gc->x = x_after;
     gc->stats.span_fills++;
     gc->stats.span_pixels += n;
 }
@@ -134,7 +200,9 @@ static void gc_pal_write(gc_board *gc, uint8_t v)
     gc->pal_latch[gc->pal_wcomp++] = v;
     if (gc->pal_wcomp < 3)
         return;
-    gc->pal[gc->pal_widx] = (gc_rgb){gc->pal_latch[0], gc->pal_latch[1], gc->pal_latch[2]};
+    const uint8_t *l = gc->pal_latch;
+    gc->pal[gc->pal_widx] = gc_faulty(gc, GC_FAULT_PAL_BGR) ? (gc_rgb){l[2], l[1], l[0]}
+                                                             : (gc_rgb){l[0], l[1], l[2]};
     gc->pal_widx++; /* uint8_t: 255 wraps to 0 */
     gc->pal_wcomp = 0;
 }
@@ -167,10 +235,21 @@ static void gc_ctrl_write(gc_board *gc, uint8_t v)
     }
 }
 
+/* STATUS read: the sticky bits (a faulty board forgets them). */
+static uint8_t gc_status_read(gc_board *gc)
+{
+    uint8_t v = gc->status;
+    if (gc_faulty(gc, GC_FAULT_STATUS_CLEARS))
+        gc->status = 0;
+    return v;
+}
+
 uint8_t gc_io_read(void *dev, uint16_t offset)
 {
     gc_board *gc = dev;
     gc->stats.reads++;
+    if (gc->fault.set)
+        (void)gc_fault_access(gc, 0);
     switch (offset) {
     case GC_REG_XLO:     return (uint8_t)(gc->x & 0xFF);
     case GC_REG_XHI:     return (uint8_t)(gc->x >> 8);
@@ -183,7 +262,7 @@ uint8_t gc_io_read(void *dev, uint16_t offset)
     case GC_REG_PALWIDX: return gc->pal_widx;
     case GC_REG_PALDATA: return gc_pal_read(gc);
     case GC_REG_PALRIDX: return gc->pal_ridx;
-    case GC_REG_STATUS:  return gc->status;
+    case GC_REG_STATUS:  return gc_status_read(gc);
     case GC_REG_ERRCNT:  return gc->errcnt;
     case GC_REG_CTRL:    return 0x00;
     case GC_REG_ID:      return GC_ID_VALUE;
@@ -195,14 +274,16 @@ void gc_io_write(void *dev, uint16_t offset, uint8_t value)
 {
     gc_board *gc = dev;
     gc->stats.writes++;
+    if (gc->fault.set && gc_fault_access(gc, 1))
+        return; /* lost on the way to the board */
     switch (offset) {
-    case GC_REG_XLO:     gc->x = gc_set_byte(gc->x, 0, value); break;
-    case GC_REG_XHI:     gc->x = gc_set_byte(gc->x, 1, value); break;
-    case GC_REG_YLO:     gc->y = gc_set_byte(gc->y, 0, value); break;
-    case GC_REG_YHI:     gc->y = gc_set_byte(gc->y, 1, value); break;
+    case GC_REG_XLO:     gc->x = gc_set_byte(gc, gc->x, 0, value); break;
+    case GC_REG_XHI:     gc->x = gc_set_byte(gc, gc->x, 1, value); break;
+    case GC_REG_YLO:     gc->y = gc_set_byte(gc, gc->y, 0, value); break;
+    case GC_REG_YHI:     gc->y = gc_set_byte(gc, gc->y, 1, value); break;
     case GC_REG_DATA:    gc_data_write(gc, value); break;
-    case GC_REG_XENDLO:  gc->xend = gc_set_byte(gc->xend, 0, value); break;
-    case GC_REG_XENDHI:  gc->xend = gc_set_byte(gc->xend, 1, value); break;
+    case GC_REG_XENDLO:  gc->xend = gc_set_byte(gc, gc->xend, 0, value); break;
+    case GC_REG_XENDHI:  gc->xend = gc_set_byte(gc, gc->xend, 1, value); break;
     case GC_REG_FILL:    gc_fill(gc, value); break;
     case GC_REG_PALWIDX: gc->pal_widx = value; gc->pal_wcomp = 0; break;
     case GC_REG_PALDATA: gc_pal_write(gc, value); break;

@@ -13,6 +13,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "base/status.h"
 #include "hw/isa.h"
 
 /* Register offsets from the board's base port. */
@@ -60,6 +61,28 @@ typedef struct {
     uint64_t errors;            /* invalid accesses (not saturating) */
 } gc_stats;
 
+/* Faults of a replacement board (docs/remote.md, "Faults"), so a test can
+ * prove that a check catches each. None is set on a new board: the normal
+ * path only tests fault.set == 0. */
+#define GC_FAULT_FILL_EXCLUSIVE 0x001u /* FILL stops before XEND; X = XEND after */
+#define GC_FAULT_NO_AUTOINC     0x002u /* DATA does not advance X */
+#define GC_FAULT_X_WRAPS        0x004u /* DATA past X = W - 1 goes on at (0, Y + 1) */
+#define GC_FAULT_PAL_BGR        0x008u /* PALDATA writes take B, G, R */
+#define GC_FAULT_HI_CLEARS_LO   0x010u /* an XHI, YHI, XENDHI write zeroes the LO byte */
+#define GC_FAULT_STATUS_CLEARS  0x020u /* a STATUS read clears STATUS */
+#define GC_FAULT_ERRCNT_WRAPS   0x040u /* ERRCNT wraps to 0 after 255 */
+#define GC_FAULT_STUCK_BIT      0x080u /* bit stuck_bit of every stored pixel is 0 */
+#define GC_FAULT_DROP           0x100u /* every drop_every-th write to the board is lost */
+#define GC_FAULT_SLOW           0x200u /* every access takes slow_us microseconds */
+
+typedef struct {
+    unsigned set;           /* GC_FAULT_* bits; 0: a correct board */
+    int stuck_bit;          /* STUCK_BIT: 0..7 */
+    unsigned drop_every;    /* DROP: N >= 1 (1: every write is lost) */
+    unsigned slow_us;       /* SLOW: microseconds per access */
+    uint64_t writes_seen;   /* DROP's count of writes to the board */
+} gc_fault;
+
 typedef struct {
     int w, h;
     uint8_t *vmem;              /* w*h bytes, row-major, row 0 = first line */
@@ -70,6 +93,7 @@ typedef struct {
     uint8_t pal_latch[3];       /* R, G, B collected until the third write */
     uint8_t status, errcnt;
     gc_stats stats;
+    gc_fault fault;             /* none after gc_init; kept by gc_reset */
 } gc_board;
 
 /* Allocates video memory for a w x h raster (1..GC_MAX_DIM each) and
@@ -88,6 +112,27 @@ void gc_io_write(void *dev, uint16_t offset, uint8_t value);
 
 /* Maps the board's GC_PORT_COUNT ports at base on bus. 0 or -1 (overlap). */
 int gc_attach(gc_board *gc, isa_bus *bus, uint16_t base, const char *name);
+
+/* Gives the board the faults of *f (NULL: none); DROP counts afresh. */
+void gc_set_fault(gc_board *gc, const gc_fault *f);
+
+/* Adds to *f the faults of spec: names from gc_fault_list, comma-separated,
+ * each with ":N" where it takes one ("stuck-bit:3", "drop:7,slow:20");
+ * "none" adds nothing. DB_OK, or DB_ERR_INPUT naming the bad part. */
+db_status gc_fault_parse(const char *spec, gc_fault *f, db_error *err);
+
+/* The faults gc_fault_parse knows, in a fixed order; *n gets the count. */
+typedef struct {
+    const char *name;       /* "stuck-bit" */
+    const char *arg;        /* NULL, or what ":N" means: "N" (bit 0..7) */
+    unsigned bit;           /* GC_FAULT_* */
+    const char *what;       /* one line for a usage text */
+} gc_fault_info;
+const gc_fault_info *gc_fault_list(size_t *n);
+
+/* *f as gc_fault_parse reads it back ("stuck-bit:3,drop:7"; "none").
+ * Returns the length snprintf would give. */
+int gc_fault_format(const gc_fault *f, char *buf, size_t cap);
 
 /* Modeled ISA time (docs/registers.md, "Timing model"): (reads + writes)
  * io_us + span_pixels fill_px_us. gc_modeled_us takes t NULL as the default. */

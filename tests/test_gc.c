@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <cmocka.h>
 
@@ -562,6 +563,204 @@ static void test_modeled_time_is_accesses_plus_filled_pixels(void **state)
     assert_float_equal(gc_modeled_us(&r->gc.stats, NULL), 8 * 1.0 + W * 0.1, 1e-9);
 }
 
+/* ---- faults of a replacement board --------------------------------------- */
+
+static void set_fault(rig *r, const char *spec)
+{
+    gc_fault f = {0};
+    db_error e;
+    assert_int_equal(gc_fault_parse(spec, &f, &e), DB_OK);
+    gc_set_fault(&r->gc, &f);
+}
+
+static void test_fault_parse_reads_names_and_arguments(void **state)
+{
+    (void)state;
+    gc_fault f = {0};
+    db_error e;
+    assert_int_equal(gc_fault_parse("stuck-bit:3", &f, &e), DB_OK);
+    assert_int_equal(f.set, GC_FAULT_STUCK_BIT);
+    assert_int_equal(f.stuck_bit, 3);
+    assert_int_equal(gc_fault_parse("drop:7,slow:20,pal-bgr", &f, &e), DB_OK);
+    assert_int_equal(f.set, GC_FAULT_STUCK_BIT | GC_FAULT_DROP | GC_FAULT_SLOW | GC_FAULT_PAL_BGR);
+    assert_int_equal(f.drop_every, 7);
+    assert_int_equal(f.slow_us, 20);
+    char buf[128];
+    int len = gc_fault_format(&f, buf, sizeof buf);
+    assert_int_equal(len, (int)strlen(buf));
+    assert_string_equal(buf, "pal-bgr,stuck-bit:3,drop:7,slow:20");
+    gc_fault none = {0};
+    assert_int_equal(gc_fault_parse("none", &none, &e), DB_OK);
+    assert_int_equal(none.set, 0);
+    gc_fault_format(&none, buf, sizeof buf);
+    assert_string_equal(buf, "none");
+    /* Every listed fault parses and prints back as itself. */
+    size_t n;
+    const gc_fault_info *list = gc_fault_list(&n);
+    assert_int_equal(n, 10);
+    for (size_t i = 0; i < n; i++) {
+        char spec[64];
+        snprintf(spec, sizeof spec, "%s%s", list[i].name, list[i].arg ? ":1" : "");
+        gc_fault one = {0};
+        assert_int_equal(gc_fault_parse(spec, &one, &e), DB_OK);
+        assert_int_equal(one.set, list[i].bit);
+        gc_fault_format(&one, buf, sizeof buf);
+        assert_string_equal(buf, spec);
+    }
+}
+
+static void test_fault_parse_refuses_bad_specs_and_changes_nothing(void **state)
+{
+    (void)state;
+    static const struct { const char *spec, *msg; } bad[] = {
+        {"stuck-bit", "fault stuck-bit needs its N: stuck-bit:N (0..7)"},
+        {"stuck-bit:8", "fault stuck-bit: N must be 0..7, got '8'"},
+        {"drop:0", "fault drop: N must be 1..1000000, got '0'"},
+        {"slow:fast", "fault slow: US must be 1..1000000, got 'fast'"},
+        {"no-autoinc:1", "fault no-autoinc takes no argument"},
+        {"pal-bgr,", "empty fault name in 'pal-bgr,'"},
+        {"wobbly", "unknown fault 'wobbly' (faults: fill-exclusive, no-autoinc, x-wraps, "
+                   "pal-bgr, hi-clears-lo, status-clears-on-read, errcnt-wraps, stuck-bit, "
+                   "drop, slow)"},
+    };
+    db_error e;
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        gc_fault f = {.set = GC_FAULT_X_WRAPS};
+        assert_int_equal(gc_fault_parse(bad[i].spec, &f, &e), DB_ERR_INPUT);
+        assert_string_equal(e.msg, bad[i].msg);
+        assert_int_equal(f.set, GC_FAULT_X_WRAPS);
+    }
+    gc_fault f = {0};
+    assert_int_equal(gc_fault_parse("pal-bgr,wobbly", &f, NULL), DB_ERR_INPUT);
+    assert_int_equal(f.set, 0);
+}
+
+static void test_fault_fill_exclusive_stops_before_xend(void **state)
+{
+    rig *r = *state;
+    set_fault(r, "fill-exclusive");
+    hwt_fill_span(&r->bus, BASE, 2, 5, 1, 0x11);
+    assert_int_equal(r->gc.vmem[W + 4], 0x11);
+    assert_int_equal(r->gc.vmem[W + 5], 0);
+    assert_int_equal(r->gc.x, 5);
+}
+
+static void test_fault_no_autoinc_keeps_x(void **state)
+{
+    rig *r = *state;
+    set_fault(r, "no-autoinc");
+    hwt_poke_run(&r->bus, BASE, 3, 2, (const uint8_t *)"\1\2\3", 3);
+    assert_int_equal(r->gc.x, 3);
+    assert_int_equal(r->gc.vmem[2 * W + 3], 3);
+    assert_int_equal(r->gc.vmem[2 * W + 4], 0);
+}
+
+static void test_fault_x_wraps_to_the_next_line(void **state)
+{
+    rig *r = *state;
+    set_fault(r, "x-wraps");
+    hwt_poke_run(&r->bus, BASE, W - 1, 2, (const uint8_t *)"\7\10", 2);
+    assert_int_equal(r->gc.vmem[3 * W - 1], 7);
+    assert_int_equal(r->gc.vmem[3 * W], 8);
+    assert_int_equal(r->gc.x, 1);
+    assert_int_equal(r->gc.y, 3);
+    assert_int_equal(r->gc.status, 0);
+}
+
+static void test_fault_pal_bgr_swaps_r_and_b(void **state)
+{
+    rig *r = *state;
+    set_fault(r, "pal-bgr");
+    out(r, GC_REG_PALWIDX, 9);
+    out(r, GC_REG_PALDATA, 0x11);
+    out(r, GC_REG_PALDATA, 0x22);
+    out(r, GC_REG_PALDATA, 0x33);
+    assert_true(r->gc.pal[9].r == 0x33 && r->gc.pal[9].g == 0x22 && r->gc.pal[9].b == 0x11);
+}
+
+static void test_fault_hi_clears_lo_of_every_address(void **state)
+{
+    rig *r = *state;
+    set_fault(r, "hi-clears-lo");
+    for (uint16_t lo = GC_REG_XLO; lo <= GC_REG_XENDLO; lo = lo == GC_REG_YLO ? GC_REG_XENDLO : lo + 2) {
+        out(r, lo, 0x34);
+        out(r, (uint16_t)(lo + 1), 0x01);
+        assert_int_equal(in(r, lo), 0x00);
+        assert_int_equal(in(r, (uint16_t)(lo + 1)), 0x01);
+        if (lo == GC_REG_XENDLO)
+            break;
+    }
+}
+
+static void test_fault_status_clears_on_read(void **state)
+{
+    rig *r = *state;
+    set_fault(r, "status-clears-on-read");
+    out(r, GC_REG_ID, 0);
+    assert_int_equal(in(r, GC_REG_STATUS), GC_ST_RO);
+    assert_int_equal(in(r, GC_REG_STATUS), 0);
+    assert_int_equal(in(r, GC_REG_ERRCNT), 1);
+}
+
+static void test_fault_errcnt_wraps_at_256(void **state)
+{
+    rig *r = *state;
+    set_fault(r, "errcnt-wraps");
+    for (int i = 0; i < 300; i++)
+        out(r, GC_REG_RSVD, 0);
+    assert_int_equal(in(r, GC_REG_ERRCNT), 300 - 256);
+}
+
+static void test_fault_stuck_bit_in_data_and_fill(void **state)
+{
+    rig *r = *state;
+    set_fault(r, "stuck-bit:3");
+    hwt_poke_run(&r->bus, BASE, 0, 0, (const uint8_t *)"\377\010\007", 3);
+    hwt_fill_span(&r->bus, BASE, 0, 3, 1, 0xFF);
+    assert_int_equal(r->gc.vmem[0], 0xF7);
+    assert_int_equal(r->gc.vmem[1], 0x00);
+    assert_int_equal(r->gc.vmem[2], 0x07);
+    assert_int_equal(r->gc.vmem[W + 3], 0xF7);
+}
+
+static void test_fault_drop_loses_every_nth_write(void **state)
+{
+    rig *r = *state;
+    set_fault(r, "drop:3");
+    set_xy(r, 0, 0);                    /* writes 1..4: XHI (3) lost, X stays 0 */
+    for (int i = 1; i <= 6; i++)        /* writes 5..10: 6 and 9 lost */
+        out(r, GC_REG_DATA, (uint8_t)i);
+    assert_memory_equal(r->gc.vmem, "\1\3\4\6\0", 5);
+    assert_int_equal(r->gc.stats.writes, 10);
+}
+
+static void test_fault_slow_makes_every_access_take_its_time(void **state)
+{
+    rig *r = *state;
+    set_fault(r, "slow:2000");
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    out(r, GC_REG_XLO, 1);
+    (void)in(r, GC_REG_XLO);
+    out(r, GC_REG_XLO, 2);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    double ms = (double)(t1.tv_sec - t0.tv_sec) * 1e3 + (double)(t1.tv_nsec - t0.tv_nsec) / 1e6;
+    assert_true(ms >= 6.0);
+    assert_int_equal(r->gc.x, 2);
+}
+
+static void test_fault_survives_reset_and_clears_with_null(void **state)
+{
+    rig *r = *state;
+    set_fault(r, "no-autoinc");
+    out(r, GC_REG_CTRL, GC_CTRL_RESET);
+    assert_int_equal(r->gc.fault.set, GC_FAULT_NO_AUTOINC);
+    gc_set_fault(&r->gc, NULL);
+    assert_int_equal(r->gc.fault.set, 0);
+    hwt_poke_run(&r->bus, BASE, 0, 0, (const uint8_t *)"\1", 1);
+    assert_int_equal(r->gc.x, 1);
+}
+
 #define T(f) cmocka_unit_test_setup_teardown(f, rig_setup, rig_teardown)
 
 int main(void)
@@ -602,6 +801,19 @@ int main(void)
         T(test_errcnt_saturates_at_255_while_stats_count_on),
         T(test_two_boards_never_touch_each_others_memory),
         T(test_modeled_time_is_accesses_plus_filled_pixels),
+        cmocka_unit_test(test_fault_parse_reads_names_and_arguments),
+        cmocka_unit_test(test_fault_parse_refuses_bad_specs_and_changes_nothing),
+        T(test_fault_fill_exclusive_stops_before_xend),
+        T(test_fault_no_autoinc_keeps_x),
+        T(test_fault_x_wraps_to_the_next_line),
+        T(test_fault_pal_bgr_swaps_r_and_b),
+        T(test_fault_hi_clears_lo_of_every_address),
+        T(test_fault_status_clears_on_read),
+        T(test_fault_errcnt_wraps_at_256),
+        T(test_fault_stuck_bit_in_data_and_fill),
+        T(test_fault_drop_loses_every_nth_write),
+        T(test_fault_slow_makes_every_access_take_its_time),
+        T(test_fault_survives_reset_and_clears_with_null),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
