@@ -663,6 +663,15 @@ db_status wire_put_value(wire_conn *c, uint8_t value, db_error *err)
     return DB_OK;
 }
 
+db_status wire_put_error(wire_conn *c, const char *msg, db_error *err)
+{
+    char line[WIRE_LINE_MAX + 2] = "error ";
+    wire_quote(line + 6, sizeof line - 7, msg);
+    size_t n = strlen(line);
+    line[n++] = '\n';
+    return wire_put(c, line, n, err);
+}
+
 /* The first buffered line, if whole: 1 with *line (LF and a CR before it
  * removed), 0 when more input is needed, -1 for a bad line (err). */
 static int wire_take_line(wire_conn *c, char **line, db_error *err)

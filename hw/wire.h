@@ -169,6 +169,10 @@ db_status wire_put_write(wire_conn *c, uint16_t port, uint8_t value, db_error *e
 db_status wire_put_read(wire_conn *c, uint16_t port, db_error *err);
 db_status wire_put_value(wire_conn *c, uint8_t value, db_error *err);
 
+/* "error MESSAGE\n": msg with every control or non-ASCII byte as '?',
+ * cut so the line stays within WIRE_LINE_MAX. As wire_put. */
+db_status wire_put_error(wire_conn *c, const char *msg, db_error *err);
+
 /* Sends everything buffered, waiting at most timeout_s for the peer to
  * take it. DB_OK, or DB_ERR_IO: "connection closed", "server stopped
  * reading: nothing sent for 5 s" (client), "client stopped reading ..."
