@@ -95,11 +95,13 @@ report: $(BUILD)/domeblend
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
 	    $(DESTDIR)$(PREFIX)/include/domeblend/blend $(DESTDIR)$(PREFIX)/include/domeblend/hw \
-	    $(DESTDIR)$(PREFIX)/include/domeblend/driver
+	    $(DESTDIR)$(PREFIX)/include/domeblend/driver $(DESTDIR)$(PREFIX)/include/domeblend/base
 	install -m 755 $(BUILD)/domeblend $(DESTDIR)$(PREFIX)/bin/
 	install -m 644 $(BUILD)/libdomeblend.a $(DESTDIR)$(PREFIX)/lib/
 	install -m 644 blend/blend.h blend/scene.h $(DESTDIR)$(PREFIX)/include/domeblend/blend/
-	install -m 644 hw/isa.h hw/gc.h hw/vmb.h hw/trace.h $(DESTDIR)$(PREFIX)/include/domeblend/hw/
+	install -m 644 base/status.h $(DESTDIR)$(PREFIX)/include/domeblend/base/
+	install -m 644 hw/isa.h hw/gc.h hw/vmb.h hw/trace.h hw/wire.h hw/remote.h hw/server.h \
+	    hw/devport.h hw/conform.h $(DESTDIR)$(PREFIX)/include/domeblend/hw/
 	install -m 644 driver/driver.h $(DESTDIR)$(PREFIX)/include/domeblend/driver/
 	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' mk/domeblend.pc.in \
 	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/domeblend.pc

@@ -7,7 +7,7 @@
 # every `make check`.
 FUZZ_SECONDS ?= 30
 FUZZ_SEED    ?= 0
-FUZZ_TARGETS := scene trace png regs
+FUZZ_TARGETS := scene trace png regs wire
 FUZZ_DIR     := build/fuzz
 FUZZ_CC      := clang
 FUZZ_FLAGS   := -std=c11 -g -O1 -I. -D_POSIX_C_SOURCE=200809L -DDOMEBLEND_VERSION='"$(VERSION)"' \

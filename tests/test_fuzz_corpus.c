@@ -29,6 +29,9 @@
 #define LLVMFuzzerTestOneInput fuzz_regs_one
 #include "fuzz/fuzz_regs.c"
 #undef LLVMFuzzerTestOneInput
+#define LLVMFuzzerTestOneInput fuzz_wire_one
+#include "fuzz/fuzz_wire.c"
+#undef LLVMFuzzerTestOneInput
 
 typedef int (*fuzz_fn)(const uint8_t *, size_t);
 
@@ -78,6 +81,12 @@ static void test_regs_corpus_replays_clean(void **state)
     assert_true(replay_dir("fixtures/fuzz/regs", fuzz_regs_one) > 0);
 }
 
+static void test_wire_corpus_replays_clean(void **state)
+{
+    (void)state;
+    assert_true(replay_dir("fixtures/fuzz/wire", fuzz_wire_one) > 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -85,6 +94,7 @@ int main(void)
         cmocka_unit_test(test_trace_corpus_replays_clean),
         cmocka_unit_test(test_png_corpus_replays_clean),
         cmocka_unit_test(test_regs_corpus_replays_clean),
+        cmocka_unit_test(test_wire_corpus_replays_clean),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
