@@ -155,9 +155,14 @@ static void gc_data_write(gc_board *gc, uint8_t v)
         gc_error(gc, GC_ST_ADDR);
         return;
     }
+    gc->stats.data_pixels++;
+    if (gc->fault.set == 0) { /* tested before the byte store, which may alias it */
+        *px = v;
+        gc->x++;
+        return;
+    }
     *px = gc_stored(gc, v);
     gc_data_advance(gc);
-    gc->stats.data_pixels++;
 }
 
 static uint8_t gc_data_read(gc_board *gc)
