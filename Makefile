@@ -129,6 +129,7 @@ report: $(BUILD)/domeblend
 
 # The installed library is the blend stack alone: no libpng, no simulator.
 CORE_HDR := base/status.h base/names.h blend/blend.h blend/scene.h hw/isa.h hw/gc.h hw/vmb.h hw/trace.h \
+            hw/wire.h hw/remote.h hw/server.h hw/devport.h hw/conform.h \
             driver/driver.h
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig

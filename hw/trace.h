@@ -20,12 +20,10 @@
 #include "base/status.h"
 #include "hw/gc.h"
 #include "hw/isa.h"
+#include "hw/wire.h"
 
-typedef struct {
-    char name[ISA_NAME_MAX];
-    uint16_t base;
-    int w, h;
-} trace_board_decl;
+/* A board of the head: name, base port, raster (the wire's board line). */
+typedef wire_board trace_board_decl;
 
 /* Writes the head. DB_OK; DB_ERR_INPUT (no stream, n < 0, no boards
  * with n > 0) or DB_ERR_IO (a write error, err->msg the strerror text),

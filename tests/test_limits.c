@@ -368,7 +368,9 @@ static void rerender_older(const char *s, const char *out, int with_input)
  * outputs as they were. Returns the number of distinct messages seen. */
 static int sweep_below_least_limit(const char *s, const char *out, int with_input)
 {
-    size_t lo = 4 * MIB, hi = 1024 * MIB; /* lo fails, hi succeeds */
+    /* lo: the program loads (its shared libraries need about 5 MiB) but
+     * cannot allocate; hi succeeds. */
+    size_t lo = 8 * MIB, hi = 1024 * MIB;
     cli_result r;
     render_limited(s, out, lo, with_input, &r);
     expect_run(&r, 3, "out of memory");
