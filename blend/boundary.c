@@ -258,3 +258,39 @@ double blend_loop_low(const blend_pt *p, int n, double reach, double *xlow)
     }
     return low;
 }
+
+int blend_loop_dip(const blend_pt *p, int n, double reach, double low, int *k,
+                   blend_circle *c, double *x, double *y)
+{
+    int found = 0;
+    for (int j = 0; j < n; j++) {
+        blend_pt a = p[j], b = p[(j + 1) % n];
+        double lo = fmin(a.x, b.x), hi = fmin(fmax(a.x, b.x), reach);
+        double dx = b.x - a.x, dy = b.y - a.y, ylo = fmin(a.y, b.y);
+        /* the arc lies within one chord length of its chord (as in
+         * blend_arc_cross): farther edges cannot dip below low */
+        if (!(lo < hi) || (ylo > low && (ylo - low) * (ylo - low) > dx * dx + dy * dy))
+            continue;
+        blend_circle cj;
+        blend_local_circle(p, n, j, &cj);
+        if (cj.is_line || !(cj.yc > ylo))
+            continue;       /* a straight or concave arc: lowest at an end */
+        /* the circle's lowest point over the span clipped at reach: its
+         * bottom, or the clipped end nearer to it */
+        double xb = cj.xc < lo ? lo : cj.xc > hi ? hi : cj.xc, ex = xb - cj.xc;
+        double disc = (cj.r - fabs(ex)) * (cj.r + fabs(ex));
+        if (!(disc >= 0.0))
+            continue;
+        double yb = cj.yc - sqrt(disc);
+        /* a dip of less than LOW_TIE is a tie with the polygon's lowest
+         * point (whose leftmost tie blend_loop_low keeps) */
+        if (!(yb < low - LOW_TIE) || (found && !(yb < *y || (yb == *y && xb < *x))))
+            continue;
+        found = 1;
+        *k = j;
+        *c = cj;
+        *x = xb;
+        *y = yb;
+    }
+    return found;
+}

@@ -84,6 +84,15 @@ void blend_loop_profile(const blend_pt *p, int n, int32_t w, double *y,
  * 1e-3 px), reach if none. */
 double blend_loop_low(const blend_pt *p, int n, double reach, double *xlow);
 
+/* The lowest point within x <= reach of the loop's arcs on their local
+ * circles: an arc bulges below its chord, so the boundary can dip below
+ * the polygon's lowest point low (blend_loop_low) between two points or
+ * where the clip x = reach cuts an arc. Returns 1 with the edge *k, its
+ * local circle *c and the point (*x, *y) of the lowest arc that dips more
+ * than 1e-3 px below low; 0 when none does. */
+int blend_loop_dip(const blend_pt *p, int n, double reach, double low, int *k,
+                   blend_circle *c, double *x, double *y);
+
 /* Twice the signed area of a closed polygon (shoelace). */
 double blend_loop_area2(const blend_pt *p, int n);
 

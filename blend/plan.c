@@ -40,6 +40,9 @@ typedef struct {
     double ylow;            /* lowest outer point within reach */
     probe col;              /* at x = xcol: col.yo is the thesis' Ymin */
     probe low;              /* at the inner loop's lowest point (<= xcol) */
+    int has_dip;            /* an inner arc dips below the inner polygon: */
+    int dip_k;              /* its edge and local circle */
+    blend_circle dip_c;
     const int *ko_prof;     /* per column: the outer boundary's lowest edge */
     const int *ki_prof;     /* ... and the inner's (blend_loop_profile) */
     double orient_o, orient_i;  /* +-1: the loops' turning sense here */
@@ -267,8 +270,13 @@ static void region_prepare(region_ctx *r, const blend_region *g,
     r->ymin = fmin(r->ycirc, r->ylow);
     /* Where the band is lowest: the inner loop's lowest point, at most
      * the last column (lines that cross only the outer boundary). */
-    double xl;
-    blend_loop_low(in, n, r->reach, &xl);
+    double xl, xd, yd, yl = blend_loop_low(in, n, r->reach, &xl);
+    /* The band is lowest where the inner boundary is, on its arcs: an arc
+     * can dip below the polygon's lowest point (docs: "the inner arc
+     * below the inner polygon"). */
+    r->has_dip = blend_loop_dip(in, n, r->reach, yl, &r->dip_k, &r->dip_c, &xd, &yd);
+    if (r->has_dip)
+        xl = xd;
     if (xl < r->xcol)
         probe_at(&r->low, out, in, n, xl);
     else
@@ -392,6 +400,17 @@ static void line_knots(const region_ctx *r, int ko, int ki, double yj,
     }
 }
 
+/* Normal, on a line below the inner polygon: evaluated to the line's end,
+ * each pixel with the circles of its own column's lowest edges (the
+ * profile of region_prepare). */
+static void line_by_columns(const region_ctx *r, blend_method m, line_eval *le)
+{
+    if (m == BLEND_NORMAL && r->ki_prof[0] >= 0 && r->ko_prof[0] >= 0) {
+        le->region = r;
+        le->to_end = 1;
+    }
+}
+
 /* A line that crosses the outer boundary but not the inner one: the band
  * runs along it, by its lowest point (docs: "outer but not inner").
  * Quadrant and octant: the ramp goes from X_O through t* on the vertical
@@ -418,10 +437,7 @@ static void line_virtual_inner(const region_ctx *r, double yj, blend_method m,
     }
     if (!(le->xi >= xo))
         le->xi = xo;
-    if (m == BLEND_NORMAL && r->ki_prof[0] >= 0 && r->ko_prof[0] >= 0) {
-        le->region = r;
-        le->to_end = 1;
-    }
+    line_by_columns(r, m, le);
 }
 
 /* blend_edge_cross for a line, reusing the local circle of the edge the
@@ -434,6 +450,29 @@ static double arc_cross(const blend_pt *p, int n, int k, double yj,
         *klast = k;
     }
     return blend_arc_cross(p, n, k, c, 0, yj, hint, orient);
+}
+
+/* A line that crosses no inner chord within reach, below the inner
+ * polygon, can still cross the inner boundary: an arc bulges below its
+ * chord, by the loop's lowest point or where the split column cuts an arc
+ * whose lower end lies past it (an origin off the loops' centre; docs:
+ * "the inner arc below the inner polygon"). Where the line meets the
+ * local circle of the arc that dips lowest within reach and within the
+ * arc's span, its left root is X_I: where the line enters the inner loop,
+ * the root the crossed lines above take too. Returns 1 with *xi; 0 when
+ * the line meets no inner boundary here. */
+static int line_inner_circle(const region_ctx *r, double yj, double *xi)
+{
+    const blend_circle *c = &r->dip_c;
+    double x;
+    if (!r->has_dip || !(c->yc > yj) || blend_circle_left_x(c, yj, &x) != 0 ||
+        !(x <= r->reach))
+        return 0;
+    blend_pt a = r->in[r->dip_k], b = r->in[(r->dip_k + 1) % r->n];
+    if (!(x >= fmin(a.x, b.x)))
+        return 0;
+    *xi = x;
+    return 1;
 }
 
 static void line_evaluate(region_ctx *r, blend_method m, double yj,
@@ -470,15 +509,21 @@ static void line_evaluate(region_ctx *r, blend_method m, double yj,
     if (fi) {
         le->xi = arc_cross(r->in, n, ki, yj, xli, r->orient_i, &r->ki_last, &r->ci_last);
         set_bound(&le->bi, &r->ci_last, r->in, n, ki, r->orient_i);
-        if (!(le->xi >= le->xo))
-            le->xi = le->xo;    /* loops cross each other: a step */
-        else if (fo)
-            line_knots(r, ko, ki, yj, le);
     } else if (ini) {
         le->xi = le->xo;
+        return;
+    } else if (line_inner_circle(r, yj, &le->xi)) {
+        ki = r->dip_k;
+        set_bound(&le->bi, &r->dip_c, r->in, n, ki, r->orient_i);
+        line_by_columns(r, m, le);
     } else {
         line_virtual_inner(r, yj, m, le);
+        return;
     }
+    if (!(le->xi >= le->xo))
+        le->xi = le->xo;    /* loops cross each other: a step */
+    else if (fo)
+        line_knots(r, ko, ki, yj, le);
 }
 
 /* BLEND_NORMAL: D = D_O / (D_O + D_I) with the signed distances to the

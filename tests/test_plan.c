@@ -47,12 +47,44 @@ static uint8_t *render_circles(circles *c, blend_method m, blend_plan *p)
     return vm;
 }
 
-/* Radial position of a pixel centre in the band: 0 outer, 1 inner. */
-static double radial_t(int i, int j)
+/* Radial position of a pixel centre in the band of the circles about
+ * (xc, yc): 0 outer, 1 inner. */
+static double radial_t_about(int i, int j, double xc, double yc)
 {
-    double d = hypot(i + 0.5 - 256, j + 0.5 - 256), t = (RO - d) / (RO - RI);
+    double d = hypot(i + 0.5 - xc, j + 0.5 - yc), t = (RO - d) / (RO - RI);
     return t < 0 ? 0 : t > 1 ? 1 : t;
 }
+
+static double radial_t(int i, int j)
+{
+    return radial_t_about(i, j, 256, 256);
+}
+
+/* The worst |K - 255 t| over the raster against the radial position about
+ * (xc, yc); every pixel clearly outside the outer circle must be 0 and
+ * clearly inside the inner one 255. */
+static double radial_worst(const uint8_t *vm, double xc, double yc)
+{
+    double worst = 0;
+    for (int j = 0; j < W; j++)
+        for (int i = 0; i < W; i++) {
+            uint8_t v = vm[j * W + i];
+            double d = hypot(i + 0.5 - xc, j + 0.5 - yc);
+            if (d > RO + 0.5)
+                assert_int_equal(v, 0);
+            if (d < RI - 0.5)
+                assert_int_equal(v, 255);
+            worst = fmax(worst, fabs(v - 255 * radial_t_about(i, j, xc, yc)));
+        }
+    return worst;
+}
+
+/* The quadrant method's own bound (docs/results.md, "Where quadrant is
+ * wrong"): eq. (3) is linear along the line, the radial position is not;
+ * on the line tangent to the inner circle a pixel half way across has
+ * D = 0.5 at radial position 0.75, so 0.25 Kmax, plus one level for the
+ * 8-bit rounding and the 1/1024 px quantisation of the points. */
+#define QUADRANT_BOUND (0.25 * 255 + 1.0)
 
 static void test_concentric_circles_match_exact_intersections(void **state)
 {
@@ -97,20 +129,16 @@ static void check_symmetric_and_bounded(blend_method m, double max_radial_err)
     blend_plan p;
     uint8_t *vm = render_circles(&c, m, &p);
     assert_int_equal(bt_plan_check(&p), 0);
-    double worst = 0;
     for (int j = 0; j < W; j++)
         for (int i = 0; i < W; i++) {
-            uint8_t v = vm[j * W + i];
             /* exact 4-fold mirror symmetry: centre on a pixel corner */
-            assert_int_equal(v, vm[j * W + (W - 1 - i)]);
-            assert_int_equal(v, vm[(W - 1 - j) * W + i]);
-            double d = hypot(i + 0.5 - 256, j + 0.5 - 256);
-            if (d > RO + 0.5)
-                assert_int_equal(v, 0);
-            if (d < RI - 0.5)
-                assert_int_equal(v, 255);
-            worst = fmax(worst, fabs(v - 255 * radial_t(i, j)));
+            assert_int_equal(vm[j * W + i], vm[j * W + (W - 1 - i)]);
+            assert_int_equal(vm[j * W + i], vm[(W - 1 - j) * W + i]);
         }
+    double worst = radial_worst(vm, 256, 256);
+    print_message("%s: max radial error %.2f levels (bound %.2f)\n",
+                  m == BLEND_QUADRANT ? "quadrant" : m == BLEND_OCTANT ? "octant" : "normal",
+                  worst, max_radial_err);
     assert_true(worst <= max_radial_err);
     free(vm);
     blend_plan_free(&p);
@@ -120,8 +148,40 @@ static void test_quadrant_method_is_mirror_symmetric_and_bounded(void **state)
 {
     (void)state;
     /* The thesis' quadrant method is poor where the band runs along the
-     * lines (by the centre column): radial error only bounded by Kmax. */
-    check_symmetric_and_bounded(BLEND_QUADRANT, 255);
+     * lines (by the centre column), but within its tangent-line bound. */
+    check_symmetric_and_bounded(BLEND_QUADRANT, QUADRANT_BOUND);
+}
+
+static void test_quadrant_method_off_centre_stays_within_its_bound(void **state)
+{
+    (void)state;
+    /* The same circles with 12 points (30 degrees apart: each arc bulges
+     * 6.5 px below its chord) about centres a few pixels off the quadrant
+     * origin (256, 256), one in each direction. The inner loop's lowest
+     * point then lies on the other side of a split column, or far from
+     * the arc's own lowest point; the lines that cross the inner arc but
+     * none of its chords inside the quadrant must still end their ramp on
+     * the arc (docs/algorithm.md section 5, "Inner below the inner
+     * polygon"): pixels inside the inner circle display, and the error
+     * stays within the bound of the centred circles. */
+    static const double off[][2] = {{6, 0}, {-6, -6}, {6, -3}, {-9, 4}, {10, 10}};
+    for (size_t k = 0; k < sizeof off / sizeof off[0]; k++) {
+        double xc = 256 + off[k][0], yc = 256 + off[k][1];
+        blend_pt in[12], out[12];
+        bt_circle(in, 12, xc, yc, RI);
+        bt_circle(out, 12, xc, yc, RO);
+        blend_channel ch = bt_channel(W, W, 256, 256, 12, in, out);
+        blend_plan p;
+        blend_plan_init(&p);
+        uint8_t *vm = bt_render(&ch, &p);
+        assert_non_null(vm);
+        assert_int_equal(bt_plan_check(&p), 0);
+        double worst = radial_worst(vm, xc, yc);
+        print_message("circles about (%g, %g): max radial error %.2f levels\n", xc, yc, worst);
+        assert_true(worst <= QUADRANT_BOUND);
+        free(vm);
+        blend_plan_free(&p);
+    }
 }
 
 static void test_octant_method_stays_within_two_levels_of_radial(void **state)
@@ -420,6 +480,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_concentric_circles_match_exact_intersections),
         cmocka_unit_test(test_quadrant_method_is_mirror_symmetric_and_bounded),
+        cmocka_unit_test(test_quadrant_method_off_centre_stays_within_its_bound),
         cmocka_unit_test(test_octant_method_stays_within_two_levels_of_radial),
         cmocka_unit_test(test_normal_method_stays_within_one_level_of_radial),
         cmocka_unit_test(test_stats_eval_px_counts_the_band_only),
