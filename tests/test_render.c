@@ -19,6 +19,10 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 #include "sim/cmd.h"
 #include "sim/png.h"
 #include "sim/render.h"
@@ -341,6 +345,175 @@ static void test_failed_render_leaves_older_outputs(void **state)
     free(after);
 }
 
+/* An input image of the raster: every pixel a different, non-zero colour,
+ * so that a multiplier skipped or applied to the wrong pixel shows. */
+static void input_colour(int i, int j, uint8_t rgb[3])
+{
+    rgb[0] = (uint8_t)(1 + (i * 7 + j * 3) % 255);
+    rgb[1] = (uint8_t)(1 + (i * 5 + j * 11) % 255);
+    rgb[2] = (uint8_t)(1 + (i + j) % 255);
+}
+
+/* DIR/NAME.out.png against the video multiplier of docs/registers.md
+ * ("Video multiplier") applied to in (w*h*3) through DIR/NAME.png (the
+ * board's memory and palette): out_c = (in_c * pal[vmem].c + 127) / 255. */
+static void check_multiplier_output(const char *dir, const char *name, const uint8_t *in, int w,
+                                    int h)
+{
+    char path[700], err[320];
+    png_image mem, out;
+    snprintf(path, sizeof path, "%s/%s.png", dir, name);
+    assert_int_equal(png_read(path, &mem, err, sizeof err), 0);
+    snprintf(path, sizeof path, "%s/%s.out.png", dir, name);
+    assert_int_equal(png_read(path, &out, err, sizeof err), 0);
+    assert_non_null(mem.idx);
+    assert_non_null(out.rgb);
+    assert_int_equal(out.w, w);
+    assert_int_equal(out.h, h);
+    size_t dimmed = 0, black = 0;
+    for (size_t p = 0; p < (size_t)w * (size_t)h; p++) {
+        const gc_rgb *g = &mem.pal[mem.idx[p]];
+        const uint8_t gain[3] = {g->r, g->g, g->b};
+        for (int c = 0; c < 3; c++) {
+            unsigned want = (in[3 * p + c] * gain[c] + 127u) / 255u;
+            if (out.rgb[3 * p + c] != want)
+                fail_msg("%s: pixel %zu channel %d: %u, want (%u * %u + 127) / 255 = %u", path, p,
+                         c, out.rgb[3 * p + c], in[3 * p + c], gain[c], want);
+        }
+        dimmed += gain[1] > 0 && gain[1] < 255;
+        black += gain[1] == 0;
+    }
+    /* the scene has a band and a masked area: both must have been seen */
+    assert_true(dimmed > 100);
+    assert_true(black > 100);
+    png_image_free(&mem);
+    png_image_free(&out);
+}
+
+/* render --input FILE.png: an RGB image, then a palette image of the
+ * raster; each NAME.out.png is the multiplier of the datasheet applied to
+ * it through the board (with the gain in memory and in the palette). */
+static void test_render_input_png_goes_through_the_multiplier(void **state)
+{
+    tmpdir *t = *state;
+    char scene_path[600], out[600], png[600], err[320];
+    gen(t, "s.scene", scene_path, sizeof scene_path, NULL, NULL, NULL);
+    tmpdir_file(t, "out", out, sizeof out);
+    enum { S = 128 };
+    static uint8_t rgb[S * S * 3], idx[S * S];
+    static gc_rgb pal[256];
+    for (int j = 0; j < S; j++)
+        for (int i = 0; i < S; i++)
+            input_colour(i, j, rgb + 3 * (j * S + i));
+    tmpdir_file(t, "in-rgb.png", png, sizeof png);
+    assert_int_equal(png_write_rgb(png, S, S, rgb, err, sizeof err), 0);
+    cli_result r;
+    CLI_RUN(&r, "render", scene_path, "-o", out, "--input", png);
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    check_multiplier_output(out, "A", rgb, S, S);
+    check_multiplier_output(out, "B", rgb, S, S);
+    /* A palette image: the multiplier sees the palette's colours. */
+    for (int k = 0; k < 256; k++)
+        pal[k] = (gc_rgb){(uint8_t)k, (uint8_t)(255 - k), (uint8_t)(k * 37)};
+    for (int p = 0; p < S * S; p++) {
+        idx[p] = (uint8_t)(p * 13 + p / S);
+        rgb[3 * p] = pal[idx[p]].r;
+        rgb[3 * p + 1] = pal[idx[p]].g;
+        rgb[3 * p + 2] = pal[idx[p]].b;
+    }
+    tmpdir_file(t, "in-pal.png", png, sizeof png);
+    assert_int_equal(png_write_indexed(png, S, S, idx, pal, err, sizeof err), 0);
+    CLI_RUN(&r, "render", scene_path, "-o", out, "--input", png, "--gain", "palette");
+    expect_status(&r, 0);
+    cli_result_free(&r);
+    check_multiplier_output(out, "A", rgb, S, S);
+    check_multiplier_output(out, "B", rgb, S, S);
+}
+
+/* A two-channel scene whose boundary loops (r 1000 / 1100) lie far outside
+ * the 256 x 256 raster: both boards display every pixel (gain 1), so the
+ * dome shows, at each point, as many times full light as lenses cover it.
+ * A: fov 183 straight up, covers latitude >= -1.5. B: fov 195 aimed at
+ * elevation -80 toward azimuth 0, covers the points within 97.5 degrees of
+ * its axis: latitude <= 17.5 at azimuth 0, <= -2.5 at azimuth 180. */
+static void write_coverage_scene(const char *path)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "domeblend-scene 1\nraster 256 256\n");
+    static const char *const proj[2] = {
+        "projector fov 183 radius 122.88 center 128 128 aim 0 90 band 3 side +1",
+        "projector fov 195 radius 122.88 center 128 128 aim 0 -80 band 3 side -1"};
+    for (int c = 0; c < 2; c++) {
+        fprintf(f, "channel %c\n%s\n", 'A' + c, proj[c]);
+        for (int k = 0; k < 36; k++) {
+            double a = k * 10 * M_PI / 180;
+            fprintf(f, "boundary %d %.6f %.6f %.6f %.6f\n", k * 10, 128 + 1000 * cos(a),
+                    128 + 1000 * sin(a), 128 + 1100 * cos(a), 128 + 1100 * sin(a));
+        }
+    }
+    assert_int_equal(fclose(f), 0);
+}
+
+/* The RGB of pixel (i, j) of an RGB PNG. */
+static void png_pixel(const char *path, int i, int j, uint8_t rgb[3])
+{
+    png_image img;
+    char err[320];
+    assert_int_equal(png_read(path, &img, err, sizeof err), 0);
+    assert_non_null(img.rgb);
+    assert_true(i < img.w && j < img.h);
+    memcpy(rgb, img.rgb + 3 * ((size_t)j * (size_t)img.w + (size_t)i), 3);
+    png_image_free(&img);
+}
+
+#define expect_pixel(path, i, j, r, g, b) expect_pixel_at(path, i, j, r, g, b, __LINE__)
+static void expect_pixel_at(const char *path, int i, int j, int r, int g, int b, int line)
+{
+    uint8_t px[3];
+    png_pixel(path, i, j, px);
+    if (px[0] != r || px[1] != g || px[2] != b)
+        fail_msg("line %d: %s (%d, %d) = (%d, %d, %d), want (%d, %d, %d)", line, path, i, j, px[0],
+                 px[1], px[2], r, g, b);
+}
+
+/* dome.png and seam.png at dome points whose light follows from the lens
+ * model alone (write_coverage_scene): the colours of docs/dome-model.md,
+ * "Figures". dome.png column i is azimuth (i + 0.5) / 4, row j latitude
+ * 90 - (j + 0.5) / 4; seam.png row j latitude 3 - (j + 0.5) / 80. */
+static void test_dome_and_seam_figures_show_the_lens_coverage(void **state)
+{
+    tmpdir *t = *state;
+    char scene_path[600], out[600], dome[700], seam[700];
+    tmpdir_file(t, "cover.scene", scene_path, sizeof scene_path);
+    write_coverage_scene(scene_path);
+    tmpdir_file(t, "out", out, sizeof out);
+    cli_result r;
+    CLI_RUN(&r, "render", scene_path, "-o", out);
+    expect_status(&r, 0);
+    /* both lenses light latitude 0 at azimuth 0: twice the light */
+    assert_true(fabs(figure(r.out, "seam_dev_pct") - 100.0) < 1e-6);
+    cli_result_free(&r);
+    snprintf(dome, sizeof dome, "%s/dome.png", out);
+    snprintf(seam, sizeof seam, "%s/seam.png", out);
+    /* az 0.125, lat 10.125: A and B, q = 2: the darkest red */
+    expect_pixel(dome, 0, 319, 140, 10, 10);
+    /* az 180.375, lat 10.125: A alone, q = 1: white */
+    expect_pixel(dome, 721, 319, 245, 245, 245);
+    /* az 180.375, lat -1.875: past A's rim and short of B's: no light */
+    expect_pixel(dome, 721, 367, 0, 0, 0);
+    /* az 0.125, lat -45.125: B alone: white */
+    expect_pixel(dome, 0, 540, 245, 245, 245);
+    /* az 90.375, lat 45.125: A alone (B reaches lat 0 there): white */
+    expect_pixel(dome, 361, 179, 245, 245, 245);
+    /* seam.png, lat 1.00625: +100 % at az 0.125 (full red), 0 at 180.375 */
+    expect_pixel(seam, 0, 159, 210, 30, 20);
+    expect_pixel(seam, 721, 159, 245, 245, 245);
+    /* lat -1.99375 at az 180.375: neither lens */
+    expect_pixel(seam, 721, 399, 0, 0, 0);
+}
+
 /* bench prints every figure of design 5 as key=value; report writes its
  * CSV (15 rows: 3 methods x 5 geometries at one raster) and markdown. */
 static void test_bench_and_report_print_their_figures(void **state)
@@ -396,6 +569,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_render_from_old_scene_is_incremental, tmpdir_setup, tmpdir_teardown),
         cmocka_unit_test_setup_teardown(test_render_errors, tmpdir_setup, tmpdir_teardown),
         cmocka_unit_test_setup_teardown(test_failed_render_leaves_older_outputs, tmpdir_setup, tmpdir_teardown),
+        cmocka_unit_test_setup_teardown(test_render_input_png_goes_through_the_multiplier, tmpdir_setup, tmpdir_teardown),
+        cmocka_unit_test_setup_teardown(test_dome_and_seam_figures_show_the_lens_coverage, tmpdir_setup, tmpdir_teardown),
         cmocka_unit_test_setup_teardown(test_bench_and_report_print_their_figures, tmpdir_setup, tmpdir_teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
