@@ -61,7 +61,11 @@ $(BUILD)/domeblend: $(BUILD)/obj/sim/main.o $(BUILD)/libdomeblend.a
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_HELPER_OBJ) $(BUILD)/libdomeblend.a
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(PNG_LIBS) $(LDLIBS)
+	$(CC) $(CFLAGS) $(TEST_LDFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(PNG_LIBS) $(LDLIBS)
+
+# The atomic writer's failures, injected by wrapping the calls at link time
+# in this one test binary (tests/test_atomic_faults.c): no hook in sim/.
+$(BUILD)/tests/test_atomic_faults: TEST_LDFLAGS = -Wl,--wrap=fsync,--wrap=fclose,--wrap=rename
 
 # Every test binary runs from the top folder; the CLI tests find the binary
 # through DOMEBLEND. One line per binary, then a closing count.
