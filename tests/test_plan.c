@@ -224,6 +224,85 @@ static void test_stats_eval_px_counts_the_band_only(void **state)
     blend_plan_free(&p);
 }
 
+/* The lines on which the thesis' cases 2 and 3 arise ("Crossing Blending
+ * Regions", eq. (2)), counted from the geometry alone: on exact circles
+ * X_O and X_I are the circles' crossings, and a line has a knot where it
+ * crosses a separating segment O*_m I*_m strictly (case 2: Y*_O > Yj >
+ * Y*_I, case 3: Y*_O < Yj < Y*_I) strictly between X_O and X_I. Each end
+ * gets a margin for the points' 1/1024 px quantisation (steep near a
+ * tangent line); a line counts in must when a knot lies inside by the
+ * margin, in may (and may2 / may3 by the knot's case) when within it. */
+typedef struct {
+    int must, may, may2, may3;
+} knot_lines;
+
+static double crossing_margin(double r, double dy)
+{
+    return 0.02 + 0.002 * r / sqrt(r * r - dy * dy);
+}
+
+static knot_lines count_knot_lines(const blend_plan *p, const blend_pt *in,
+                                   const blend_pt *out, int n, double xc0, double yc0)
+{
+    knot_lines k = {0};
+    for (int g = 0; g < p->nregions; g++) {
+        const blend_region *rg = &p->region[g];
+        blend_pt c = blend_to_standard(rg, W, W, (blend_pt){xc0, yc0});
+        for (int32_t ys = 0; ys < rg->nlines; ys++) {
+            double yj = ys + 0.5, dy = c.y - yj;
+            if (!(dy > 0 && dy < RI - 0.01))
+                continue;
+            double xo = c.x - sqrt(RO * RO - dy * dy), xi = c.x - sqrt(RI * RI - dy * dy);
+            double mo = crossing_margin(RO, dy), mi = crossing_margin(RI, dy);
+            int must = 0, may2 = 0, may3 = 0;
+            for (int m = 0; m < n; m++) {
+                blend_pt o = blend_to_standard(rg, W, W, out[m]);
+                blend_pt i = blend_to_standard(rg, W, W, in[m]);
+                int kase = o.y > yj && yj > i.y ? 2 : o.y < yj && yj < i.y ? 3 : 0;
+                if (!kase)
+                    continue;
+                double xm = o.x + (yj - o.y) * (o.x - i.x) / (o.y - i.y);
+                if (!(xm > xo - mo && xm < xi + mi))
+                    continue;
+                must |= xm > xo + mo && xm < xi - mi;
+                may2 |= kase == 2;
+                may3 |= kase == 3;
+            }
+            k.must += must;
+            k.may += may2 | may3;
+            k.may2 += may2;
+            k.may3 += may3;
+        }
+    }
+    return k;
+}
+
+static void test_xmid_lines_are_the_lines_crossing_a_separating_segment(void **state)
+{
+    (void)state;
+    /* The circles with the inner points turned 4 degrees on: the
+     * separating segments slant, some up (case 2), some down (case 3). */
+    blend_pt in[N], out[N];
+    bt_circle(out, N, 256, 256, RO);
+    for (int m = 0; m < N; m++) {
+        double a = (10.0 * m + 4.0) * M_PI / 180;
+        in[m] = (blend_pt){bt_quant(256 + RI * cos(a)), bt_quant(256 + RI * sin(a))};
+    }
+    blend_channel ch = bt_channel(W, W, 256, 256, N, in, out);
+    blend_plan p;
+    blend_plan_init(&p);
+    assert_int_equal(blend_plan_build(&ch, &p, NULL), 0);
+    assert_int_equal(bt_plan_check(&p), 0);
+    knot_lines k = count_knot_lines(&p, in, out, N, 256, 256);
+    print_message("xmid_lines %llu: geometry must %d, may %d (case 2 on %d, case 3 on %d)\n",
+                  (unsigned long long)p.stats.xmid_lines, k.must, k.may, k.may2, k.may3);
+    /* the geometry needs both cases: without either, fewer lines than must */
+    assert_true(k.may2 < k.must && k.may3 < k.must);
+    assert_true(p.stats.xmid_lines >= (uint64_t)k.must);
+    assert_true(p.stats.xmid_lines <= (uint64_t)k.may);
+    blend_plan_free(&p);
+}
+
 static void test_masked_lines_cost_one_run(void **state)
 {
     (void)state;
@@ -484,6 +563,7 @@ int main(void)
         cmocka_unit_test(test_octant_method_stays_within_two_levels_of_radial),
         cmocka_unit_test(test_normal_method_stays_within_one_level_of_radial),
         cmocka_unit_test(test_stats_eval_px_counts_the_band_only),
+        cmocka_unit_test(test_xmid_lines_are_the_lines_crossing_a_separating_segment),
         cmocka_unit_test(test_masked_lines_cost_one_run),
         cmocka_unit_test(test_missed_quadrant_costs_one_run_per_line),
         cmocka_unit_test(test_band_lowest_off_the_centre_column_is_not_masked),
