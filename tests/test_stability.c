@@ -580,7 +580,7 @@ static void test_zero_width_band_is_a_step(void **state)
     stab_fixture("band-zero", &k);
     for (int m = 0; m < STAB_NMETHODS; m++) {
         const uint8_t *mem = k.run[m].mem;
-        uint64_t wrong = 0;
+        uint64_t wrong = 0, near = 0;
         for (int j = 0; j < k.s.h; j++)
             for (int i = 0; i < k.s.w; i++) {
                 int v = mem[(size_t)j * (size_t)k.s.w + (size_t)i];
@@ -588,10 +588,19 @@ static void test_zero_width_band_is_a_step(void **state)
                 if (v != 0 && v != 255)
                     fail_msg("band-zero/%s: (%d, %d) = %d", scene_method_name(stab_methods[m]), i,
                              j, v);
+                /* the step lies on the circle; within 1e-3 px of it the
+                 * points' quantisation may put a pixel either side */
+                if (fabs(d - 200.0) <= 1e-3) {
+                    near++;
+                    continue;
+                }
                 wrong += (v == 255) != (d < 200.0);
             }
-        print_message("band-zero %-8s: %llu pixels on the wrong side of r = 200\n",
-                      scene_method_name(stab_methods[m]), (unsigned long long)wrong);
+        print_message("band-zero %-8s: %llu pixels on the wrong side of r = 200 (%llu within 1e-3 px "
+                      "not counted)\n",
+                      scene_method_name(stab_methods[m]), (unsigned long long)wrong,
+                      (unsigned long long)near);
+        assert_int_equal(wrong, 0);
     }
     stab_case_free(&k);
 }
