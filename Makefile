@@ -75,13 +75,18 @@ E2E_TESTS := $(filter $(BUILD)/tests/test_cli $(BUILD)/tests/test_render $(BUILD
 CHECK_BIN := $(if $(filter 1,$(VALGRIND)),$(E2E_TESTS),$(TEST_BIN))
 check: $(TEST_BIN) $(BUILD)/domeblend
 	@if [ "$(VALGRIND)" = 1 ]; then sh mk/deps.sh valgrind || exit 1; fi; \
-	pass=0; fail=0; \
+	pass=0; fail=0; skipped=0; \
 	for t in $(CHECK_BIN); do \
 	    if DOMEBLEND=$(BUILD)/domeblend DOMEBLEND_VALGRIND="$(VALGRIND)" $$t > $$t.log 2>&1; then \
-	        pass=$$((pass+1)); echo "PASS $$t"; \
+	        pass=$$((pass+1)); \
+	        sk=$$(sed -n 's/^\[  SKIPPED \] \([A-Za-z0-9_]*\)$$/\1/p' $$t.log | sort -u); \
+	        if [ -n "$$sk" ]; then \
+	            skipped=$$((skipped+$$(echo "$$sk" | wc -l))); \
+	            echo "PASS $$t (skipped: $$(echo $$sk))"; \
+	        else echo "PASS $$t"; fi; \
 	    else fail=$$((fail+1)); echo "FAIL $$t"; cat $$t.log; fi; \
 	done; \
-	echo "$$pass passed, $$fail failed"; [ $$fail = 0 ]
+	echo "$$pass passed, $$fail failed, $$skipped tests skipped"; [ $$fail = 0 ]
 
 # The thesis' method as the scene asks, then the normal method beside it.
 demo: $(BUILD)/domeblend

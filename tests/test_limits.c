@@ -864,11 +864,9 @@ static void expand(const char *s, const char *file, const char *other, const cha
     buf[n] = '\0';
 }
 
-/* Runs one case in a fresh folder; 0 when it ran, 1 when skipped. */
-static int run_case(const error_case *c, int index)
+/* Runs one case in a fresh folder. */
+static void run_case(const error_case *c, int index)
 {
-    if (c->run == RUN_NO_MEMORY && (LIMITS_ASAN || under_valgrind()))
-        return 1;
     tmpdir t;
     assert_int_equal(tmpdir_make(&t), 0);
     char file[600], other[600], out[600];
@@ -912,21 +910,33 @@ static int run_case(const error_case *c, int index)
         assert_true(count_in(out, ".png") <= 0);
     cli_result_free(&r);
     tmpdir_remove(&t);
-    return 0;
 }
 
+/* The rows of one table, but those that need an address-space limit: they
+ * have a test of their own, test_out_of_memory_errors, which reports
+ * itself skipped where RLIMIT_AS cannot be used. */
 static void run_class(const char *cls)
 {
-    int ran = 0, skipped = 0;
+    int ran = 0;
     for (size_t i = 0; i < N_CASES; i++)
-        if (!strcmp(error_cases[i].cls, cls)) {
-            if (run_case(&error_cases[i], (int)i))
-                skipped++;
-            else
-                ran++;
+        if (!strcmp(error_cases[i].cls, cls) && error_cases[i].run != RUN_NO_MEMORY) {
+            run_case(&error_cases[i], (int)i);
+            ran++;
         }
-    if (skipped)
-        print_message("%s: %d row(s) skipped (RLIMIT_AS under ASan/valgrind)\n", cls, skipped);
+    assert_true(ran > 0);
+}
+
+static void test_out_of_memory_errors(void **state)
+{
+    (void)state;
+    if (address_limit_unusable())
+        skip();
+    int ran = 0;
+    for (size_t i = 0; i < N_CASES; i++)
+        if (error_cases[i].run == RUN_NO_MEMORY) {
+            run_case(&error_cases[i], (int)i);
+            ran++;
+        }
     assert_true(ran > 0);
 }
 
@@ -942,10 +952,12 @@ CLASS_TEST(test_trace_errors, "trace")
 CLASS_TEST(test_png_errors, "png")
 CLASS_TEST(test_command_line_errors, "cli")
 
-/* The test that checks a class, as docs/errors.md names it. */
-static const char *class_test(const char *cls)
+/* The test that checks a case, as docs/errors.md names it. */
+static const char *case_test(const error_case *c)
 {
-    return !strcmp(cls, "scene") ? "test_scene_errors"
+    const char *cls = c->cls;
+    return c->run == RUN_NO_MEMORY     ? "test_out_of_memory_errors"
+           : !strcmp(cls, "scene") ? "test_scene_errors"
            : !strcmp(cls, "trace") ? "test_trace_errors"
            : !strcmp(cls, "png")   ? "test_png_errors"
                                    : "test_command_line_errors";
@@ -994,7 +1006,7 @@ static void test_errors_md_rows_are_the_checked_cases(void **state)
             size_t i = 0;
             while (i < N_CASES && (used[i] || strcmp(error_cases[i].msg, msg) ||
                                    error_cases[i].status != status ||
-                                   !strstr(cell[3], class_test(error_cases[i].cls))))
+                                   !strstr(cell[3], case_test(&error_cases[i]))))
                 i++;
             if (i == N_CASES)
                 fail_msg("%s row not among the checked cases (message, exit, test):\n%s", ERRORS_MD,
@@ -1008,7 +1020,7 @@ static void test_errors_md_rows_are_the_checked_cases(void **state)
         if (!used[i])
             fail_msg("case %zu (%s) has no row in %s: `%s` | %d | %s", i, error_cases[i].cls,
                      ERRORS_MD, error_cases[i].msg, error_cases[i].status,
-                     class_test(error_cases[i].cls));
+                     case_test(&error_cases[i]));
     assert_int_equal(rows, (int)N_CASES);
     free(md);
 }
@@ -1026,6 +1038,7 @@ int main(void)
         cmocka_unit_test(test_trace_errors),
         cmocka_unit_test(test_png_errors),
         cmocka_unit_test(test_command_line_errors),
+        cmocka_unit_test(test_out_of_memory_errors),
         cmocka_unit_test(test_errors_md_rows_are_the_checked_cases),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
