@@ -95,7 +95,12 @@ int blend_circle_cross(const blend_circle *c, int axis, double v,
         return 1;
     }
     double s = sqrt(disc);
-    *out = fabs(wc - s - hint) <= fabs(wc + s - hint) ? wc - s : wc + s;
+    /* An infinite hint asks for a side (blend_arc_cross, which root): both
+     * distances to it are infinite, so it is not compared. */
+    if (isinf(hint))
+        *out = hint > 0.0 ? wc + s : wc - s;
+    else
+        *out = fabs(wc - s - hint) <= fabs(wc + s - hint) ? wc - s : wc + s;
     return 0;
 }
 

@@ -11,6 +11,9 @@
 #include "blend/blend.h"
 #include "blend/internal.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 #define NEAR(a, b) assert_true(fabs((a) - (b)) < 1e-9)
 
 static void test_imaginary_point_mirrors_through_centerline(void **state)
@@ -126,6 +129,49 @@ static void test_left_x_hand_values_and_tangent(void **state)
     NEAR(x, 500);
 }
 
+/* An arc of the circle about (cx, 0), r 100, at angles -20..20 degrees
+ * about angle a0 (0: its right side, 180: its left side), closed by a box
+ * on the far side: p[2] -> p[3] is the arc through angles 0 and 10. */
+static void arc_loop(blend_pt p[7], double cx, double a0, double far)
+{
+    for (int k = 0; k < 5; k++) {
+        double a = (a0 + (a0 ? 20 - 10 * k : -20 + 10 * k)) * M_PI / 180;
+        p[k] = (blend_pt){cx + 100 * cos(a), 100 * sin(a)};
+    }
+    p[5] = (blend_pt){far, p[4].y};
+    p[6] = (blend_pt){far, p[0].y};
+}
+
+/* The root of the local circle on the crossed edge's side of the loop
+ * (docs/algorithm.md section 3, "which root"): a line y = 8 entering a
+ * loop across an arc takes the left root where the arc is convex (the
+ * circle's centre inside the loop) and the right root where it is concave
+ * (the centre outside): both on the arc, where the exact circle says, not
+ * the chord's crossing. */
+static void test_arc_crossing_takes_the_root_on_the_edges_side(void **state)
+{
+    (void)state;
+    blend_pt p[7];
+    blend_circle c;
+    double s = sqrt(100.0 * 100.0 - 8.0 * 8.0);
+    /* convex: circle about (0, 0), arc on its left side, loop to the right */
+    arc_loop(p, 0, 180, 200);
+    blend_local_circle(p, 7, 2, &c);
+    NEAR(c.xc, 0);
+    double orient = blend_loop_area2(p, 7) > 0 ? 1 : -1;
+    double chord = p[2].x + (8 - p[2].y) * (p[3].x - p[2].x) / (p[3].y - p[2].y);
+    NEAR(blend_arc_cross(p, 7, 2, &c, 0, 8.0, chord, orient), -s);
+    /* concave: circle about (-200, 0), arc on its right side, loop to the
+     * right of the arc */
+    arc_loop(p, -200, 0, 200);
+    blend_local_circle(p, 7, 2, &c);
+    NEAR(c.xc, -200);
+    orient = blend_loop_area2(p, 7) > 0 ? 1 : -1;
+    chord = p[2].x + (8 - p[2].y) * (p[3].x - p[2].x) / (p[3].y - p[2].y);
+    assert_true(fabs(chord - (-200 + s)) > 0.3);    /* the chord is off the arc */
+    NEAR(blend_arc_cross(p, 7, 2, &c, 0, 8.0, chord, orient), -200 + s);
+}
+
 static void test_left_x_of_line_and_horizontal_line(void **state)
 {
     (void)state;
@@ -211,6 +257,7 @@ int main(void)
         cmocka_unit_test(test_average_circle_of_points_on_one_circle_is_that_circle),
         cmocka_unit_test(test_left_x_hand_values_and_tangent),
         cmocka_unit_test(test_left_x_of_line_and_horizontal_line),
+        cmocka_unit_test(test_arc_crossing_takes_the_root_on_the_edges_side),
         cmocka_unit_test(test_xmid_and_case_selection_hand_values),
         cmocka_unit_test(test_local_circle_skips_duplicates_and_bends_consistently),
         cmocka_unit_test(test_edge_cross_stays_near_the_chord),
