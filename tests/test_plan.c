@@ -152,36 +152,51 @@ static void test_quadrant_method_is_mirror_symmetric_and_bounded(void **state)
     check_symmetric_and_bounded(BLEND_QUADRANT, QUADRANT_BOUND);
 }
 
-static void test_quadrant_method_off_centre_stays_within_its_bound(void **state)
+/* n points on the circle (xc, yc, r) from azimuth phase in equal steps,
+ * quantised like bt_circle (no mirror symmetry asked for). */
+static void ring(blend_pt *p, int n, double xc, double yc, double r, double phase)
+{
+    for (int k = 0; k < n; k++) {
+        double a = (phase + 360.0 * k / n) * M_PI / 180;
+        p[k] = (blend_pt){bt_quant(xc + r * cos(a)), bt_quant(yc + r * sin(a))};
+    }
+}
+
+static void test_quadrant_method_stays_within_its_bound_wherever_the_points_lie(void **state)
 {
     (void)state;
     /* The same circles with 12 points (30 degrees apart: each arc bulges
-     * 6.5 px below its chord) about centres a few pixels off the quadrant
-     * origin (256, 256), one in each direction. The inner loop's lowest
-     * point then lies on the other side of a split column, or far from
-     * the arc's own lowest point; the lines that cross the inner arc but
-     * none of its chords inside the quadrant must still end their ramp on
-     * the arc (docs/algorithm.md section 5, "Inner below the inner
-     * polygon"): pixels inside the inner circle display, and the error
-     * stays within the bound of the centred circles. */
-    static const double off[][2] = {{6, 0}, {-6, -6}, {6, -3}, {-9, 4}, {10, 10}};
-    for (size_t k = 0; k < sizeof off / sizeof off[0]; k++) {
-        double xc = 256 + off[k][0], yc = 256 + off[k][1];
-        blend_pt in[12], out[12];
-        bt_circle(in, 12, xc, yc, RI);
-        bt_circle(out, 12, xc, yc, RO);
-        blend_channel ch = bt_channel(W, W, 256, 256, 12, in, out);
-        blend_plan p;
-        blend_plan_init(&p);
-        uint8_t *vm = bt_render(&ch, &p);
-        assert_non_null(vm);
-        assert_int_equal(bt_plan_check(&p), 0);
-        double worst = radial_worst(vm, xc, yc);
-        print_message("circles about (%g, %g): max radial error %.2f levels\n", xc, yc, worst);
-        assert_true(worst <= QUADRANT_BOUND);
-        free(vm);
-        blend_plan_free(&p);
-    }
+     * 6.5 px below its chord), starting at three azimuths, about the
+     * quadrant origin (256, 256) and about centres a few pixels off it in
+     * each direction. The inner boundary's lowest point then lies between
+     * two points, or past a split column from the inner loop's lowest
+     * point; the lines that cross the inner arc but none of its chords
+     * inside the quadrant must still end their ramp on the arc, and the
+     * lines below it ramp through the arc's lowest point
+     * (docs/algorithm.md section 5, "below the inner polygon"): pixels
+     * inside the inner circle display, and the error stays within the
+     * bound of the centred circles. */
+    static const double off[][2] = {{0, 0}, {6, 0}, {-6, -6}, {6, -3}, {-9, 4}, {10, 10}};
+    static const double phase[] = {0, 7, 15};
+    for (size_t f = 0; f < sizeof phase / sizeof phase[0]; f++)
+        for (size_t k = 0; k < sizeof off / sizeof off[0]; k++) {
+            double xc = 256 + off[k][0], yc = 256 + off[k][1];
+            blend_pt in[12], out[12];
+            ring(in, 12, xc, yc, RI, phase[f]);
+            ring(out, 12, xc, yc, RO, phase[f]);
+            blend_channel ch = bt_channel(W, W, 256, 256, 12, in, out);
+            blend_plan p;
+            blend_plan_init(&p);
+            uint8_t *vm = bt_render(&ch, &p);
+            assert_non_null(vm);
+            assert_int_equal(bt_plan_check(&p), 0);
+            double worst = radial_worst(vm, xc, yc);
+            print_message("points from %g deg, circles about (%g, %g): max radial error %.2f levels\n",
+                          phase[f], xc, yc, worst);
+            assert_true(worst <= QUADRANT_BOUND);
+            free(vm);
+            blend_plan_free(&p);
+        }
 }
 
 static void test_octant_method_stays_within_two_levels_of_radial(void **state)
@@ -559,7 +574,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_concentric_circles_match_exact_intersections),
         cmocka_unit_test(test_quadrant_method_is_mirror_symmetric_and_bounded),
-        cmocka_unit_test(test_quadrant_method_off_centre_stays_within_its_bound),
+        cmocka_unit_test(test_quadrant_method_stays_within_its_bound_wherever_the_points_lie),
         cmocka_unit_test(test_octant_method_stays_within_two_levels_of_radial),
         cmocka_unit_test(test_normal_method_stays_within_one_level_of_radial),
         cmocka_unit_test(test_stats_eval_px_counts_the_band_only),
