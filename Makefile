@@ -3,6 +3,8 @@
 #   make check      build and run every test (SAN=1: ASan + UBSan; VALGRIND=1)
 #   make demo       render fixtures/dome-2e6.scene into out/
 #   make bench      benchmark figures;  make report: error against run time
+#   make mutate     plant the bugs of mk/mutations.txt one at a time; each
+#                   must be caught (MUTATE_ALL=1: every test per mutant)
 #   make install PREFIX=/usr/local DESTDIR=
 VERSION := 0.1.0
 PREFIX  ?= /usr/local
@@ -42,7 +44,7 @@ TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_HELPER_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(wildcard tests/support/*.c))
 
-.PHONY: all check demo bench report install clean
+.PHONY: all check demo bench report mutate install clean
 all: $(BUILD)/domeblend $(BUILD)/libdomeblend.a
 
 $(BUILD)/obj/sim/%.o: CFLAGS += $(PNG_CFLAGS)
@@ -62,6 +64,10 @@ $(BUILD)/domeblend: $(BUILD)/obj/sim/main.o $(BUILD)/libdomeblend.a
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_HELPER_OBJ) $(BUILD)/libdomeblend.a
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(TEST_LDFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(PNG_LIBS) $(LDLIBS)
+
+# Test objects are kept (as intermediates make would delete them and
+# compile them again whenever a test is relinked).
+.SECONDARY: $(TEST_SRC:tests/%.c=$(BUILD)/obj/tests/%.o) $(TEST_HELPER_OBJ)
 
 # The atomic writer's failures, injected by wrapping the calls at link time
 # in this one test binary (tests/test_atomic_faults.c): no hook in sim/.
@@ -100,6 +106,11 @@ bench: $(BUILD)/domeblend
 report: $(BUILD)/domeblend
 	@sh mk/deps.sh gnuplot
 	$(BUILD)/domeblend report -o out/report
+
+# Not part of check: a scratch copy per run, one rebuild per mutant.
+MUTATIONS ?= mk/mutations.txt
+mutate:
+	sh mk/mutate.sh $(MUTATIONS)
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
