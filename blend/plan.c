@@ -272,8 +272,8 @@ static void region_prepare(region_ctx *r, const blend_region *g,
      * the last column (lines that cross only the outer boundary). */
     double xl, xd, yd, yl = blend_loop_low(in, n, r->reach, &xl);
     /* The band is lowest where the inner boundary is, on its arcs: an arc
-     * can dip below the polygon's lowest point (docs: "the inner arc
-     * below the inner polygon"). */
+     * can dip below the polygon's lowest point (docs/algorithm.md section
+     * 5, "below the inner polygon"). */
     r->has_dip = blend_loop_dip(in, n, r->reach, yl, &r->dip_k, &r->dip_c, &xd, &yd);
     if (r->has_dip)
         xl = xd;
@@ -455,8 +455,8 @@ static double arc_cross(const blend_pt *p, int n, int k, double yj,
 /* A line that crosses no inner chord within reach, below the inner
  * polygon, can still cross the inner boundary: an arc bulges below its
  * chord, by the loop's lowest point or where the split column cuts an arc
- * whose lower end lies past it (an origin off the loops' centre; docs:
- * "the inner arc below the inner polygon"). Where the line meets the
+ * whose lower end lies past it (an origin off the loops' centre;
+ * docs/algorithm.md section 5, "below the inner polygon"). Where the line meets the
  * local circle of the arc that dips lowest within reach and within the
  * arc's span, its left root is X_I: where the line enters the inner loop,
  * the root the crossed lines above take too. Returns 1 with *xi; 0 when
