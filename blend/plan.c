@@ -456,11 +456,12 @@ static double arc_cross(const blend_pt *p, int n, int k, double yj,
  * polygon, can still cross the inner boundary: an arc bulges below its
  * chord, by the loop's lowest point or where the split column cuts an arc
  * whose lower end lies past it (an origin off the loops' centre;
- * docs/algorithm.md section 5, "below the inner polygon"). Where the line meets the
- * local circle of the arc that dips lowest within reach and within the
- * arc's span, its left root is X_I: where the line enters the inner loop,
- * the root the crossed lines above take too. Returns 1 with *xi; 0 when
- * the line meets no inner boundary here. */
+ * docs/algorithm.md section 5, "below the inner polygon"). Where the line
+ * meets the local circle of the arc that dips lowest within reach and
+ * within the arc's span, its left root is X_I: where the line enters the
+ * inner loop, the root the crossed lines above take too (thesis "The
+ * Average Circle"). Returns 1 with *xi; 0 when the line meets no inner
+ * boundary here. */
 static int line_inner_circle(const region_ctx *r, double yj, double *xi)
 {
     const blend_circle *c = &r->dip_c;
