@@ -7,6 +7,8 @@
 #                   VALGRIND=1: the end-to-end tests under valgrind)
 #   make demo       deps, then render fixtures/dome-2e6.scene into out/
 #   make bench      benchmark figures;  make report: error against run time
+#   make mutate     plant the bugs of mk/mutations.txt one at a time; each
+#                   must be caught (MUTATE_ALL=1: every test per mutant)
 #   make install PREFIX=/usr/local DESTDIR=
 # A user's CFLAGS are added to the build's flags, never replace them.
 VERSION := 0.1.0
@@ -54,7 +56,7 @@ ALL_OBJ  := $(CORE_OBJ) $(SIM_OBJ) $(BUILD)/obj/sim/cli/main.o $(TEST_HELPER_OBJ
 # Objects are kept (a second `make check` compiles nothing).
 .SECONDARY: $(ALL_OBJ)
 
-.PHONY: all deps check check-run demo demo-run bench report install clean
+.PHONY: all deps check check-run demo demo-run bench report mutate install clean
 all: $(BUILD)/domeblend $(CORE_LIB)
 
 deps:
@@ -80,10 +82,14 @@ $(BUILD)/domeblend: $(BUILD)/obj/sim/cli/main.o $(SIM_LIB) $(CORE_LIB)
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(TEST_HELPER_OBJ) $(SIM_LIB) $(CORE_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(DB_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(SIM_LIBS) $(LDLIBS)
+	$(CC) $(DB_CFLAGS) $(CFLAGS) $(LDFLAGS) $(TEST_LDFLAGS) -o $@ $^ $(CMOCKA_LIBS) $(SIM_LIBS) $(LDLIBS)
 
 # Tests that build PNG files byte by byte use zlib directly.
 $(BUILD)/tests/test_outputs: LDLIBS += -lz
+
+# The atomic writer's failures, injected by wrapping the calls at link time
+# in this one test binary (tests/test_atomic_faults.c): no hook in sim/.
+$(BUILD)/tests/test_atomic_faults: TEST_LDFLAGS = -Wl,--wrap=fsync,--wrap=fclose,--wrap=rename
 
 # Every test binary runs from the top folder; the CLI tests find the binary
 # through DOMEBLEND. One line per binary, then a closing count.
@@ -98,10 +104,15 @@ check: deps
 	@$(MAKE) --no-print-directory check-run
 check-run: $(TEST_BIN) $(BUILD)/domeblend
 	@if [ "$(VALGRIND)" = 1 ]; then sh mk/deps.sh valgrind || exit 1; fi; \
-	pass=0; fail=0; \
+	pass=0; fail=0; skipped=0; \
 	for t in $(CHECK_BIN); do \
 	    if DOMEBLEND=$(BUILD)/domeblend DOMEBLEND_VALGRIND="$(VALGRIND)" $$t > $$t.log 2>&1; then \
-	        pass=$$((pass+1)); echo "PASS $$t"; \
+	        pass=$$((pass+1)); \
+	        sk=$$(sed -n 's/^\[  SKIPPED \] \([A-Za-z0-9_]*\)$$/\1/p' $$t.log | sort -u); \
+	        if [ -n "$$sk" ]; then \
+	            skipped=$$((skipped+$$(echo "$$sk" | wc -l))); \
+	            echo "PASS $$t (skipped: $$(echo $$sk))"; \
+	        else echo "PASS $$t"; fi; \
 	    else fail=$$((fail+1)); echo "FAIL $$t"; cat $$t.log; fi; \
 	done; \
 	for t in $(CHECK_SH); do \
@@ -110,7 +121,7 @@ check-run: $(TEST_BIN) $(BUILD)/domeblend
 	        pass=$$((pass+1)); echo "PASS $$t"; \
 	    else fail=$$((fail+1)); echo "FAIL $$t"; cat $$log; fi; \
 	done; \
-	echo "$$pass passed, $$fail failed"; [ $$fail = 0 ]
+	echo "$$pass passed, $$fail failed, $$skipped skipped"; [ $$fail = 0 ]
 
 # The thesis' method as the scene asks, then the normal method beside it.
 demo: deps
@@ -126,6 +137,11 @@ bench: $(BUILD)/domeblend
 report: $(BUILD)/domeblend
 	@sh mk/deps.sh gnuplot
 	$(BUILD)/domeblend report -o out/report
+
+# Not part of check: a scratch copy per run, one rebuild per mutant.
+MUTATIONS ?= mk/mutations.txt
+mutate:
+	sh mk/mutate.sh $(MUTATIONS)
 
 # The installed library is the blend stack alone: no libpng, no simulator.
 CORE_HDR := base/status.h base/names.h blend/blend.h blend/scene.h hw/isa.h hw/gc.h hw/vmb.h hw/trace.h \

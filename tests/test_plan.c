@@ -47,12 +47,44 @@ static uint8_t *render_circles(circles *c, blend_method m, blend_plan *p)
     return vm;
 }
 
-/* Radial position of a pixel centre in the band: 0 outer, 1 inner. */
-static double radial_t(int i, int j)
+/* Radial position of a pixel centre in the band of the circles about
+ * (xc, yc): 0 outer, 1 inner. */
+static double radial_t_about(int i, int j, double xc, double yc)
 {
-    double d = hypot(i + 0.5 - 256, j + 0.5 - 256), t = (RO - d) / (RO - RI);
+    double d = hypot(i + 0.5 - xc, j + 0.5 - yc), t = (RO - d) / (RO - RI);
     return t < 0 ? 0 : t > 1 ? 1 : t;
 }
+
+static double radial_t(int i, int j)
+{
+    return radial_t_about(i, j, 256, 256);
+}
+
+/* The worst |K - 255 t| over the raster against the radial position about
+ * (xc, yc); every pixel clearly outside the outer circle must be 0 and
+ * clearly inside the inner one 255. */
+static double radial_worst(const uint8_t *vm, double xc, double yc)
+{
+    double worst = 0;
+    for (int j = 0; j < W; j++)
+        for (int i = 0; i < W; i++) {
+            uint8_t v = vm[j * W + i];
+            double d = hypot(i + 0.5 - xc, j + 0.5 - yc);
+            if (d > RO + 0.5)
+                assert_int_equal(v, 0);
+            if (d < RI - 0.5)
+                assert_int_equal(v, 255);
+            worst = fmax(worst, fabs(v - 255 * radial_t_about(i, j, xc, yc)));
+        }
+    return worst;
+}
+
+/* The quadrant method's own bound (docs/results.md, "Where quadrant is
+ * wrong"): eq. (3) is linear along the line, the radial position is not;
+ * on the line tangent to the inner circle a pixel half way across has
+ * D = 0.5 at radial position 0.75, so 0.25 Kmax, plus one level for the
+ * 8-bit rounding and the 1/1024 px quantisation of the points. */
+#define QUADRANT_BOUND (0.25 * 255 + 1.0)
 
 static void test_concentric_circles_match_exact_intersections(void **state)
 {
@@ -97,20 +129,16 @@ static void check_symmetric_and_bounded(blend_method m, double max_radial_err)
     blend_plan p;
     uint8_t *vm = render_circles(&c, m, &p);
     assert_int_equal(bt_plan_check(&p), 0);
-    double worst = 0;
     for (int j = 0; j < W; j++)
         for (int i = 0; i < W; i++) {
-            uint8_t v = vm[j * W + i];
             /* exact 4-fold mirror symmetry: centre on a pixel corner */
-            assert_int_equal(v, vm[j * W + (W - 1 - i)]);
-            assert_int_equal(v, vm[(W - 1 - j) * W + i]);
-            double d = hypot(i + 0.5 - 256, j + 0.5 - 256);
-            if (d > RO + 0.5)
-                assert_int_equal(v, 0);
-            if (d < RI - 0.5)
-                assert_int_equal(v, 255);
-            worst = fmax(worst, fabs(v - 255 * radial_t(i, j)));
+            assert_int_equal(vm[j * W + i], vm[j * W + (W - 1 - i)]);
+            assert_int_equal(vm[j * W + i], vm[(W - 1 - j) * W + i]);
         }
+    double worst = radial_worst(vm, 256, 256);
+    print_message("%s: max radial error %.2f levels (bound %.2f)\n",
+                  m == BLEND_QUADRANT ? "quadrant" : m == BLEND_OCTANT ? "octant" : "normal",
+                  worst, max_radial_err);
     assert_true(worst <= max_radial_err);
     free(vm);
     blend_plan_free(&p);
@@ -120,8 +148,55 @@ static void test_quadrant_method_is_mirror_symmetric_and_bounded(void **state)
 {
     (void)state;
     /* The thesis' quadrant method is poor where the band runs along the
-     * lines (by the centre column): radial error only bounded by Kmax. */
-    check_symmetric_and_bounded(BLEND_QUADRANT, 255);
+     * lines (by the centre column), but within its tangent-line bound. */
+    check_symmetric_and_bounded(BLEND_QUADRANT, QUADRANT_BOUND);
+}
+
+/* n points on the circle (xc, yc, r) from azimuth phase in equal steps,
+ * quantised like bt_circle (no mirror symmetry asked for). */
+static void ring(blend_pt *p, int n, double xc, double yc, double r, double phase)
+{
+    for (int k = 0; k < n; k++) {
+        double a = (phase + 360.0 * k / n) * M_PI / 180;
+        p[k] = (blend_pt){bt_quant(xc + r * cos(a)), bt_quant(yc + r * sin(a))};
+    }
+}
+
+static void test_quadrant_method_stays_within_its_bound_wherever_the_points_lie(void **state)
+{
+    (void)state;
+    /* The same circles with 12 points (30 degrees apart: each arc bulges
+     * 6.5 px below its chord), starting at three azimuths, about the
+     * quadrant origin (256, 256) and about centres a few pixels off it in
+     * each direction. The inner boundary's lowest point then lies between
+     * two points, or past a split column from the inner loop's lowest
+     * point; the lines that cross the inner arc but none of its chords
+     * inside the quadrant must still end their ramp on the arc, and the
+     * lines below it ramp through the arc's lowest point
+     * (docs/algorithm.md section 5, "below the inner polygon"): pixels
+     * inside the inner circle display, and the error stays within the
+     * bound of the centred circles. */
+    static const double off[][2] = {{0, 0}, {6, 0}, {-6, -6}, {6, -3}, {-9, 4}, {10, 10}};
+    static const double phase[] = {0, 7, 15};
+    for (size_t f = 0; f < sizeof phase / sizeof phase[0]; f++)
+        for (size_t k = 0; k < sizeof off / sizeof off[0]; k++) {
+            double xc = 256 + off[k][0], yc = 256 + off[k][1];
+            blend_pt in[12], out[12];
+            ring(in, 12, xc, yc, RI, phase[f]);
+            ring(out, 12, xc, yc, RO, phase[f]);
+            blend_channel ch = bt_channel(W, W, 256, 256, 12, in, out);
+            blend_plan p;
+            blend_plan_init(&p);
+            uint8_t *vm = bt_render(&ch, &p);
+            assert_non_null(vm);
+            assert_int_equal(bt_plan_check(&p), 0);
+            double worst = radial_worst(vm, xc, yc);
+            print_message("points from %g deg, circles about (%g, %g): max radial error %.2f levels\n",
+                          phase[f], xc, yc, worst);
+            assert_true(worst <= QUADRANT_BOUND);
+            free(vm);
+            blend_plan_free(&p);
+        }
 }
 
 static void test_octant_method_stays_within_two_levels_of_radial(void **state)
@@ -161,6 +236,85 @@ static void test_stats_eval_px_counts_the_band_only(void **state)
     assert_int_equal(p.stats.loops_swapped, 0);
     assert_true(p.stats.xmid_lines > 0);
     free(vm);
+    blend_plan_free(&p);
+}
+
+/* The lines on which the thesis' cases 2 and 3 arise ("Crossing Blending
+ * Regions", eq. (2)), counted from the geometry alone: on exact circles
+ * X_O and X_I are the circles' crossings, and a line has a knot where it
+ * crosses a separating segment O*_m I*_m strictly (case 2: Y*_O > Yj >
+ * Y*_I, case 3: Y*_O < Yj < Y*_I) strictly between X_O and X_I. Each end
+ * gets a margin for the points' 1/1024 px quantisation (steep near a
+ * tangent line); a line counts in must when a knot lies inside by the
+ * margin, in may (and may2 / may3 by the knot's case) when within it. */
+typedef struct {
+    int must, may, may2, may3;
+} knot_lines;
+
+static double crossing_margin(double r, double dy)
+{
+    return 0.02 + 0.002 * r / sqrt(r * r - dy * dy);
+}
+
+static knot_lines count_knot_lines(const blend_plan *p, const blend_pt *in,
+                                   const blend_pt *out, int n, double xc0, double yc0)
+{
+    knot_lines k = {0};
+    for (int g = 0; g < p->nregions; g++) {
+        const blend_region *rg = &p->region[g];
+        blend_pt c = blend_to_standard(rg, W, W, (blend_pt){xc0, yc0});
+        for (int32_t ys = 0; ys < rg->nlines; ys++) {
+            double yj = ys + 0.5, dy = c.y - yj;
+            if (!(dy > 0 && dy < RI - 0.01))
+                continue;
+            double xo = c.x - sqrt(RO * RO - dy * dy), xi = c.x - sqrt(RI * RI - dy * dy);
+            double mo = crossing_margin(RO, dy), mi = crossing_margin(RI, dy);
+            int must = 0, may2 = 0, may3 = 0;
+            for (int m = 0; m < n; m++) {
+                blend_pt o = blend_to_standard(rg, W, W, out[m]);
+                blend_pt i = blend_to_standard(rg, W, W, in[m]);
+                int kase = o.y > yj && yj > i.y ? 2 : o.y < yj && yj < i.y ? 3 : 0;
+                if (!kase)
+                    continue;
+                double xm = o.x + (yj - o.y) * (o.x - i.x) / (o.y - i.y);
+                if (!(xm > xo - mo && xm < xi + mi))
+                    continue;
+                must |= xm > xo + mo && xm < xi - mi;
+                may2 |= kase == 2;
+                may3 |= kase == 3;
+            }
+            k.must += must;
+            k.may += may2 | may3;
+            k.may2 += may2;
+            k.may3 += may3;
+        }
+    }
+    return k;
+}
+
+static void test_xmid_lines_are_the_lines_crossing_a_separating_segment(void **state)
+{
+    (void)state;
+    /* The circles with the inner points turned 4 degrees on: the
+     * separating segments slant, some up (case 2), some down (case 3). */
+    blend_pt in[N], out[N];
+    bt_circle(out, N, 256, 256, RO);
+    for (int m = 0; m < N; m++) {
+        double a = (10.0 * m + 4.0) * M_PI / 180;
+        in[m] = (blend_pt){bt_quant(256 + RI * cos(a)), bt_quant(256 + RI * sin(a))};
+    }
+    blend_channel ch = bt_channel(W, W, 256, 256, N, in, out);
+    blend_plan p;
+    blend_plan_init(&p);
+    assert_int_equal(blend_plan_build(&ch, &p, NULL), 0);
+    assert_int_equal(bt_plan_check(&p), 0);
+    knot_lines k = count_knot_lines(&p, in, out, N, 256, 256);
+    print_message("xmid_lines %llu: geometry must %d, may %d (case 2 on %d, case 3 on %d)\n",
+                  (unsigned long long)p.stats.xmid_lines, k.must, k.may, k.may2, k.may3);
+    /* the geometry needs both cases: without either, fewer lines than must */
+    assert_true(k.may2 < k.must && k.may3 < k.must);
+    assert_true(p.stats.xmid_lines >= (uint64_t)k.must);
+    assert_true(p.stats.xmid_lines <= (uint64_t)k.may);
     blend_plan_free(&p);
 }
 
@@ -420,9 +574,11 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_concentric_circles_match_exact_intersections),
         cmocka_unit_test(test_quadrant_method_is_mirror_symmetric_and_bounded),
+        cmocka_unit_test(test_quadrant_method_stays_within_its_bound_wherever_the_points_lie),
         cmocka_unit_test(test_octant_method_stays_within_two_levels_of_radial),
         cmocka_unit_test(test_normal_method_stays_within_one_level_of_radial),
         cmocka_unit_test(test_stats_eval_px_counts_the_band_only),
+        cmocka_unit_test(test_xmid_lines_are_the_lines_crossing_a_separating_segment),
         cmocka_unit_test(test_masked_lines_cost_one_run),
         cmocka_unit_test(test_missed_quadrant_costs_one_run_per_line),
         cmocka_unit_test(test_band_lowest_off_the_centre_column_is_not_masked),
