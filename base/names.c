@@ -34,3 +34,14 @@ char *db_names_join(const char *const *names, const char *sep, const char *last,
     }
     return buf;
 }
+
+int db_names_fold_equal(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++) {
+        char x = (*a >= 'A' && *a <= 'Z') ? (char)(*a + 32) : *a;
+        char y = (*b >= 'A' && *b <= 'Z') ? (char)(*b + 32) : *b;
+        if (x != y)
+            return 0;
+    }
+    return *a == *b;
+}

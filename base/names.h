@@ -22,4 +22,8 @@ int db_name_find(const char *const *names, const char *name);
 char *db_names_join(const char *const *names, const char *sep, const char *last, char *buf,
                     size_t cap);
 
+/* 1 when a and b are the same name but for the case of ASCII letters:
+ * names that would collide as files on a case-folding file system. */
+int db_names_fold_equal(const char *a, const char *b);
+
 #endif

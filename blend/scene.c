@@ -333,17 +333,6 @@ static int name_char_ok(char c)
            (c >= '0' && c <= '9') || c == '_' || c == '-';
 }
 
-static int same_name(const char *a, const char *b)
-{
-    for (; *a && *b; a++, b++) {
-        char x = (*a >= 'A' && *a <= 'Z') ? (char)(*a + 32) : *a;
-        char y = (*b >= 'A' && *b <= 'Z') ? (char)(*b + 32) : *b;
-        if (x != y)
-            return 0;
-    }
-    return *a == *b;
-}
-
 static int check_name(parser *p, const char *name)
 {
     /* "render" writes DIR/NAME.png beside DIR/dome.png and DIR/seam.png,
@@ -359,12 +348,12 @@ static int check_name(parser *p, const char *name)
         if (!name_char_ok(name[i]))
             return fail(p, "channel", "NAME", "'%s' may hold only A-Z a-z 0-9 _ -", q);
     for (size_t i = 0; i < sizeof reserved / sizeof reserved[0]; i++)
-        if (same_name(name, reserved[i]))
+        if (db_names_fold_equal(name, reserved[i]))
             return fail(p, "channel", "NAME", "'%s' is reserved (render writes %s.png)",
                         q, reserved[i]);
     const scene *s = p->s;
     for (int c = 0; c < s->nch; c++)
-        if (same_name(name, s->ch[c].name))
+        if (db_names_fold_equal(name, s->ch[c].name))
             return fail(p, "channel", "NAME", "'%s' is already channel %d (line %d)",
                         q, c + 1, s->ch[c].line);
     return 0;

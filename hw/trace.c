@@ -102,7 +102,7 @@ void trace_writer_error(void *ctx, const gc_error_info *e)
 typedef struct {
     FILE *f;
     long lineno;
-    char buf[TRACE_LINE_MAX + 1];
+    char buf[TRACE_LINE_MAX + 2];   /* the line, a CR the LF follows, NUL */
     char *tok[TRACE_MAX_TOK];
     int ntok;
     const trace_replay *r;              /* the boards being replayed into */
@@ -135,7 +135,9 @@ static db_status trace_read_line(trace_reader *rd, int *got, db_error *err)
             break;
         if (c == '\0')
             return TRACE_BAD(err, rd->lineno + 1, "NUL byte in line");
-        if (n == TRACE_LINE_MAX)
+        /* The CR of a CRLF is not a character of the line (it is dropped
+         * below), so a full line may still be followed by one. */
+        if (n >= TRACE_LINE_MAX && !(n == TRACE_LINE_MAX && c == '\r'))
             return TRACE_BAD(err, rd->lineno + 1, "line longer than %d characters", TRACE_LINE_MAX);
         rd->buf[n++] = (char)c;
     }

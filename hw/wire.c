@@ -12,6 +12,8 @@
  */
 #include "hw/wire.h"
 
+#include "base/names.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <netdb.h>
@@ -182,6 +184,12 @@ db_status wire_check_boards(const wire_board *b, int n, db_error *err)
         for (int j = 0; j < i; j++) {
             if (strcmp(b[i].name, b[j].name) == 0)
                 return db_fail(err, DB_ERR_INPUT, 0, NULL, "board %s declared twice", b[i].name);
+            /* Each board becomes NAME.png: names that differ only in case
+             * collide on a case-folding file system. */
+            if (db_names_fold_equal(b[i].name, b[j].name))
+                return db_fail(err, DB_ERR_INPUT, 0, NULL,
+                               "board %s and board %s differ only in case", b[j].name,
+                               b[i].name);
             if (b[i].base < b[j].base + GC_PORT_COUNT && b[j].base < b[i].base + GC_PORT_COUNT)
                 return db_fail(err, DB_ERR_INPUT, 0, NULL, "board %s overlaps board %s",
                                b[i].name, b[j].name);

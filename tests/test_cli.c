@@ -799,7 +799,10 @@ static void test_replay_explains_invalid_accesses_on_stderr(void **state)
     for (int ln = 8; ln <= 16; ln++)
         n += (size_t)snprintf(want + n, sizeof want - n,
                               "domeblend: %s:%d: board A: write to read-only ID\n", trace, ln);
-    snprintf(want + n, sizeof want - n, "domeblend: %s: 2 more invalid access(es) not shown\n",
+    n += (size_t)snprintf(want + n, sizeof want - n,
+                          "domeblend: %s: 2 more invalid access(es) not shown\n", trace);
+    snprintf(want + n, sizeof want - n,
+             "domeblend: warning: %s: 12 invalid access(es) (errors= on the board lines)\n",
              trace);
     assert_string_equal(r.err, want);
     cli_result_free(&r);

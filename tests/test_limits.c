@@ -700,6 +700,13 @@ static const error_case error_cases[] = {
      "domeblend: warning: FILE: 1 read(s) differ from the model, the first at line 3"},
     {"trace", T_HEAD "w 0x0300 0x40\nw 0x0304 0x07\n", MK_TEXT, 0, 0, REPLAY, 0,
      "domeblend: FILE:4: board A: DATA write: X 64 past the raster (W 64)"},
+    {"trace", T_HEAD "w 0x0300 0x40\nw 0x0304 0x07\n", MK_TEXT, 0, 0,
+     {"replay", "FILE", "-o", "OUT", "--strict"}, 1,
+     "domeblend: warning: FILE: 1 invalid access(es) (errors= on the board lines)"},
+    {"trace", T_HEAD "r 0x030E 0x00\n", MK_TEXT, 0, 0, {"replay", "FILE", "-o", "OUT", "--strict"},
+     1, "domeblend: warning: FILE: 1 read(s) differ from the model, the first at line 3"},
+    {"trace", T_HEAD "board a 0x310 64 64\n", MK_TEXT, 0, 0, REPLAY, 2,
+     "domeblend: FILE:3: board A and board a differ only in case"},
     {"trace", "domeblend-trace 1\nboard A 0x300 16384 16384\nboard B 0x310 16384 16384\n", MK_TEXT, 0,
      RUN_NO_MEMORY, REPLAY, 3, "domeblend: FILE:2: board A: out of memory for 16384x16384 video memory"},
     /* png */
@@ -771,6 +778,15 @@ static const error_case error_cases[] = {
     {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "-o", "OUT", "--trace", "/dev/full"}, 3,
      "domeblend: /dev/full: not a regular file"},
     {"cli", NULL, 0, 0, RUN_STDOUT_FULL, {"--version"}, 3, "domeblend: stdout: No space left on device"},
+    {"cli", NULL, 0, 0, RUN_STDOUT_FULL, {"gen", "--raster", "64"}, 3,
+     "domeblend: gen: stdout: No space left on device"},
+    {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "-o", ""}, 2,
+     "domeblend: render: -o: an empty value"},
+    {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "-o", "OUT", "--trace", ""}, 2,
+     "domeblend: render: --trace: an empty value"},
+    {"cli", NULL, 0, 0, 0, {"render", ""}, 2, "domeblend: render: SCENE: an empty argument"},
+    {"cli", NULL, 0, 0, 0, {"render", "no\nsuch"}, 2,
+     "domeblend: no?such: No such file or directory"},
     {"cli", NULL, MK_SCENE4096, 0, RUN_NO_MEMORY, RENDER, 3, "out of memory"},
 };
 #define N_CASES (sizeof error_cases / sizeof error_cases[0])
@@ -934,8 +950,9 @@ static void run_case(const error_case *c, int index)
     if (r.status != c->status || !strstr(r.err, want))
         fail_msg("%s case %d (%s): exit %d, want %d with\n  %s\nstderr:\n%s", c->cls, index,
                  c->args[0] ? c->args[0] : "", r.status, c->status, want, r.err);
-    /* A refused command leaves no output behind (a folder at most). */
-    if (c->status != 0)
+    /* A refused command leaves no output behind (a folder at most); exit 1
+     * is a finding (diff, replay --strict), its outputs are whole. */
+    if (c->status >= 2)
         assert_true(count_in(out, ".png") <= 0);
     cli_result_free(&r);
     tmpdir_remove(&t);

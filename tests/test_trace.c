@@ -555,6 +555,7 @@ static const struct {
     {"domeblend-trace 1\n", 1, "no board declared"},
     {"domeblend-trace 1\nw 0x0300 0x00\n", 2, "no board declared"},
     {HEAD "x 0x0300 0x00\n", 3, "expected 'board', 'w' or 'r'"},
+    {HEAD "board a 0x310 8 8\n", 3, "board A and board a differ only in case"},
     {HEAD "w 0x0300 0x00\nW 0x0300 0x00\n", 4, "expected 'w' or 'r'"},
     {HEAD "w 0x0300 0x00\nboard B 0x310 8 8\n", 4, "board line after the first access"},
     {HEAD "w 0x12345 0x00\n", 3, "port 0x12345 out of range"},
@@ -631,6 +632,15 @@ static void test_replay_rejects_lines_longer_than_255(void **state)
     assert_int_equal(replay_text(text, r, &e), DB_OK);
     assert_int_equal(r->accesses, 1);
     trace_replay_free(r);
+    /* The same line ending in CRLF: the CR is not a character of the line. */
+    snprintf(text, sizeof text, HEAD "#%.254s\r\nw 0x0300 0x01\r\n", pad);
+    assert_int_equal(replay_text(text, r, &e), DB_OK);
+    assert_int_equal(r->accesses, 1);
+    trace_replay_free(r);
+    /* 255 characters, then a CR that no LF follows: 256. */
+    snprintf(text, sizeof text, HEAD "#%.254s\rw 0x0300 0x01\n", pad);
+    assert_int_equal(replay_text(text, r, &e), DB_ERR_INPUT);
+    assert_int_equal(e.line, 3);
     /* Line 3: 256 characters. */
     snprintf(text, sizeof text, HEAD "#%.255s\nw 0x0300 0x01\n", pad);
     assert_int_equal(replay_text(text, r, &e), DB_ERR_INPUT);

@@ -15,12 +15,17 @@
 
 void cli_error(const char *fmt, ...)
 {
+    /* One line, whatever a file name holds: control bytes (a newline in a
+     * name) are shown as '?' (docs/cli.md, "Messages"). */
+    char msg[2048];
     va_list ap;
     va_start(ap, fmt);
-    fputs("domeblend: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    for (unsigned char *c = (unsigned char *)msg; *c; c++)
+        if (*c < 0x20 || *c == 0x7F)
+            *c = '?';
+    fprintf(stderr, "domeblend: %s\n", msg);
 }
 
 const char *cli_errno_text(int e)
@@ -54,7 +59,11 @@ int cli_load_scene(const char *path, scene *s, dome_optics *o)
     size_t len;
     if (file_read_all(path, SCENE_FILE_MAX, &text, &len) != 0) {
         int e = errno;
-        cli_error("%s: %s", path, cli_errno_text(e));
+        if (e == EFBIG)
+            cli_error("%s: larger than the %u MiB a scene may have", path,
+                      (unsigned)(SCENE_FILE_MAX >> 20));
+        else
+            cli_error("%s: %s", path, cli_errno_text(e));
         return e == ENOENT || e == EFBIG || e == EISDIR ? CLI_EXIT_BAD_INPUT : CLI_EXIT_IO;
     }
     db_error err;

@@ -32,6 +32,7 @@
 
 typedef struct {
     const char *trace, *dir;
+    int strict;             /* --strict */
 } replay_args;
 
 static const opts_opt replay_opts_table[] = {
@@ -39,6 +40,8 @@ static const opts_opt replay_opts_table[] = {
     {OPTS_STRING_OPT("-o", "DIR", replay_args, dir,
                      "output folder, created if missing (default out)"),
      .needs = "a folder"},
+    {OPTS_FLAG_OPT("--strict", replay_args, strict,
+                   "exit 1 on any invalid access or read mismatch (for a bring-up CI)")},
 };
 
 const opts_spec cmd_replay_spec = OPTS_SPEC(
@@ -167,6 +170,15 @@ int cmd_replay(int argc, char **argv)
     if (rc == CLI_EXIT_OK && r.read_mismatches > 0)
         cli_error("warning: %s: %llu read(s) differ from the model, the first at line %ld",
                   trace, (unsigned long long)r.read_mismatches, r.first_mismatch_line);
+    unsigned long long errors = 0;
+    for (int i = 0; i < r.nboards; i++)
+        errors += r.gc[i].stats.errors;
+    if (rc == CLI_EXIT_OK && errors > 0)
+        cli_error("warning: %s: %llu invalid access(es) (errors= on the board lines)", trace,
+                  errors);
+    /* --strict: a trace a board must replay cleanly, as a CI gate. */
+    if (rc == CLI_EXIT_OK && a.strict && (errors > 0 || r.read_mismatches > 0))
+        rc = CLI_EXIT_DIFFERENT;
     trace_replay_free(&r);
     return rc;
 }

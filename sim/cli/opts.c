@@ -72,6 +72,13 @@ static int parse_value(const opts_spec *spec, const opts_opt *o, const char *opt
     switch (o->kind) {
     case OPTS_ARG:
     case OPTS_STRING:
+        /* A file or folder named "" is never meant: a usage error, not an
+         * I/O error at the open. */
+        if (!*text) {
+            cli_error("%s: %s: an empty %s", cmd, opt,
+                      o->kind == OPTS_ARG ? "argument" : "value");
+            return -1;
+        }
         *(const char **)dst = text;
         return 0;
     case OPTS_FLAG:
@@ -166,7 +173,8 @@ int opts_parse(const opts_spec *spec, int argc, char **argv, void *args)
             cli_error("%s: unexpected argument '%s' (see domeblend %s --help)", cmd, s, cmd);
             return CLI_EXIT_BAD_INPUT;
         }
-        parse_value(spec, a, NULL, s, args);            /* a string: cannot fail */
+        if (parse_value(spec, a, a->metavar, s, args) != 0)  /* only "" fails */
+            return CLI_EXIT_BAD_INPUT;
         npos++;
     }
     const opts_opt *missing = positional(spec, npos);
