@@ -151,16 +151,9 @@ static void server_tcp_name(server_host *s)
 
 static db_status server_listen_tcp(server_host *s, const wire_addr *a, db_error *err)
 {
-    char port[12];
-    snprintf(port, sizeof port, "%u", a->port);
-    struct addrinfo hints, *res = NULL;
-    memset(&hints, 0, sizeof hints);
-    hints.ai_family = AF_UNSPEC;
-    hints.ai_socktype = SOCK_STREAM;
-    int rc = getaddrinfo(a->host, port, &hints, &res);
-    if (rc != 0)
-        return db_fail(err, DB_ERR_IO, 0, NULL, "cannot resolve '%s': %s", a->host,
-                       gai_strerror(rc));
+    struct addrinfo *res = NULL;
+    if (wire_resolve(a, &res, err) != DB_OK)
+        return DB_ERR_IO;
     db_status st = db_fail(err, DB_ERR_IO, 0, NULL, "cannot resolve '%s'", a->host);
     for (const struct addrinfo *ai = res; ai && s->fd < 0; ai = ai->ai_next) {
         int fd = socket(ai->ai_family, SOCK_STREAM, 0);

@@ -200,28 +200,35 @@ db_status wire_check_boards(const wire_board *b, int n, db_error *err)
 
 /* ---- protocol 1 --------------------------------------------------------- */
 
+/* A "0x" number up to max, named what ("port", "value") and shown as
+ * form ("0xPPPP") in the message. */
+static db_status wire_parse_hex_upto(const char *s, unsigned long max, const char *what,
+                                     const char *form, unsigned long *v, db_error *err)
+{
+    if (wire_parse_hex(s, v) < 0)
+        return db_fail(err, DB_ERR_INPUT, 0, NULL, "bad %s '" WIRE_TOK_SHOW "': expected %s",
+                       what, s, form);
+    if (*v > max)
+        return db_fail(err, DB_ERR_INPUT, 0, NULL, "%s " WIRE_TOK_SHOW " out of range", what, s);
+    return DB_OK;
+}
+
 db_status wire_parse_port(const char *s, uint16_t *port, db_error *err)
 {
     unsigned long v;
-    if (wire_parse_hex(s, &v) < 0)
-        return db_fail(err, DB_ERR_INPUT, 0, NULL, "bad port '" WIRE_TOK_SHOW "': expected 0xPPPP",
-                       s);
-    if (v > 0xFFFFul)
-        return db_fail(err, DB_ERR_INPUT, 0, NULL, "port " WIRE_TOK_SHOW " out of range", s);
-    *port = (uint16_t)v;
-    return DB_OK;
+    db_status st = wire_parse_hex_upto(s, 0xFFFFul, "port", "0xPPPP", &v, err);
+    if (st == DB_OK)
+        *port = (uint16_t)v;
+    return st;
 }
 
 db_status wire_parse_byte(const char *s, uint8_t *value, db_error *err)
 {
     unsigned long v;
-    if (wire_parse_hex(s, &v) < 0)
-        return db_fail(err, DB_ERR_INPUT, 0, NULL, "bad value '" WIRE_TOK_SHOW "': expected 0xVV",
-                       s);
-    if (v > 0xFFul)
-        return db_fail(err, DB_ERR_INPUT, 0, NULL, "value " WIRE_TOK_SHOW " out of range", s);
-    *value = (uint8_t)v;
-    return DB_OK;
+    db_status st = wire_parse_hex_upto(s, 0xFFul, "value", "0xVV", &v, err);
+    if (st == DB_OK)
+        *value = (uint8_t)v;
+    return st;
 }
 
 db_status wire_parse_request(char *line, wire_request *rq, db_error *err)
@@ -468,21 +475,30 @@ static db_status wire_connect_one(int family, const struct sockaddr *sa, socklen
     return DB_OK;
 }
 
+db_status wire_resolve(const wire_addr *a, struct addrinfo **res, db_error *err)
+{
+    char port[12];
+    snprintf(port, sizeof port, "%u", a->port);
+    struct addrinfo hints;
+    memset(&hints, 0, sizeof hints);
+    hints.ai_family = AF_UNSPEC;
+    hints.ai_socktype = SOCK_STREAM;
+    *res = NULL;
+    int rc = getaddrinfo(a->host, port, &hints, res);
+    if (rc != 0)
+        return db_fail(err, DB_ERR_IO, 0, NULL, "cannot resolve '%s': %s", a->host,
+                       gai_strerror(rc));
+    return DB_OK;
+}
+
 static db_status wire_connect_tcp(const wire_addr *a, double deadline, double timeout_s, int *fd,
                                   db_error *err)
 {
     if (a->port == 0)
         return db_fail(err, DB_ERR_INPUT, 0, NULL, "port 0 is not a server's port");
-    char port[12];
-    snprintf(port, sizeof port, "%u", a->port);
-    struct addrinfo hints, *res = NULL;
-    memset(&hints, 0, sizeof hints);
-    hints.ai_family = AF_UNSPEC;
-    hints.ai_socktype = SOCK_STREAM;
-    int rc = getaddrinfo(a->host, port, &hints, &res);
-    if (rc != 0)
-        return db_fail(err, DB_ERR_IO, 0, NULL, "cannot resolve '%s': %s", a->host,
-                       gai_strerror(rc));
+    struct addrinfo *res = NULL;
+    if (wire_resolve(a, &res, err) != DB_OK)
+        return DB_ERR_IO;
     db_status st = db_fail(err, DB_ERR_IO, 0, NULL, "cannot resolve '%s'", a->host);
     for (const struct addrinfo *ai = res; ai; ai = ai->ai_next) {
         st = wire_connect_one(ai->ai_family, ai->ai_addr, ai->ai_addrlen, deadline, timeout_s, fd,

@@ -126,6 +126,12 @@ db_status wire_addr_parse(const char *text, wire_addr *a, db_error *err);
  * within 5 s", "cannot resolve 'HOST': ..."). */
 db_status wire_connect(const char *text, double timeout_s, int *fd, db_error *err);
 
+/* The addresses of a tcp: address (getaddrinfo, stream sockets), for the
+ * client's connect and the server's bind alike; *res freed with
+ * freeaddrinfo. DB_OK, or DB_ERR_IO with err ("cannot resolve ..."). */
+struct addrinfo;
+db_status wire_resolve(const wire_addr *a, struct addrinfo **res, db_error *err);
+
 /* Sets TCP_NODELAY (no-op for a Unix socket) and, where MSG_NOSIGNAL is
  * missing, SO_NOSIGPIPE: a peer that is gone never raises SIGPIPE. */
 void wire_socket_options(int fd);
