@@ -347,6 +347,42 @@ static void test_manifest_lists_the_run_and_clears_stale_outputs(void **state)
     free(png);
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+#define OUTPUTS_ASAN 1
+#else
+#define OUTPUTS_ASAN 0
+#endif
+
+/* Out of memory while decoding a PNG is not the file's fault: exit 3 with
+ * "out of memory" (an 8192 x 8192 indexed PNG needs 64 MiB to decode;
+ * the child gets 40 MiB of address space). */
+static void test_png_decoding_out_of_memory_exits_3(void **state)
+{
+    const char *vg = getenv("DOMEBLEND_VALGRIND");
+    if (OUTPUTS_ASAN || (vg && strcmp(vg, "1") == 0))
+        skip();     /* RLIMIT_AS cannot be used under ASan or valgrind */
+    tmpdir *t = *state;
+    char big[600], small[600];
+    enum { N = 8192 };
+    uint8_t *idx = calloc((size_t)N * N, 1);
+    assert_non_null(idx);
+    gc_rgb pal[256] = {{0, 0, 0}};
+    tmpdir_file(t, "big.png", big, sizeof big);
+    assert_int_equal(pngio_write_indexed(big, N, N, idx, pal, NULL, NULL), DB_OK);
+    free(idx);
+    uint8_t one[4] = {0};
+    tmpdir_file(t, "small.png", small, sizeof small);
+    assert_int_equal(pngio_write_indexed(small, 2, 2, one, pal, NULL, NULL), DB_OK);
+    tmpdir_as l;
+    assert_int_equal(tmpdir_as_limit(&l, (size_t)40 << 20), 0);
+    cli_result r;
+    CLI_RUN(&r, "diff", small, big);
+    tmpdir_as_restore(&l);
+    expect_status(&r, 3);
+    cli_check_contains(r.err, "big.png: out of memory");
+    cli_result_free(&r);
+}
+
 int main(void)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, tmpdir_setup, tmpdir_teardown)
@@ -357,6 +393,7 @@ int main(void)
         T(test_input_pngs_are_refused_from_the_header),
         T(test_palette_transparency_counts_as_alpha),
         T(test_manifest_lists_the_run_and_clears_stale_outputs),
+        T(test_png_decoding_out_of_memory_exits_3),
     };
 #undef T
     return cmocka_run_group_tests(tests, NULL, NULL);
