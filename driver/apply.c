@@ -287,7 +287,11 @@ db_status drv_apply_plan(drv_board *d, const blend_plan *p, drv_poke_mode mode, 
         out->pixels_poked = d->cost.pixels_poked - before.pixels_poked;
         out->runs_written = d->cost.runs_written - before.runs_written;
         out->runs_skipped = d->cost.runs_skipped - before.runs_skipped;
-        out->isa_us = d->cost.isa_us - before.isa_us;
+        /* From this apply's own counters: the board's accumulated time may
+         * not yet count the accesses before it (open, reset, palette). */
+        gc_stats st = {.reads = out->bus_reads, .writes = out->bus_writes,
+                       .span_pixels = out->span_pixels};
+        out->isa_us = gc_modeled_us(&st, &d->timing);
     }
     return DB_OK;
 }

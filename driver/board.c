@@ -47,11 +47,14 @@ void drv_reset(drv_board *d)
     /* Power-on values are documented: registers 0, memory 0. */
     d->reg_x = d->reg_y = d->reg_xend = 0;
     memset(d->shadow, 0, (size_t)d->w * (size_t)d->h);
+    drv_update_time(d);
 }
 
 uint8_t drv_status(drv_board *d)
 {
-    return drv_in(d, GC_REG_STATUS);
+    uint8_t v = drv_in(d, GC_REG_STATUS);
+    drv_update_time(d);
+    return v;
 }
 
 uint64_t drv_verify(drv_board *d)

@@ -33,7 +33,9 @@ const char *drv_poke_name(drv_poke_mode m);
 /* The mode a name names: 0 and *m set, or -1 (nothing set). */
 int drv_poke_from_name(const char *name, drv_poke_mode *m);
 
-/* Bus cost of an apply (or of everything since drv_cost_clear). */
+/* Bus cost of an apply (or of everything since drv_cost_clear). isa_us is
+ * the modeled time of these counters (gc_modeled_us at the board's timing);
+ * every verb that reaches the board keeps a board's own cost up to date. */
 typedef struct {
     uint64_t bus_writes, bus_reads;
     uint64_t span_fills, span_pixels;   /* FILL commands and their pixels */

@@ -16,6 +16,7 @@ db_status drv_setcolreg(drv_board *d, unsigned regno, uint8_t r, uint8_t g, uint
     drv_out(d, GC_REG_PALDATA, r);
     drv_out(d, GC_REG_PALDATA, g);
     drv_out(d, GC_REG_PALDATA, b);
+    drv_update_time(d);
     return DB_OK;
 }
 
@@ -41,6 +42,7 @@ db_status drv_setcmap(drv_board *d, unsigned start, unsigned len, const uint8_t 
         drv_out(d, GC_REG_PALDATA, g[i]);
         drv_out(d, GC_REG_PALDATA, b[i]);
     }
+    drv_update_time(d);
     return DB_OK;
 }
 

@@ -654,6 +654,24 @@ static const error_case error_cases[] = {
     {"scene", HEAD "channel A\n" "boundary 0 10 10 5 5\nboundary 90 10 10 5 5\n"
      "boundary 180 10 10 5 5\nboundary 270 10 10 5 5\n", MK_TEXT, 0, 0, RENDER, 2,
      "domeblend: FILE: channel A: inner: loop collapses: fewer than 3 distinct points"},
+    /* warnings: planned, corrected or off the raster, exit 0 */
+    {"scene", HEAD "channel A\n" ROWS4, MK_TEXT, 0, 0, RENDER, 0,
+     "domeblend: warning: FILE: channel A: the quadrant origin (32.0, 32.0) lies outside the inner "
+     "boundary; planned about its centroid (15.0, 15.0) instead"},
+    {"scene", HEAD "channel A\ncenter 15 15\n" "boundary 0 5 5 10 10\nboundary 90 25 5 20 10\n"
+     "boundary 180 25 25 20 20\nboundary 270 5 25 10 20\n", MK_TEXT, 0, 0, RENDER, 0,
+     "domeblend: warning: FILE: channel A: inner and outer boundaries are swapped (the inner loop "
+     "is the larger); planned with the two exchanged"},
+    {"scene", HEAD "channel A\ncenter 60 32\n" "boundary 0 50 22 45 17\nboundary 90 70 22 75 17\n"
+     "boundary 180 70 42 75 47\nboundary 270 50 42 45 47\n", MK_TEXT, 0, 0, RENDER, 0,
+     "domeblend: warning: FILE: channel A: the band leaves the 64x64 raster: 4 of 8 boundary "
+     "points (50.0%) lie outside it, up to 11.0 px beyond its edge"},
+    {"scene", HEAD "channel A\ncenter 200 32\n" "boundary 0 190 22 185 17\n"
+     "boundary 90 210 22 215 17\nboundary 180 210 42 215 47\nboundary 270 190 42 185 47\n",
+     MK_TEXT, 0, 0, RENDER, 0,
+     "domeblend: warning: FILE: channel A: the band leaves the 64x64 raster: 8 of 8 boundary "
+     "points (100.0%) lie outside it, up to 151.0 px beyond its edge, and no pixel of the band "
+     "is on it"},
     /* trace */
     {"trace", NULL, MK_NONE, 0, 0, REPLAY, 2, "domeblend: FILE: No such file or directory"},
     {"trace", NULL, MK_DIR, 0, 0, REPLAY, 2, "domeblend: FILE: Is a directory"},
@@ -744,6 +762,12 @@ static const error_case error_cases[] = {
     {"cli", NULL, 0, 0, 0, {"diff", "--x", "a", "b"}, 2,
      "domeblend: diff: unknown option '--x' (see domeblend diff --help)"},
     {"cli", NULL, 0, 0, 0, {"replay", "t", "-o"}, 2, "domeblend: replay: -o needs a folder"},
+    {"cli", NULL, 0, 0, 0, {"gen", "--raster", "256", "--drift", "1000,0,0"}, 2,
+     "domeblend: gen: channel A: the band lies wholly off the 256x256 raster (all 72 boundary "
+     "points and every band pixel outside it): nothing to blend"},
+    {"cli", NULL, 0, 0, 0, {"gen", "--raster", "256", "--drift", "30,0,0", "-o", "OUT.scene"}, 0,
+     "domeblend: warning: gen: channel A: the band leaves the 256x256 raster: 14 of 72 boundary "
+     "points (19.4%) lie outside it, up to 24.9 px beyond its edge"},
     {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "-o", "OUT/no/such"}, 3,
      "domeblend: OUT/no/such: No such file or directory"},
     {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "-o", "FILE"}, 3, "domeblend: FILE: not a directory"},
@@ -823,7 +847,8 @@ static void make_input(const error_case *c, make_kind k, const char *path)
         return;
     case MK_SCENE:
     case MK_SCENE32:
-        snprintf(buf, sizeof buf, "domeblend-scene 1\nraster %d %d\nchannel A\n%s",
+        /* Its origin inside the loop: a scene that renders without warning. */
+        snprintf(buf, sizeof buf, "domeblend-scene 1\nraster %d %d\nchannel A\ncenter 15 15\n%s",
                  k == MK_SCENE ? 64 : 32, k == MK_SCENE ? 64 : 32, SQUARE_ROWS);
         f = fopen(path, "w");
         assert_non_null(f);

@@ -342,17 +342,171 @@ static void test_failed_render_leaves_older_outputs(void **state)
     free(after);
 }
 
-/* bench prints every figure of docs/cli.md as key=value; report writes its
- * CSV (15 rows: 3 methods x 5 geometries at one raster) and markdown. */
-static void test_bench_and_report_print_their_figures(void **state)
+/* The number after "key=" where the key begins a field: after a blank or
+ * at the start of a line (bench prints one figure per line). */
+static double field(const char *text, const char *key)
+{
+    char pat[64];
+    size_t n = (size_t)snprintf(pat, sizeof pat, "%s=", key);
+    for (const char *p = strstr(text, pat); p; p = strstr(p + 1, pat))
+        if (p == text || p[-1] == ' ' || p[-1] == '\n')
+            return strtod(p + n, NULL);
+    fail_msg("no %s in:\n%s", key, text);
+    return 0;
+}
+
+/* The line of text that begins with head (fails the test without one). */
+static char *line_of(const char *text, const char *head, char *buf, size_t cap)
+{
+    const char *p = strstr(text, head);
+    while (p && p != text && p[-1] != '\n')
+        p = strstr(p + 1, head);
+    if (!p)
+        fail_msg("no line '%s' in:\n%s", head, text);
+    size_t n = strcspn(p, "\n");
+    if (n >= cap)
+        n = cap - 1;
+    memcpy(buf, p, n);
+    buf[n] = '\0';
+    return buf;
+}
+
+/* The number in column key of the CSV row that begins with row. */
+static double csv_field(const char *csv, const char *row, const char *key)
+{
+    char head[1024], line[1024];
+    line_of(csv, "geometry,", head, sizeof head);
+    line_of(csv, row, line, sizeof line);
+    int col = 0;
+    for (char *h = strtok(head, ","); h && strcmp(h, key) != 0; h = strtok(NULL, ","))
+        col++;
+    const char *c = line;
+    for (int k = 0; k < col && c; k++)
+        c = strchr(c, ',') ? strchr(c, ',') + 1 : NULL;
+    if (!c)
+        fail_msg("no column %s in:\n%s", key, csv);
+    return strtod(c, NULL);
+}
+
+/* How often needle occurs in hay. */
+static int occurrences(const char *hay, const char *needle)
+{
+    int n = 0;
+    for (const char *p = strstr(hay, needle); p; p = strstr(p + 1, needle))
+        n++;
+    return n;
+}
+
+/* One definition per figure (docs/cli.md, "Figures"): render, bench and
+ * report, on the same geometry (gen's 2E6 dome at 128), method and poke
+ * mode, print the same plan, bus and error figures; report writes its CSV
+ * (15 rows: 3 methods x 5 geometries) and markdown, and warns about the
+ * overfill geometry once per channel. */
+static void test_render_bench_and_report_agree_on_one_geometry(void **state)
 {
     tmpdir *t = *state;
+    char scene_path[600], out[600], dir[600], csv[700], a[4096], rep[4096];
+    gen(t, "s.scene", scene_path, sizeof scene_path, NULL, NULL, NULL);
+    tmpdir_file(t, "out", out, sizeof out);
+    tmpdir_file(t, "rep", dir, sizeof dir);
+    cli_result ra, rs, b, r;
+    CLI_RUN(&ra, "render", scene_path, "-o", out, "--method", "octant", "--poke", "auto");
+    expect_status(&ra, 0);
+    assert_int_equal(ra.errlen, 0);
+    CLI_RUN(&rs, "render", scene_path, "-o", out, "--method", "octant");
+    expect_status(&rs, 0);
+    CLI_RUN(&b, "bench", "--raster", "128", "--method", "octant", "--repeat", "1");
+    expect_status(&b, 0);
+    assert_int_equal(b.errlen, 0);
+    CLI_RUN(&r, "report", "-o", dir, "--rasters", "128");
+    expect_status(&r, 0);
+    line_of(ra.out, "channel=A ", a, sizeof a);
+    line_of(r.out, "geometry=2e6 method=octant raster=128 ", rep, sizeof rep);
+    print_message("render: %s\nreport: %s\n", a, rep);
+    assert_true(field(a, "bus_writes") == field(rep, "bus_writes"));
+    assert_true(field(a, "isa_ms") == field(rep, "isa_ms"));
+    assert_true(field(a, "band_px") == field(b.out, "band_px"));
+    assert_true(field(a, "eval_px") == field(b.out, "eval_px"));
+    assert_true(field(a, "runs") == field(b.out, "runs"));
+    assert_true(field(a, "bus_writes") == field(b.out, "bus_writes_auto"));
+    assert_true(field(a, "isa_ms") == field(b.out, "isa_ms_auto"));
+    assert_true(field(rs.out, "bus_writes") == field(b.out, "bus_writes_span"));
+    assert_true(field(rs.out, "isa_ms") == field(b.out, "isa_ms_span"));
+    /* The bring-up is apart: ID read, reset, 1 + 768 palette writes. */
+    assert_true(field(a, "setup_accesses") == 771);
+    assert_true(field(b.out, "setup_accesses") == 771);
+    assert_true(fabs(field(a, "setup_isa_ms") - 0.771) < 1e-9);
+    static const char *const err_keys[] = {"max_err", "rms_err", "over1_pct"};
+    for (size_t k = 0; k < sizeof err_keys / sizeof err_keys[0]; k++)
+        assert_true(field(a, err_keys[k]) == field(rep, err_keys[k]));
+    assert_true(field(ra.out, "seam_dev_pct") == field(rep, "seam_dev_pct"));
+    cli_check_contains(r.out, "geometry=offset-tilt method=normal raster=128 ");
+    /* The overfill lens puts the band's points off the raster: said once
+     * per channel. */
+    cli_check_contains(r.err, "domeblend: warning: report: overfill: channel A: the band leaves "
+                              "the 128x128 raster: 72 of 72 boundary points (100.0%) lie "
+                              "outside it, up to ");
+    assert_int_equal(occurrences(r.err, "report: overfill: channel A: "), 1);
+    assert_int_equal(occurrences(r.err, "report: overfill: channel B: "), 1);
+    assert_int_equal(occurrences(r.err, "report: 2e6: "), 0);
+    cli_result_free(&ra);
+    cli_result_free(&rs);
+    cli_result_free(&b);
+    cli_result_free(&r);
+    snprintf(csv, sizeof csv, "%s/report.csv", dir);
+    size_t len;
+    char *text = tmpdir_slurp(csv, &len);
+    assert_non_null(text);
+    int lines = 0;
+    for (size_t i = 0; i < len; i++)
+        lines += text[i] == '\n';
+    assert_int_equal(lines, 1 + 15);
+    cli_check_contains(text, "geometry,method,raster,max_err,");
+    static const char *const csv_keys[] = {"band_px", "eval_px", "bus_writes", "isa_ms"};
+    for (size_t k = 0; k < sizeof csv_keys / sizeof csv_keys[0]; k++)
+        assert_true(csv_field(text, "2e6,octant,128,", csv_keys[k]) == field(a, csv_keys[k]));
+    free(text);
+    snprintf(csv, sizeof csv, "%s/report.md", dir);
+    text = tmpdir_slurp(csv, &len);
+    assert_non_null(text);
+    cli_check_contains(text, "#### overfill");
+    free(text);
+}
+
+/* The bundled demo scene plans without a correction and inside its
+ * rasters: no warning; the channel line names the gain placement. */
+static void test_demo_scene_renders_without_warnings(void **state)
+{
+    tmpdir *t = *state;
+    char out[600], s[600];
+    tmpdir_file(t, "out", out, sizeof out);
+    cli_result r;
+    CLI_RUN(&r, "render", "fixtures/dome-2e6.scene", "-o", out);
+    expect_status(&r, 0);
+    assert_string_equal(r.err, "");
+    cli_check_contains(r.out, "channel=A port=0x300 method=quadrant ramp=linear poke=span "
+                              "gain=memory band_px=48704 ");
+    cli_check_contains(r.out, " bus_writes=62559 ");
+    cli_check_contains(r.out, " isa_ms=162.546 setup_accesses=771 setup_isa_ms=0.771 ");
+    cli_result_free(&r);
+    gen(t, "s.scene", s, sizeof s, NULL, NULL, NULL);
+    CLI_RUN(&r, "render", s, "-o", out, "--gain", "palette", "--json");
+    expect_status(&r, 0);
+    cli_check_contains(r.out, "\"poke\":\"span\",\"gain\":\"palette\",");
+    cli_result_free(&r);
+}
+
+/* bench prints every figure of docs/cli.md as key=value. */
+static void test_bench_prints_its_figures(void **state)
+{
+    (void)state;
     cli_result r;
     CLI_RUN(&r, "bench", "--raster", "128", "--repeat", "2", "--method", "normal");
     expect_status(&r, 0);
     static const char *const keys[] = {"memset_us", "plan_us", "fill_direct_us", "fill_bus_us",
                                        "bus_writes_span", "bus_writes_auto", "bus_writes_pixel",
-                                       "isa_ms_span", "isa_ms_pixel", "reference_us"};
+                                       "isa_ms_span", "isa_ms_pixel", "setup_accesses",
+                                       "setup_isa_ms", "reference_us"};
     for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
         char pat[64];
         snprintf(pat, sizeof pat, "\n%s=", keys[k]);
@@ -364,40 +518,23 @@ static void test_bench_and_report_print_their_figures(void **state)
     expect_status(&r, 2);
     cli_check_contains(r.err, "--ramp: 'cubic' is not linear, offset, power or smooth");
     cli_result_free(&r);
-    char dir[600], csv[700];
-    tmpdir_file(t, "rep", dir, sizeof dir);
-    CLI_RUN(&r, "report", "-o", dir, "--rasters", "128");
-    expect_status(&r, 0);
-    cli_check_contains(r.out, "geometry=offset-tilt method=normal raster=128 ");
-    cli_result_free(&r);
-    snprintf(csv, sizeof csv, "%s/report.csv", dir);
-    size_t len;
-    char *text = tmpdir_slurp(csv, &len);
-    assert_non_null(text);
-    int lines = 0;
-    for (size_t i = 0; i < len; i++)
-        lines += text[i] == '\n';
-    assert_int_equal(lines, 1 + 15);
-    cli_check_contains(text, "geometry,method,raster,max_err,");
-    free(text);
-    snprintf(csv, sizeof csv, "%s/report.md", dir);
-    text = tmpdir_slurp(csv, &len);
-    assert_non_null(text);
-    cli_check_contains(text, "#### overfill");
-    free(text);
 }
 
 int main(void)
 {
+#define T(f) cmocka_unit_test_setup_teardown(f, tmpdir_setup, tmpdir_teardown)
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test_setup_teardown(test_render_pngs_hold_board_memory, tmpdir_setup, tmpdir_teardown),
-        cmocka_unit_test_setup_teardown(test_render_replay_diff_and_span_pixel_agree, tmpdir_setup, tmpdir_teardown),
-        cmocka_unit_test_setup_teardown(test_render_prints_finite_figures_and_writes_views, tmpdir_setup, tmpdir_teardown),
-        cmocka_unit_test_setup_teardown(test_stale_indicators_show_a_worse_seam, tmpdir_setup, tmpdir_teardown),
-        cmocka_unit_test_setup_teardown(test_render_from_old_scene_is_incremental, tmpdir_setup, tmpdir_teardown),
-        cmocka_unit_test_setup_teardown(test_render_errors, tmpdir_setup, tmpdir_teardown),
-        cmocka_unit_test_setup_teardown(test_failed_render_leaves_older_outputs, tmpdir_setup, tmpdir_teardown),
-        cmocka_unit_test_setup_teardown(test_bench_and_report_print_their_figures, tmpdir_setup, tmpdir_teardown),
+        T(test_render_pngs_hold_board_memory),
+        T(test_render_replay_diff_and_span_pixel_agree),
+        T(test_render_prints_finite_figures_and_writes_views),
+        T(test_stale_indicators_show_a_worse_seam),
+        T(test_render_from_old_scene_is_incremental),
+        T(test_render_errors),
+        T(test_failed_render_leaves_older_outputs),
+        T(test_bench_prints_its_figures),
+        T(test_render_bench_and_report_agree_on_one_geometry),
+        T(test_demo_scene_renders_without_warnings),
     };
+#undef T
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

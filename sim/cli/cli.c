@@ -23,6 +23,20 @@ void cli_error(const char *fmt, ...)
     va_end(ap);
 }
 
+int cli_warn_channels(const char *prefix, const scene *s, const render_figures *fig, int c0,
+                      int c1)
+{
+    int printed = 0;
+    for (int c = c0; c < c1; c++) {
+        char w[RENDER_WARN_MAX][RENDER_WARN_LEN];
+        int n = render_warnings(s, c, &fig[c], w);
+        for (int k = 0; k < n; k++)
+            cli_error("warning: %s: %s", prefix, w[k]);
+        printed += n;
+    }
+    return printed;
+}
+
 int cli_exit(db_status st)
 {
     switch (st) {

@@ -10,6 +10,7 @@
 #include "blend/scene.h"
 #include "sim/optics/optics.h"
 #include "sim/cli/opts.h"
+#include "sim/rig/render.h"
 
 enum {
     CLI_EXIT_OK = 0,
@@ -33,6 +34,12 @@ extern const opts_spec cmd_render_spec, cmd_gen_spec, cmd_replay_spec, cmd_diff_
 
 /* Prints "domeblend: " + message + newline to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* Prints the warnings of channels c0..c1-1 of a plan or blend of s
+ * (render_warnings; docs/cli.md, "Warnings") as "domeblend: warning:
+ * PREFIX: channel NAME: ...". Returns how many it printed. */
+int cli_warn_channels(const char *prefix, const scene *s, const render_figures *fig, int c0,
+                      int c1);
 
 /* The exit status of a status: the one place they are mapped
  * (docs/errors.md): DB_OK 0, DB_ERR_INPUT 2, DB_ERR_NOMEM and DB_ERR_IO 3. */

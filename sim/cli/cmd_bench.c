@@ -34,8 +34,9 @@ const opts_spec cmd_bench_spec = OPTS_SPEC(
     "bench", bench_opts_table,
     "Blends channel A of a generated 2E6 dome at N x N (default 4096) and prints key=value\n"
     "lines: memset_us plan_us fill_direct_us fill_bus_us (span path) bus_writes_span\n"
-    "bus_writes_auto bus_writes_pixel isa_ms_span isa_ms_auto isa_ms_pixel reference_us;\n"
-    "times are the median of R runs (default 7).\n");
+    "bus_writes_auto bus_writes_pixel isa_ms_span isa_ms_auto isa_ms_pixel (the apply\n"
+    "alone) setup_accesses setup_isa_ms (ID, reset, palette) reference_us; times are\n"
+    "the median of R runs (default 7).\n");
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -67,9 +68,9 @@ static db_status apply_once(render_rig *r, const scene *s, drv_poke_mode poke, r
                             db_error *err)
 {
     render_opts o = {.poke = poke};
-    /* A fresh, reset board each time: the full (non-incremental) apply. */
+    /* A freshly reset board each time: the full (non-incremental) apply from
+     * the state render's apply starts in, so that the figures are render's. */
     drv_reset(&r->drv[0]);
-    drv_cost_clear(&r->drv[0].cost);
     db_status st = render_blend(r, s, &o, 0, err);
     if (st == DB_OK)
         *f = r->fig[0];
@@ -127,6 +128,8 @@ int cmd_bench(int argc, char **argv)
         t_fill[i] = span.fill_us;
         t_bus[i] = span.bus_us;
     }
+    if (rc == CLI_EXIT_OK)
+        cli_warn_channels("bench", &one, r.fig, 0, 1);
     if (rc == CLI_EXIT_OK && (apply_once(&r, &one, DRV_POKE_AUTO, &autom, &err) != DB_OK
                           || apply_once(&r, &one, DRV_POKE_PIXEL, &pixel, &err) != DB_OK))
         rc = cli_fail("bench", &err);
@@ -156,6 +159,8 @@ int cmd_bench(int argc, char **argv)
         fig_real(&row, FIG_ISA_MS_SPAN, span.cost.isa_us / 1000.0);
         fig_real(&row, FIG_ISA_MS_AUTO, autom.cost.isa_us / 1000.0);
         fig_real(&row, FIG_ISA_MS_PIXEL, pixel.cost.isa_us / 1000.0);
+        fig_count(&row, FIG_SETUP_ACCESSES, span.setup.bus_reads + span.setup.bus_writes);
+        fig_real(&row, FIG_SETUP_ISA_MS, span.setup.isa_us / 1000.0);
         fig_real(&row, FIG_REFERENCE_US, median(t_ref, nref));
         fig_real(&row, FIG_DIRECT_OVER_MEMSET, (plan + fill) / (ms > 0 ? ms : 1));
         fig_print_kv(stdout, &row, '\n');

@@ -45,6 +45,41 @@ const opts_spec cmd_gen_spec = OPTS_SPEC(
     "azimuth on the seam, associated ones alternately at +-BAND/2.\n"
     "See docs/dome-model.md.\n");
 
+/* Plans the scene o gives, as render would, before it is written: a
+ * channel whose band lies wholly off its raster (a --drift, --radius or
+ * --offset that takes it off) is refused, exit 2, since nothing of it
+ * could blend; every other warning of render is printed (docs/cli.md,
+ * "gen"). CLI_EXIT_OK, or the exit status after a message. */
+static int check_plans(const dome_gen_opts *o)
+{
+    scene s;
+    dome_optics op;
+    db_error e;
+    if (render_gen_scene(o, &s, &op, &e) != DB_OK)
+        return cli_fail("gen", &e);
+    blend_plan p;
+    blend_plan_init(&p);
+    render_figures f[SCENE_MAX_CHANNELS];
+    memset(f, 0, sizeof f);
+    render_opts ro = {.poke = DRV_POKE_SPAN};
+    int rc = CLI_EXIT_OK;
+    for (int c = 0; c < s.nch && rc == CLI_EXIT_OK; c++) {
+        if (render_plan_channel(&s, c, &ro, &p, &f[c], &e) != DB_OK)
+            rc = cli_fail("gen", &e);
+        else if (render_band_off_raster(&f[c])) {
+            cli_error("gen: channel %s: the band lies wholly off the %dx%d raster (all %u "
+                      "boundary points and every band pixel outside it): nothing to blend",
+                      s.ch[c].name, s.w, s.h, f[c].points);
+            rc = CLI_EXIT_BAD_INPUT;
+        }
+    }
+    if (rc == CLI_EXIT_OK)
+        cli_warn_channels("gen", &s, f, 0, s.nch);
+    blend_plan_free(&p);
+    scene_free(&s);
+    return rc;
+}
+
 int cmd_gen(int argc, char **argv)
 {
     gen_args a = {.out = NULL};
@@ -59,6 +94,9 @@ int cmd_gen(int argc, char **argv)
      * the drift rotation): a usage error, before any file is touched. */
     if (dome_gen_validate(&o, &e) != DB_OK)
         return cli_fail("gen", &e);
+    rc = check_plans(&o);
+    if (rc != CLI_EXIT_OK)
+        return rc;
     if (!out)
         return dome_gen_write(&o, stdout, &e) == DB_OK ? CLI_EXIT_OK : cli_fail("gen: stdout", &e);
     atomic_file af;

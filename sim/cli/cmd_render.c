@@ -222,6 +222,7 @@ static void channel_figures(const render_args *a, const scene *s, const render_r
     fig_text(row, FIG_METHOD, scene_method_name(m));
     fig_text(row, FIG_RAMP, scene_ramp_name(s->ramp.kind));
     fig_text(row, FIG_POKE, drv_poke_name(a->o.poke));
+    fig_text(row, FIG_GAIN, render_gain_name(a->o.gain));
     render_apply_figures(f, row);
     if (ref[c].has_ref) {
         fig_real(row, FIG_MAX_ERR, ref[c].e.max_err);
@@ -329,6 +330,8 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
             rc = cli_fail(a->from, &err);
         else if (render_blend(&r, s, &o, old != NULL, &err) != DB_OK)
             rc = cli_fail(a->scene, &err);
+        else
+            cli_warn_channels(a->scene, s, r.fig, 0, s->nch);
     }
     channel_ref ref[SCENE_MAX_CHANNELS];
     int has_dome = 0;

@@ -77,9 +77,11 @@ static double time_memset(uint8_t *buf, size_t n)
     return best;
 }
 
-/* Blends s with method m and fills row; kref holds both channels' references. */
+/* Blends s with method m and fills row; kref holds both channels' references.
+ * fig gets each channel's figures (for the warnings). */
 static db_status measure(const scene *s, const dome_optics *op, blend_method m,
-                         float *const kref[2], report_row *row, db_error *err)
+                         float *const kref[2], report_row *row, render_figures *fig,
+                         db_error *err)
 {
     render_rig r;
     /* auto: the cheapest correct bus path of each method (docs/driver.md). */
@@ -87,19 +89,25 @@ static db_status measure(const scene *s, const dome_optics *op, blend_method m,
     db_status st = render_rig_open(&r, s, &o, err);
     if (st != DB_OK)
         return st;
-    /* Twice: the first grows the plan's buffers; the figures are the second's
-     * (as a driver re-blending after a drift would see them). */
-    for (int pass = 0; pass < 2 && st == DB_OK; pass++)
+    /* Twice: the first grows the plan's buffers; the times are the second's
+     * (warm, as a driver re-blending after a drift would see them). Each
+     * board is reset before it, so that its apply starts where render's
+     * does and its bus figures are render's (docs/cli.md, "Figures"). */
+    for (int pass = 0; pass < 2 && st == DB_OK; pass++) {
+        for (int c = 0; c < s->nch; c++)
+            drv_reset(&r.drv[c]);
         st = render_blend(&r, s, &o, 0, err);
+    }
     if (st != DB_OK) {
         render_rig_close(&r);
         return st;
     }
+    memcpy(fig, r.fig, (size_t)s->nch * sizeof *fig);
     size_t npx = (size_t)s->w * (size_t)s->h;
     row->memset_us = time_memset(r.direct, npx);
     row->max_err = row->rms_err = row->over1_pct = 0;
     row->plan_us = row->fill_us = row->bus_us = row->isa_ms = 0;
-    row->bus_writes = row->band_px = row->eval_px = 0;
+    uint64_t bus_writes = 0, band_px = 0, eval_px = 0;
     double sq = 0, over = 0, n = 0;
     for (int c = 0; c < s->nch && c < 2; c++) {
         dome_error e;
@@ -113,10 +121,16 @@ static db_status measure(const scene *s, const dome_optics *op, blend_method m,
         row->fill_us += r.fig[c].fill_us / s->nch;
         row->bus_us += r.fig[c].bus_us / s->nch;
         row->isa_ms += r.fig[c].cost.isa_us / 1000.0 / s->nch;
-        row->bus_writes += r.fig[c].cost.bus_writes / (unsigned)s->nch;
-        row->band_px += r.fig[c].band_px / (unsigned)s->nch;
-        row->eval_px += r.fig[c].plan.eval_px / (unsigned)s->nch;
+        bus_writes += r.fig[c].cost.bus_writes;
+        band_px += r.fig[c].band_px;
+        eval_px += r.fig[c].plan.eval_px;
     }
+    /* Counters: the mean of the channels, rounded half up (each channel's
+     * own count where the channels are alike: 2e6, inside, overfill). */
+    uint64_t nch = (uint64_t)s->nch;
+    row->bus_writes = (2 * bus_writes + nch) / (2 * nch);
+    row->band_px = (2 * band_px + nch) / (2 * nch);
+    row->eval_px = (2 * eval_px + nch) / (2 * nch);
     row->rms_err = n > 0 ? sqrt(sq / n) : 0;
     row->over1_pct = n > 0 ? over / n : 0;
     dome_view_input in[SCENE_MAX_CHANNELS];
@@ -336,11 +350,19 @@ int cmd_report(int argc, char **argv)
                 row->geom = geo->name;
                 row->method = scene_method_name((blend_method)m);
                 row->raster = rasters[ri];
-                if (measure(&s, &op, (blend_method)m, kref, row, &err) != DB_OK) {
+                render_figures fig[SCENE_MAX_CHANNELS];
+                if (measure(&s, &op, (blend_method)m, kref, row, fig, &err) != DB_OK) {
                     cli_error("report: %s %s %d: %s", geo->name, row->method, rasters[ri],
                               err.msg);
                     rc = CLI_EXIT_IO;
                     break;
+                }
+                /* Each geometry's warnings once per channel: at its first
+                 * raster, from the thesis' method (they do not depend on it). */
+                if (ri == 0 && m == BLEND_QUADRANT) {
+                    char what[64];
+                    snprintf(what, sizeof what, "report: %s", geo->name);
+                    cli_warn_channels(what, &s, fig, 0, s.nch);
                 }
                 print_row(row);
                 fflush(stdout);

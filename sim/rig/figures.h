@@ -12,10 +12,13 @@
 
 typedef enum {
     /* what was blended */
-    FIG_CHANNEL, FIG_PORT, FIG_GEOMETRY, FIG_RASTER, FIG_METHOD, FIG_RAMP, FIG_POKE, FIG_REPEAT,
-    /* the plan and the apply */
+    FIG_CHANNEL, FIG_PORT, FIG_GEOMETRY, FIG_RASTER, FIG_METHOD, FIG_RAMP, FIG_POKE, FIG_GAIN,
+    FIG_REPEAT,
+    /* the plan and the apply (the apply alone: docs/cli.md, "Figures") */
     FIG_BAND_PX, FIG_EVAL_PX, FIG_RUNS, FIG_RUNS_WRITTEN, FIG_RUNS_SKIPPED, FIG_BUS_WRITES,
     FIG_SPAN_FILLS, FIG_PIXELS_POKED, FIG_ISA_MS,
+    /* the board's bring-up before it: ID read, reset, palette */
+    FIG_SETUP_ACCESSES, FIG_SETUP_ISA_MS,
     /* run time */
     FIG_PLAN_US, FIG_FILL_US, FIG_BUS_US, FIG_MEMSET_US, FIG_FILL_DIRECT_US, FIG_FILL_BUS_US,
     FIG_REFERENCE_US, FIG_DIRECT_OVER_MEMSET,

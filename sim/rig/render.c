@@ -4,6 +4,7 @@
 #include "base/names.h"
 #include "hw/trace.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -87,6 +88,7 @@ db_status render_rig_open(render_rig *r, const scene *s, const render_opts *o, d
             drv_load_ramp_palette(d, &s->ramp, s->kmax, DRV_TRIM_NONE);
         else
             drv_load_gain_palette(d, DRV_TRIM_NONE);
+        r->fig[c].setup = d->cost;
     }
     return DB_OK;
 }
@@ -143,25 +145,58 @@ static uint64_t plan_band_px(const blend_plan *p, const scene *s, const render_o
     return band;
 }
 
+/* How many of the 2n boundary points lie outside [0, W] x [0, H], and how
+ * far the farthest of them is from the raster. */
+static void points_off_raster(const blend_channel *ch, render_figures *f)
+{
+    f->points = (uint32_t)(2 * ch->n);
+    f->points_off = 0;
+    f->off_px = 0;
+    for (int k = 0; k < 2 * ch->n; k++) {
+        blend_pt q = k < ch->n ? ch->inner[k] : ch->outer[k - ch->n];
+        double dx = q.x < 0 ? -q.x : q.x > ch->w ? q.x - ch->w : 0;
+        double dy = q.y < 0 ? -q.y : q.y > ch->h ? q.y - ch->h : 0;
+        if (dx == 0 && dy == 0)
+            continue;
+        f->points_off++;
+        double d = sqrt(dx * dx + dy * dy);
+        f->off_px = d > f->off_px ? d : f->off_px;
+    }
+}
+
+db_status render_plan_channel(const scene *s, int c, const render_opts *o, blend_plan *p,
+                              render_figures *f, db_error *err)
+{
+    blend_channel ch;
+    blend_pt *pts;
+    if (channel_input(s, c, o, &pts, &ch) != 0)
+        return db_fail(err, DB_ERR_NOMEM, 0, NULL, "channel %s: out of memory", s->ch[c].name);
+    points_off_raster(&ch, f);
+    db_error be;
+    double t0 = render_now_us();
+    db_status st = blend_plan_build(&ch, p, &be);
+    f->plan_us = render_now_us() - t0;
+    free(pts);
+    if (st != DB_OK)
+        return db_fail(err, st, 0, NULL, "channel %s: %s%s%s", s->ch[c].name, be.field,
+                       be.field[0] ? ": " : "", be.msg);
+    f->plan = p->stats;
+    f->cx = p->cx;
+    f->cy = p->cy;
+    f->band_px = plan_band_px(p, s, o);
+    return DB_OK;
+}
+
 db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
                        db_error *err)
 {
     size_t npx = (size_t)s->w * (size_t)s->h;
     for (int c = 0; c < s->nch; c++) {
         render_figures *f = &r->fig[c];
-        blend_channel ch;
-        blend_pt *pts;
-        if (channel_input(s, c, o, &pts, &ch) != 0)
-            return db_fail(err, DB_ERR_NOMEM, 0, NULL, "channel %s: out of memory",
-                           s->ch[c].name);
-        db_error be;
-        double t0 = render_now_us();
-        db_status st = blend_plan_build(&ch, &r->plan, &be);
-        double t1 = render_now_us();
-        free(pts);
+        db_status st = render_plan_channel(s, c, o, &r->plan, f, err);
         if (st != DB_OK)
-            return db_fail(err, st, 0, NULL, "channel %s: %s%s%s", s->ch[c].name, be.field,
-                           be.field[0] ? ": " : "", be.msg);
+            return st;
+        double t1 = render_now_us();
         blend_plan_rasterize(&r->plan, r->direct);
         double t2 = render_now_us();
         drv_board *d = &r->drv[c];
@@ -170,17 +205,46 @@ db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int 
             return db_fail(err, DB_ERR_IO, 0, NULL,
                            "channel %s: plan raster differs from the board", s->ch[c].name);
         double t3 = render_now_us();
-        f->plan = r->plan.stats;
-        f->plan_us = t1 - t0;
         f->fill_us = t2 - t1;
         f->bus_us = t3 - t2;
         if (memcmp(r->gc[c].vmem, r->direct, npx) != 0 || r->gc[c].status != 0)
             return db_fail(err, DB_ERR_IO, 0, NULL,
                            "channel %s: internal error: the board differs from the direct fill "
                            "(status 0x%02X)", s->ch[c].name, r->gc[c].status);
-        f->band_px = plan_band_px(&r->plan, s, o);
     }
     return DB_OK;
+}
+
+int render_warnings(const scene *s, int c, const render_figures *f,
+                    char w[RENDER_WARN_MAX][RENDER_WARN_LEN])
+{
+    const char *name = s->ch[c].name;
+    int n = 0;
+    /* The planner's corrections (docs/algorithm.md, "Swapped loops" and
+     * "The quadrant origin must lie inside the inner loop"). */
+    if (f->plan.loops_swapped)
+        snprintf(w[n++], RENDER_WARN_LEN,
+                 "channel %s: inner and outer boundaries are swapped (the inner loop is the "
+                 "larger); planned with the two exchanged", name);
+    if (f->plan.origin_moved) {
+        const scene_channel *sc = &s->ch[c];
+        double cx = sc->has_center ? sc->cx : s->w / 2.0, cy = sc->has_center ? sc->cy : s->h / 2.0;
+        snprintf(w[n++], RENDER_WARN_LEN,
+                 "channel %s: the quadrant origin (%.1f, %.1f) lies outside the inner boundary; "
+                 "planned about its centroid (%.1f, %.1f) instead", name, cx, cy, f->cx, f->cy);
+    }
+    if (f->points_off > 0)
+        snprintf(w[n++], RENDER_WARN_LEN,
+                 "channel %s: the band leaves the %dx%d raster: %u of %u boundary points "
+                 "(%.1f%%) lie outside it, up to %.1f px beyond its edge%s", name, s->w, s->h,
+                 f->points_off, f->points, 100.0 * f->points_off / f->points, f->off_px,
+                 render_band_off_raster(f) ? ", and no pixel of the band is on it" : "");
+    return n;
+}
+
+int render_band_off_raster(const render_figures *f)
+{
+    return f->points > 0 && f->points_off == f->points && f->band_px == 0;
 }
 
 void render_apply_figures(const render_figures *f, fig_row *row)
@@ -194,6 +258,8 @@ void render_apply_figures(const render_figures *f, fig_row *row)
     fig_count(row, FIG_SPAN_FILLS, f->cost.span_fills);
     fig_count(row, FIG_PIXELS_POKED, f->cost.pixels_poked);
     fig_real(row, FIG_ISA_MS, f->cost.isa_us / 1000.0);
+    fig_count(row, FIG_SETUP_ACCESSES, f->setup.bus_reads + f->setup.bus_writes);
+    fig_real(row, FIG_SETUP_ISA_MS, f->setup.isa_us / 1000.0);
     fig_real(row, FIG_PLAN_US, f->plan_us);
     fig_real(row, FIG_FILL_US, f->fill_us);
     fig_real(row, FIG_BUS_US, f->bus_us);

@@ -34,10 +34,16 @@ const char *render_gain_name(render_gain g);
 /* The placement a name names: 0 and *g set, or -1 (nothing set). */
 int render_gain_from_name(const char *name, render_gain *g);
 
+/* The figures of one channel (docs/cli.md, "Figures"). */
 typedef struct {
     uint64_t band_px;       /* pixels strictly between 0 and kmax */
-    blend_stats plan;       /* eval_px, runs, ... */
-    drv_cost cost;          /* of the (last) apply */
+    blend_stats plan;       /* eval_px, runs, the planner's corrections */
+    double cx, cy;          /* the quadrant origin the plan used */
+    uint32_t points;        /* boundary points of both loops */
+    uint32_t points_off;    /* of them outside [0, W] x [0, H] */
+    double off_px;          /* the farthest of those from the raster, px */
+    drv_cost cost;          /* of the (last) apply alone */
+    drv_cost setup;         /* of the board's bring-up: ID read, reset, palette */
     double plan_us;         /* building the plan */
     double fill_us;         /* rasterizing it straight into memory */
     double bus_us;          /* wall time of the apply through the bus */
@@ -65,9 +71,10 @@ typedef struct {
 } render_opts;
 
 /* Seats one board per channel of s on a fresh bus (ports from the scene),
- * opens the drivers, loads the palettes. With o->trace, every bus access
- * from here on is traced, and an invalid one is followed by its cause as a
- * comment (trace_writer). DB_OK, or the status with err. */
+ * opens the drivers, loads the palettes; that traffic is each channel's
+ * fig[c].setup. With o->trace, every bus access from here on is traced,
+ * and an invalid one is followed by its cause as a comment (trace_writer).
+ * DB_OK, or the status with err. */
 db_status render_rig_open(render_rig *r, const scene *s, const render_opts *o, db_error *err);
 void render_rig_close(render_rig *r);
 
@@ -79,6 +86,29 @@ void render_rig_close(render_rig *r);
 db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
                        db_error *err);
 
+/* Plans channel c of s under o into p, the planner alone (no board): f
+ * gets the plan's figures (plan, cx, cy, points, points_off, off_px,
+ * band_px, plan_us); the rest of f is left as it was. DB_OK, or
+ * DB_ERR_INPUT (a plan the geometry cannot give) or DB_ERR_NOMEM with err
+ * ("channel NAME: ..."). */
+db_status render_plan_channel(const scene *s, int c, const render_opts *o, blend_plan *p,
+                              render_figures *f, db_error *err);
+
+#define RENDER_WARN_MAX 4
+#define RENDER_WARN_LEN 256
+
+/* The warnings about channel c once planned (f from render_plan_channel or
+ * render_blend; docs/cli.md, "Warnings"): one per correction the planner
+ * made (loops given swapped, an origin outside the inner loop) and one when
+ * boundary points lie outside the raster. Each is a line "channel NAME:
+ * ..." without newline in w[k]; returns how many. */
+int render_warnings(const scene *s, int c, const render_figures *f,
+                    char w[RENDER_WARN_MAX][RENDER_WARN_LEN]);
+
+/* 1 when channel c's band lies wholly off its raster: every boundary point
+ * outside it and no pixel of the band on it (f as for render_warnings). */
+int render_band_off_raster(const render_figures *f);
+
 /* Gain level of each stored byte of channel c (identity, or the ramp of
  * the palette): the K the multiplier applies, before trims. */
 void render_gain_lut(const scene *s, const render_opts *o, uint8_t lut[256]);
@@ -89,7 +119,9 @@ db_status render_gen_scene(const dome_gen_opts *g, scene *s, dome_optics *o, db_
 
 /* Appends the figures of one channel's plan and apply to row, in the
  * order render prints them: band_px eval_px runs runs_written runs_skipped
- * bus_writes span_fills pixels_poked isa_ms plan_us fill_us bus_us. */
+ * bus_writes span_fills pixels_poked isa_ms (the apply alone)
+ * setup_accesses setup_isa_ms (the board's bring-up) plan_us fill_us
+ * bus_us. */
 void render_apply_figures(const render_figures *f, fig_row *row);
 
 /* Microseconds of a monotonic clock. */
