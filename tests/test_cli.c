@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "sim/io/png.h"
 #include "tests/support/cli_check.h"
@@ -517,6 +518,131 @@ static void test_replay_into_an_unusable_folder_exits_3(void **state)
     cli_result_free(&r);
 }
 
+/* ---- report and its plot ------------------------------------------------- */
+
+/* Fails the test unless every line of out is key=value fields separated by
+ * single blanks (docs/cli.md, "Conventions"). */
+static void check_key_value_lines(const char *out)
+{
+    assert_true(out[0] != '\0');
+    for (const char *line = out; *line;) {
+        size_t len = strcspn(line, "\n");
+        const char *p = line, *end = line + len;
+        while (p < end) {
+            const char *k = p;
+            while (p < end && (((*p >= 'a' && *p <= 'z')) || (*p >= '0' && *p <= '9') || *p == '_'))
+                p++;
+            if (p == k || p >= end || *p != '=')
+                fail_msg("not a key=value line: '%.*s'", (int)len, line);
+            const char *v = ++p;
+            while (p < end && *p != ' ')
+                p++;
+            if (p == v || (p < end && p + 1 == end))
+                fail_msg("not a key=value line: '%.*s'", (int)len, line);
+            if (p < end)
+                p++;
+        }
+        line = end + (*end == '\n');
+    }
+}
+
+/* Fails the test when a file PWNED appeared in the current folder (the
+ * one domeblend ran in) or in the test's, removing it first. */
+static void check_not_pwned(const tmpdir *t)
+{
+    char there[600];
+    const char *const where[] = {"PWNED", tmpdir_file(t, "PWNED", there, sizeof there)};
+    for (int i = 0; i < 2; i++) {
+        struct stat st;
+        if (stat(where[i], &st) == 0) {
+            unlink(where[i]);
+            fail_msg("the folder name ran a command: %s exists", where[i]);
+        }
+    }
+}
+
+/* report -o DIR, DIR a new folder named name in the test's folder, at the
+ * smallest raster; nothing injected, exit 0 and every stdout line
+ * key=value. */
+static void report_into(const tmpdir *t, const char *name, char *dir, size_t cap, cli_result *r)
+{
+    tmpdir_file(t, name, dir, cap);
+    CLI_RUN(r, "report", "-o", dir, "--rasters", "64");
+    check_not_pwned(t);
+    if (r->status != 0)
+        fail_msg("report -o '%s': exit %d\n%s", dir, r->status, r->err);
+    check_key_value_lines(r->out);
+}
+
+/* A folder name is never script text: one that would inject a command into
+ * a gnuplot script runs nothing and gets its plot, and so does one with a
+ * quote. gnuplot's messages stay off stdout. */
+static void test_report_folder_names_reach_no_shell(void **state)
+{
+    tmpdir *t = *state;
+    if (!tmpdir_have_program("gnuplot")) {
+        print_message("gnuplot not installed (sh mk/deps.sh gnuplot): plot runs skipped\n");
+        skip();
+    }
+    static const char *const names[] = {"x'; print system(\"id > PWNED\"); '", "Bob's report"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        char dir[400], png[500];
+        cli_result r;
+        report_into(t, names[i], dir, sizeof dir, &r);
+        snprintf(png, sizeof png, "%s/report.png", dir);
+        struct stat st;
+        if (stat(png, &st) != 0 || st.st_size == 0)
+            fail_msg("no %s; stderr:\n%s", png, r.err);
+        if (strstr(r.err, "gnuplot"))
+            fail_msg("gnuplot said something:\n%s", r.err);
+        cli_result_free(&r);
+        tmpdir d;
+        snprintf(d.path, sizeof d.path, "%s", dir);
+        assert_int_equal(tmpdir_count(&d, ".tmp."), 0);
+    }
+}
+
+/* A gnuplot that fails: the report still stands (exit 0), the plot is not
+ * written, stderr says why with gnuplot's last lines, and no temporary is
+ * left in the folder or in TMPDIR. */
+static void test_report_with_a_failing_gnuplot_leaves_no_temporary(void **state)
+{
+    tmpdir *t = *state;
+    char bin[1024], dir[400], png[500], want[1600];
+    tmpdir_file(t, "bin", bin, sizeof bin);
+    assert_int_equal(mkdir(bin, 0755), 0);
+    assert_int_equal(tmpdir_put_program(t, "bin/gnuplot",
+                                        "#!/bin/sh\n"
+                                        "echo 'gnuplot says this on stdout'\n"
+                                        "echo '\"plot.gp\" line 9: undefined variable: foo' >&2\n"
+                                        "exit 1\n"),
+                     0);
+    tmpdir_env path, tmp;
+    assert_int_equal(tmpdir_env_path_first(&path, bin), 0);
+    assert_int_equal(tmpdir_env_set(&tmp, "TMPDIR", t->path), 0);
+    cli_result r;
+    report_into(t, "rep", dir, sizeof dir, &r);
+    tmpdir_env_restore(&path);
+    tmpdir_env_restore(&tmp);
+    snprintf(want, sizeof want,
+             "domeblend: warning: report: gnuplot exited with status 1; %s/report.png not "
+             "written\n"
+             "domeblend: gnuplot: gnuplot says this on stdout\n"
+             "domeblend: gnuplot: \"plot.gp\" line 9: undefined variable: foo\n", dir);
+    cli_check_contains(r.err, want);
+    cli_result_free(&r);
+    struct stat st;
+    snprintf(png, sizeof png, "%s/report.png", dir);
+    assert_int_not_equal(stat(png, &st), 0);
+    snprintf(png, sizeof png, "%s/report.csv", dir);
+    assert_int_equal(stat(png, &st), 0);
+    tmpdir d;
+    snprintf(d.path, sizeof d.path, "%s", dir);
+    assert_int_equal(tmpdir_count(&d, ".tmp."), 0);
+    assert_int_equal(tmpdir_count(&d, ""), 2);
+    assert_int_equal(tmpdir_count(t, "domeblend-plot."), 0);
+}
+
 int main(void)
 {
 #define T(f) cmocka_unit_test_setup_teardown(f, tmpdir_setup, tmpdir_teardown)
@@ -543,6 +669,8 @@ int main(void)
         T(test_replay_of_a_bad_trace_exits_2_naming_file_and_line),
         T(test_replay_of_a_missing_trace_exits_2),
         T(test_replay_into_an_unusable_folder_exits_3),
+        T(test_report_folder_names_reach_no_shell),
+        T(test_report_with_a_failing_gnuplot_leaves_no_temporary),
     };
 #undef T
     return cmocka_run_group_tests(tests, NULL, NULL);

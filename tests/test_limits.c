@@ -570,7 +570,8 @@ typedef enum {
     RUN_PLAIN = 0,
     RUN_FULL_DISK,  /* RLIMIT_FSIZE of 100 bytes */
     RUN_NO_MEMORY,  /* RLIMIT_AS of 48 MiB (skipped under ASan, valgrind) */
-    RUN_STDOUT_FULL /* stdout is /dev/full */
+    RUN_STDOUT_FULL,/* stdout is /dev/full */
+    RUN_BAD_GNUPLOT /* PATH finds a gnuplot that fails */
 } run_kind;
 
 /* One row of docs/errors.md. In args and msg, FILE and OTHER stand for the
@@ -768,6 +769,8 @@ static const error_case error_cases[] = {
     {"cli", NULL, 0, 0, 0, {"gen", "--raster", "256", "--drift", "30,0,0", "-o", "OUT.scene"}, 0,
      "domeblend: warning: gen: channel A: the band leaves the 256x256 raster: 14 of 72 boundary "
      "points (19.4%) lie outside it, up to 24.9 px beyond its edge"},
+    {"cli", NULL, 0, 0, RUN_BAD_GNUPLOT, {"report", "-o", "OUT", "--rasters", "64"}, 0,
+     "domeblend: warning: report: gnuplot exited with status 1; OUT/report.png not written"},
     {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "-o", "OUT/no/such"}, 3,
      "domeblend: OUT/no/such: No such file or directory"},
     {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "-o", "FILE"}, 3, "domeblend: FILE: not a directory"},
@@ -927,6 +930,15 @@ static int run_case(const error_case *c, int index)
         assert_int_equal(tmpdir_fsize_limit(&l, 100), 0);
         rc = cli_run(args, &r);
         tmpdir_fsize_restore(&l);
+    } else if (c->run == RUN_BAD_GNUPLOT) {
+        char bin[700];
+        tmpdir_file(&t, "bin", bin, sizeof bin);
+        assert_int_equal(mkdir(bin, 0755), 0);
+        assert_int_equal(tmpdir_put_program(&t, "bin/gnuplot", "#!/bin/sh\nexit 1\n"), 0);
+        tmpdir_env path;
+        assert_int_equal(tmpdir_env_path_first(&path, bin), 0);
+        rc = cli_run(args, &r);
+        tmpdir_env_restore(&path);
     } else if (c->run == RUN_NO_MEMORY) {
         tmpdir_as l;
         assert_int_equal(tmpdir_as_limit(&l, 48 * MIB), 0);

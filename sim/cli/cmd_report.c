@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "sim/io/atomic.h"
+#include "sim/io/plot.h"
 #include "sim/cli/cmd.h"
 #include "sim/optics/reference.h"
 #include "sim/optics/seam.h"
@@ -237,45 +238,63 @@ static int write_md(FILE *f, const report_row *rows, int n)
     return ferror(f) ? -1 : 0;
 }
 
-/* The plot: max and RMS error against (plan + fill) / memset, one series
- * per method, every geometry and raster. */
-static int write_plot(const char *dir, const char *csv)
+/* The plot (docs/cli.md, "The plot"): max and RMS error against
+ * (plan + fill) / memset, one series per method, every geometry and raster.
+ * gnuplot reads the CSV's rows from its private folder (sim/io/plot.h);
+ * no path is in the script. CLI_EXIT_OK, also when gnuplot is missing or
+ * fails (a warning: the plot is optional), or CLI_EXIT_IO when the plot
+ * was made but DIR/report.png cannot be written. */
+static int write_plot(const char *dir, const report_row *rows, int n)
 {
-    FILE *p = popen("gnuplot 2>&1", "w");
-    if (!p)
-        return -1;
-    fprintf(p, "set terminal pngcairo size 1200,560\n"
-               "set output '%s/report.png.tmp'\n"
-               "set datafile separator ','\n"
+    char png[4200];
+    snprintf(png, sizeof png, "%s/report.png", dir);
+    plot_job p;
+    db_error err;
+    db_status st = plot_open(&p, 1200, 560, &err);
+    if (st == DB_OK && write_csv(p.data, rows, n) != 0)
+        st = db_fail(&err, DB_ERR_IO, 0, NULL, "temporary plot data: write failed");
+    if (st != DB_OK) {
+        cli_error("warning: report: %s; %s not written", err.msg, png);
+        plot_close(&p);
+        return CLI_EXIT_OK;
+    }
+    FILE *f = p.script;
+    fprintf(f, "set datafile separator ','\n"
                "set key top right\n"
                "set logscale x\n"
                "set grid\n"
                "set xlabel '(plan + fill) time / memset of the same memory'\n"
-               "set multiplot layout 1,2 title 'domeblend: error against run time (every geometry and raster)'\n",
-            dir);
+               "set multiplot layout 1,2 title "
+               "'domeblend: error against run time (every geometry and raster)'\n");
     static const char *const ylabel[2] = {"max error, gain levels", "RMS error, gain levels"};
     const int xcol = fig_csv_column(CSV_KEYS, NCSV, FIG_DIRECT_OVER_MEMSET);
+    const int mcol = fig_csv_column(CSV_KEYS, NCSV, FIG_METHOD);
     const int ycol[2] = {fig_csv_column(CSV_KEYS, NCSV, FIG_MAX_ERR),
                          fig_csv_column(CSV_KEYS, NCSV, FIG_RMS_ERR)};
     for (int y = 0; y < 2; y++) {
-        fprintf(p, "set ylabel '%s'\nplot ", ylabel[y]);
+        fprintf(f, "set ylabel ");
+        plot_string(f, ylabel[y]);
+        fprintf(f, "\nplot ");
         const char *const *m = scene_method_names;
-        for (int k = 0; m[k]; k++)
-            fprintf(p, "%s'%s' skip 1 using (strcol(2) eq '%s' ? $%d : 1/0):%d with points pt %d ps 1.4 title '%s'",
-                    k ? ", " : "", csv, m[k], xcol, ycol[y], 7 + 2 * k, m[k]);
-        fprintf(p, "\n");
+        for (int k = 0; m[k]; k++) {
+            fprintf(f, "%s'" PLOT_DATA "' skip 1 using (strcol(%d) eq ", k ? ", " : "", mcol);
+            plot_string(f, m[k]);
+            fprintf(f, " ? $%d : 1/0):%d with points pt %d ps 1.4 title ", xcol, ycol[y],
+                    7 + 2 * k);
+            plot_string(f, m[k]);
+        }
+        fprintf(f, "\n");
     }
-    fprintf(p, "unset multiplot\n");
-    if (pclose(p) != 0)
-        return -1;
-    char tmp[4200], dst[4200];
-    snprintf(tmp, sizeof tmp, "%s/report.png.tmp", dir);
-    snprintf(dst, sizeof dst, "%s/report.png", dir);
-    if (rename(tmp, dst) != 0) {
-        remove(tmp);
-        return -1;
+    fprintf(f, "unset multiplot\n");
+    if (plot_run(&p, PLOT_TIMEOUT_S, &err) != DB_OK) {
+        cli_error("warning: report: %s; %s not written", err.msg, png);
+        plot_log_tail(&p, stderr, "domeblend: gnuplot: ", 5);
+        plot_close(&p);
+        return CLI_EXIT_OK;
     }
-    return 0;
+    int rc = plot_commit(&p, png, &err) == DB_OK ? CLI_EXIT_OK : cli_fail(NULL, &err);
+    plot_close(&p);
+    return rc;
 }
 
 static int write_file(const char *path, int (*fn)(FILE *, const report_row *, int),
@@ -385,9 +404,8 @@ int cmd_report(int argc, char **argv)
         if (write_file(md, write_md, rows, n) != 0)
             rc = CLI_EXIT_IO;
     }
-    if (rc == CLI_EXIT_OK && write_plot(dir, path) != 0)
-        cli_error("report: gnuplot failed or is missing (apt-get install gnuplot-nox); "
-                  "%s/report.png not written", dir);
+    if (rc == CLI_EXIT_OK)
+        rc = write_plot(dir, rows, n);
     free(rows);
     return rc;
 }

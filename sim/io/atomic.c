@@ -64,6 +64,16 @@ static void reg_remove(const char *path)
             reg[i].used = 0;
 }
 
+void atomic_track(const char *path, int is_dir)
+{
+    reg_add(path, is_dir);
+}
+
+void atomic_untrack(const char *path)
+{
+    reg_remove(path);
+}
+
 /* 1 when path lies directly inside a registered stage. */
 static int reg_in_stage(const char *path)
 {

@@ -68,6 +68,14 @@ db_status atomic_dir_commit(atomic_dir *d, db_error *err);
  * untouched. Safe to call twice. */
 void atomic_dir_abort(atomic_dir *d);
 
+/* Registers a temporary file (is_dir 0) or an empty-once-its-files-are-gone
+ * folder (is_dir 1) of this process for removal on SIGINT, SIGTERM or
+ * SIGHUP, as the files above are (files first, then folders); and takes it
+ * off again once the caller has removed it itself. For private temporaries
+ * outside any output folder (sim/io/plot.h). */
+void atomic_track(const char *path, int is_dir);
+void atomic_untrack(const char *path);
+
 /* Installs handlers for SIGINT, SIGTERM and SIGHUP that remove every
  * temporary file and stage this process has open, then end the process by
  * the same signal (exit status 128 + N, as a shell expects). */

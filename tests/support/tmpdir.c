@@ -75,6 +75,59 @@ int tmpdir_put(const tmpdir *t, const char *name, const void *data, size_t len)
     return fclose(f) == 0 && put == len ? 0 : -1;
 }
 
+int tmpdir_put_program(const tmpdir *t, const char *name, const char *text)
+{
+    char path[1024];
+    if (tmpdir_put(t, name, text, strlen(text)) != 0)
+        return -1;
+    return chmod(tmpdir_file(t, name, path, sizeof path), 0755);
+}
+
+int tmpdir_env_set(tmpdir_env *e, const char *name, const char *value)
+{
+    snprintf(e->name, sizeof e->name, "%s", name);
+    const char *old = getenv(name);
+    e->old = old ? strdup(old) : NULL;
+    return setenv(name, value, 1);
+}
+
+int tmpdir_env_path_first(tmpdir_env *e, const char *dir)
+{
+    const char *old = getenv("PATH");
+    size_t n = strlen(dir) + (old ? strlen(old) : 0) + 2;
+    char *path = malloc(n);
+    if (!path)
+        return -1;
+    snprintf(path, n, "%s%s%s", dir, old ? ":" : "", old ? old : "");
+    int rc = tmpdir_env_set(e, "PATH", path);
+    free(path);
+    return rc;
+}
+
+void tmpdir_env_restore(tmpdir_env *e)
+{
+    if (e->old)
+        setenv(e->name, e->old, 1);
+    else
+        unsetenv(e->name);
+    free(e->old);
+    e->old = NULL;
+}
+
+int tmpdir_have_program(const char *prog)
+{
+    const char *path = getenv("PATH");
+    char buf[4096];
+    while (path && *path) {
+        size_t n = strcspn(path, ":");
+        snprintf(buf, sizeof buf, "%.*s/%s", (int)n, path, prog);
+        if (n > 0 && access(buf, X_OK) == 0)
+            return 1;
+        path += n + (path[n] == ':');
+    }
+    return 0;
+}
+
 int tmpdir_setup(void **state)
 {
     tmpdir *t = calloc(1, sizeof *t);

@@ -27,6 +27,25 @@ int tmpdir_count(const tmpdir *t, const char *part);
 /* Writes len bytes to DIR/name (plain stdio, not atomic). 0 or -1. */
 int tmpdir_put(const tmpdir *t, const char *name, const void *data, size_t len);
 
+/* Writes text to DIR/name as an executable (mode 0755): a fake program
+ * for a child to find on PATH. 0 or -1. */
+int tmpdir_put_program(const tmpdir *t, const char *name, const char *text);
+
+/* An environment variable set for the children started until it is put
+ * back (tests that point PATH or TMPDIR somewhere). */
+typedef struct {
+    char name[32];
+    char *old;          /* its value before, or NULL when it had none */
+} tmpdir_env;
+/* Sets name to value, keeping the old value in e. 0 or -1. */
+int tmpdir_env_set(tmpdir_env *e, const char *name, const char *value);
+/* PATH with dir in front: the fake programs of a test first. 0 or -1. */
+int tmpdir_env_path_first(tmpdir_env *e, const char *dir);
+void tmpdir_env_restore(tmpdir_env *e);
+
+/* 1 when an executable named prog lies on PATH. */
+int tmpdir_have_program(const char *prog);
+
 /* cmocka setup / teardown: *state becomes a fresh tmpdir *, removed after. */
 int tmpdir_setup(void **state);
 int tmpdir_teardown(void **state);
