@@ -7,6 +7,7 @@
 #                   VALGRIND=1: the end-to-end tests under valgrind)
 #   make demo       deps, then render fixtures/dome-2e6.scene into out/
 #   make bench      benchmark figures;  make report: error against run time
+#                   (REPORT_RASTERS=N,N,... : the rasters, default 1024,2048,4096)
 #   make install PREFIX=/usr/local DESTDIR=
 # A user's CFLAGS are added to the build's flags, never replace them.
 VERSION := 0.1.0
@@ -119,9 +120,12 @@ demo-run: $(BUILD)/domeblend
 bench: $(BUILD)/domeblend
 	$(BUILD)/domeblend bench --raster 4096
 
+# report's default folder, out/report, is made with its parents (a fresh
+# clone has no out/); REPORT_RASTERS=N,N,... chooses the rasters.
+REPORT_RASTERS ?= 1024,2048,4096
 report: $(BUILD)/domeblend
 	@sh mk/deps.sh gnuplot
-	$(BUILD)/domeblend report -o out/report
+	$(BUILD)/domeblend report --rasters $(REPORT_RASTERS)
 
 # The installed library is the blend stack alone: no libpng, no simulator.
 CORE_HDR := base/status.h base/names.h blend/blend.h blend/scene.h hw/isa.h hw/gc.h hw/vmb.h hw/trace.h \
