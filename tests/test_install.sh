@@ -19,8 +19,10 @@ pc="$tmp/root/usr/lib/pkgconfig/domeblend.pc"
 [ -f "$pc" ] || fail "no $pc"
 grep -q png "$pc" && fail "domeblend.pc mentions libpng"
 
-# Every exported symbol carries a module prefix of the blend stack.
-bad=$(nm -g --defined-only "$lib" | awk 'NF == 3 { print $3 }' |
+# Every exported symbol carries a module prefix of the blend stack
+# (AddressSanitizer's one-definition-rule markers of the globals,
+# __odr_asan.NAME, come with SAN=1 and are not the library's).
+bad=$(nm -g --defined-only "$lib" | awk 'NF == 3 { print $3 }' | grep -v '^__odr_asan\.' |
       grep -v -E '^(db|isa|gc|vmb|trace|wire|remote|devport|server|conform|drv|blend|scene)_' || true)
 [ -z "$bad" ] || fail "symbols outside the documented prefixes: $bad"
 nm -u "$lib" | grep -q -E ' png_' && fail "the library needs libpng"

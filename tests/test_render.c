@@ -4,7 +4,9 @@
  * -> replay -> diff gives no difference; span and pixel renders are the
  * same; generated scenes print finite error and seam figures; a drifted
  * projector whose indicators were not re-measured shows a worse seam; every
- * error path exits with its status and message, leaving older outputs.
+ * error path exits with its status and message, leaving older outputs;
+ * render, bench and report print the same figures for the same blend, and
+ * the demo scene renders without a warning.
  */
 #include <setjmp.h>
 #include <stdarg.h>
