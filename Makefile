@@ -9,6 +9,7 @@
 #   make bench      benchmark figures;  make report: error against run time
 #   make mutate     plant the bugs of mk/mutations.txt one at a time; each
 #                   must be caught (MUTATE_ALL=1: every test per mutant)
+#                   (REPORT_RASTERS=N,N,... : the rasters, default 1024,2048,4096)
 #   make install PREFIX=/usr/local DESTDIR=
 # A user's CFLAGS are added to the build's flags, never replace them.
 VERSION := 0.1.0
@@ -100,7 +101,10 @@ CHECK_BIN := $(if $(filter 1,$(VALGRIND)),$(E2E_TESTS),$(TEST_BIN))
 # Shell tests (the installed library): not under valgrind, which has nothing
 # of its own to check there.
 CHECK_SH  := $(if $(filter 1,$(VALGRIND)),,$(wildcard tests/test_*.sh))
+# gnuplot is optional: the report's plot tests skip without it.
 check: deps
+	@sh mk/deps.sh gnuplot >/dev/null 2>&1 || \
+	    echo "domeblend: gnuplot not installed (as root: sh mk/deps.sh gnuplot); its tests skip"
 	@$(MAKE) --no-print-directory check-run
 check-run: $(TEST_BIN) $(BUILD)/domeblend
 	@if [ "$(VALGRIND)" = 1 ]; then sh mk/deps.sh valgrind || exit 1; fi; \
@@ -134,9 +138,12 @@ demo-run: $(BUILD)/domeblend
 bench: $(BUILD)/domeblend
 	$(BUILD)/domeblend bench --raster 4096
 
+# report's default folder, out/report, is made with its parents (a fresh
+# clone has no out/); REPORT_RASTERS=N,N,... chooses the rasters.
+REPORT_RASTERS ?= 1024,2048,4096
 report: $(BUILD)/domeblend
 	@sh mk/deps.sh gnuplot
-	$(BUILD)/domeblend report -o out/report
+	$(BUILD)/domeblend report --rasters $(REPORT_RASTERS)
 
 # Not part of check: a scratch copy per run, one rebuild per mutant.
 MUTATIONS ?= mk/mutations.txt

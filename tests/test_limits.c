@@ -572,7 +572,8 @@ typedef enum {
     RUN_PLAIN = 0,
     RUN_FULL_DISK,  /* RLIMIT_FSIZE of 100 bytes */
     RUN_NO_MEMORY,  /* RLIMIT_AS of 48 MiB (skipped under ASan, valgrind) */
-    RUN_STDOUT_FULL /* stdout is /dev/full */
+    RUN_STDOUT_FULL,/* stdout is /dev/full */
+    RUN_BAD_GNUPLOT /* PATH finds a gnuplot that fails */
 } run_kind;
 
 /* One row of docs/errors.md. In args and msg, FILE and OTHER stand for the
@@ -657,6 +658,24 @@ static const error_case error_cases[] = {
     {"scene", HEAD "channel A\n" "boundary 0 10 10 5 5\nboundary 90 10 10 5 5\n"
      "boundary 180 10 10 5 5\nboundary 270 10 10 5 5\n", MK_TEXT, 0, 0, RENDER, 2,
      "domeblend: FILE: channel A: inner: loop collapses: fewer than 3 distinct points"},
+    /* warnings: planned, corrected or off the raster, exit 0 */
+    {"scene", HEAD "channel A\n" ROWS4, MK_TEXT, 0, 0, RENDER, 0,
+     "domeblend: warning: FILE: channel A: the quadrant origin (32.0, 32.0) lies outside the inner "
+     "boundary; planned about its centroid (15.0, 15.0) instead"},
+    {"scene", HEAD "channel A\ncenter 15 15\n" "boundary 0 5 5 10 10\nboundary 90 25 5 20 10\n"
+     "boundary 180 25 25 20 20\nboundary 270 5 25 10 20\n", MK_TEXT, 0, 0, RENDER, 0,
+     "domeblend: warning: FILE: channel A: inner and outer boundaries are swapped (the inner loop "
+     "is the larger); planned with the two exchanged"},
+    {"scene", HEAD "channel A\ncenter 60 32\n" "boundary 0 50 22 45 17\nboundary 90 70 22 75 17\n"
+     "boundary 180 70 42 75 47\nboundary 270 50 42 45 47\n", MK_TEXT, 0, 0, RENDER, 0,
+     "domeblend: warning: FILE: channel A: the band leaves the 64x64 raster: 4 of 8 boundary "
+     "points (50.0%) lie outside it, up to 11.0 px beyond its edge"},
+    {"scene", HEAD "channel A\ncenter 200 32\n" "boundary 0 190 22 185 17\n"
+     "boundary 90 210 22 215 17\nboundary 180 210 42 215 47\nboundary 270 190 42 185 47\n",
+     MK_TEXT, 0, 0, RENDER, 0,
+     "domeblend: warning: FILE: channel A: the band leaves the 64x64 raster: 8 of 8 boundary "
+     "points (100.0%) lie outside it, up to 151.0 px beyond its edge, and no pixel of the band "
+     "is on it"},
     /* trace */
     {"trace", NULL, MK_NONE, 0, 0, REPLAY, 2, "domeblend: FILE: No such file or directory"},
     {"trace", NULL, MK_DIR, 0, 0, REPLAY, 2, "domeblend: FILE: Is a directory"},
@@ -772,6 +791,14 @@ static const error_case error_cases[] = {
      "domeblend: diff: - (stdin) is read as a raw dump: give --raw WxH"},
     {"cli", NULL, 0, 0, 0, {"diff", "-", "-", "--raw", "64x64"}, 2,
      "domeblend: diff: only one side can be - (stdin)"},
+    {"cli", NULL, 0, 0, 0, {"gen", "--raster", "256", "--drift", "1000,0,0"}, 2,
+     "domeblend: gen: channel A: the band lies wholly off the 256x256 raster (all 72 boundary "
+     "points and every band pixel outside it): nothing to blend"},
+    {"cli", NULL, 0, 0, 0, {"gen", "--raster", "256", "--drift", "30,0,0", "-o", "OUT.scene"}, 0,
+     "domeblend: warning: gen: channel A: the band leaves the 256x256 raster: 14 of 72 boundary "
+     "points (19.4%) lie outside it, up to 24.9 px beyond its edge"},
+    {"cli", NULL, 0, 0, RUN_BAD_GNUPLOT, {"report", "-o", "OUT", "--rasters", "64"}, 0,
+     "domeblend: warning: report: gnuplot exited with status 1; OUT/report.png not written"},
     {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "-o", "OUT/no/such"}, 3,
      "domeblend: OUT/no/such: No such file or directory"},
     {"cli", NULL, MK_SCENE, 0, 0, {"render", "FILE", "-o", "FILE"}, 3, "domeblend: FILE: not a directory"},
@@ -860,7 +887,8 @@ static void make_input(const error_case *c, make_kind k, const char *path)
         return;
     case MK_SCENE:
     case MK_SCENE32:
-        snprintf(buf, sizeof buf, "domeblend-scene 1\nraster %d %d\nchannel A\n%s",
+        /* Its origin inside the loop: a scene that renders without warning. */
+        snprintf(buf, sizeof buf, "domeblend-scene 1\nraster %d %d\nchannel A\ncenter 15 15\n%s",
                  k == MK_SCENE ? 64 : 32, k == MK_SCENE ? 64 : 32, SQUARE_ROWS);
         f = fopen(path, "w");
         assert_non_null(f);
@@ -937,6 +965,15 @@ static void run_case(const error_case *c, int index)
         assert_int_equal(tmpdir_fsize_limit(&l, 100), 0);
         rc = cli_run(args, &r);
         tmpdir_fsize_restore(&l);
+    } else if (c->run == RUN_BAD_GNUPLOT) {
+        char bin[700];
+        tmpdir_file(&t, "bin", bin, sizeof bin);
+        assert_int_equal(mkdir(bin, 0755), 0);
+        assert_int_equal(tmpdir_put_program(&t, "bin/gnuplot", "#!/bin/sh\nexit 1\n"), 0);
+        tmpdir_env path;
+        assert_int_equal(tmpdir_env_path_first(&path, bin), 0);
+        rc = cli_run(args, &r);
+        tmpdir_env_restore(&path);
     } else if (c->run == RUN_NO_MEMORY) {
         tmpdir_as l;
         assert_int_equal(tmpdir_as_limit(&l, 48 * MIB), 0);

@@ -10,6 +10,7 @@
 #include "blend/scene.h"
 #include "sim/optics/optics.h"
 #include "sim/cli/opts.h"
+#include "sim/rig/render.h"
 
 enum {
     CLI_EXIT_OK = 0,
@@ -37,6 +38,11 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* strerror(e), but "out of memory" for ENOMEM: one wording for a failed
  * allocation wherever it happens (docs/errors.md). */
 const char *cli_errno_text(int e);
+/* Prints the warnings of channels c0..c1-1 of a plan or blend of s
+ * (render_warnings; docs/cli.md, "Warnings") as "domeblend: warning:
+ * PREFIX: channel NAME: ...". Returns how many it printed. */
+int cli_warn_channels(const char *prefix, const scene *s, const render_figures *fig, int c0,
+                      int c1);
 
 /* The exit status of a status: the one place they are mapped
  * (docs/errors.md): DB_OK 0, DB_ERR_INPUT 2, DB_ERR_NOMEM and DB_ERR_IO 3. */
