@@ -582,8 +582,8 @@ static int statement(parser *p)
         for (int c = 0; c < SCENE_MAX_CHANNELS; c++)
             slots[c] = p->ch_seen[c][st];
         slots[SCENE_MAX_CHANNELS] = p->seen[st];
-        if (place(p, kw, STATEMENTS[st].scope == IN_CHANNEL, STATEMENTS[st].once, &seen, slots) != 0 ||
-            STATEMENTS[st].parse(p) != 0)
+        if (place(p, kw, STATEMENTS[st].scope == IN_CHANNEL, STATEMENTS[st].once, &seen, slots) != 0
+            || STATEMENTS[st].parse(p) != 0)
             return -1;
         if (STATEMENTS[st].scope == IN_CHANNEL)
             p->ch_seen[p->s->nch - 1][st] = p->line;

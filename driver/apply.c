@@ -142,7 +142,8 @@ static void write_run(drv_board *d, const raster_run *r, drv_poke_mode mode)
 }
 
 /* The raster form of run `u` of line ys in region g. */
-static raster_run to_raster(const blend_plan *p, const blend_region *g, int32_t ys, const blend_run *u)
+static raster_run to_raster(const blend_plan *p, const blend_region *g, int32_t ys,
+                            const blend_run *u)
 {
     raster_run r;
     int32_t a0, b0, a1, b1;
@@ -160,7 +161,8 @@ static raster_run to_raster(const blend_plan *p, const blend_region *g, int32_t 
     return r;
 }
 
-static void apply_region(drv_board *d, const blend_plan *p, const blend_region *g, drv_poke_mode mode)
+static void apply_region(drv_board *d, const blend_plan *p, const blend_region *g,
+                         drv_poke_mode mode)
 {
     for (int32_t ys = 0; ys < g->nlines; ys++) {
         size_t a = p->line_start[g->line0 + (size_t)ys];
@@ -252,12 +254,14 @@ static db_status apply_transposed_by_rows(drv_board *d, const blend_plan *p, con
                 int32_t i, j;
                 blend_region_to_raster(g, xs, ys, &i, &j);
                 size_t at = (size_t)(j - j0) * (size_t)bw + (size_t)(i - i0);
-                val[at] = u->kind == BLEND_RUN_CONST ? u->value : p->vals[u->vals + (size_t)(xs - u->x0)];
+                val[at] =
+                    u->kind == BLEND_RUN_CONST ? u->value : p->vals[u->vals + (size_t)(xs - u->x0)];
                 cov[at] = 1;
             }
         }
     for (int32_t r = 0; r < bh; r++)
-        write_box_row(d, j0 + r, i0, bw, val + (size_t)r * (size_t)bw, cov + (size_t)r * (size_t)bw);
+        write_box_row(d, j0 + r, i0, bw, val + (size_t)r * (size_t)bw,
+                      cov + (size_t)r * (size_t)bw);
     st = DB_OK;
 out:
     free(val);
@@ -269,8 +273,8 @@ db_status drv_apply_plan(drv_board *d, const blend_plan *p, drv_poke_mode mode, 
                          db_error *err)
 {
     if (p->w != d->w || p->h != d->h)
-        return db_fail(err, DB_ERR_INPUT, 0, NULL, "plan raster %dx%d differs from the board's %dx%d",
-                       p->w, p->h, d->w, d->h);
+        return db_fail(err, DB_ERR_INPUT, 0, NULL,
+                       "plan raster %dx%d differs from the board's %dx%d", p->w, p->h, d->w, d->h);
     drv_cost before = d->cost;
     for (int g = 0; g < p->nregions; g++) {
         const blend_region *r = &p->region[g];

@@ -33,9 +33,18 @@ static inline void drv_set_reg16(drv_board *d, uint16_t lo_off, int32_t *cached,
     *cached = v;
 }
 
-static inline void drv_set_x(drv_board *d, int32_t x) { drv_set_reg16(d, GC_REG_XLO, &d->reg_x, x); }
-static inline void drv_set_y(drv_board *d, int32_t y) { drv_set_reg16(d, GC_REG_YLO, &d->reg_y, y); }
-static inline void drv_set_xend(drv_board *d, int32_t x) { drv_set_reg16(d, GC_REG_XENDLO, &d->reg_xend, x); }
+static inline void drv_set_x(drv_board *d, int32_t x)
+{
+    drv_set_reg16(d, GC_REG_XLO, &d->reg_x, x);
+}
+static inline void drv_set_y(drv_board *d, int32_t y)
+{
+    drv_set_reg16(d, GC_REG_YLO, &d->reg_y, y);
+}
+static inline void drv_set_xend(drv_board *d, int32_t x)
+{
+    drv_set_reg16(d, GC_REG_XENDLO, &d->reg_xend, x);
+}
 
 /* Brings the modeled ISA time up to date with the counters. */
 static inline void drv_update_time(drv_board *d)

@@ -64,8 +64,8 @@ void canvas_text(canvas *cv, int x, int y, const char *s, canvas_colour c)
         for (int row = 0; row < 7; row++)
             for (int col = 0; col < 5; col++)
                 if (g[row] & (0x10 >> col))
-                    canvas_fill_rect(cv, x + col * CANVAS_TEXT_SCALE, y + row * CANVAS_TEXT_SCALE, CANVAS_TEXT_SCALE,
-                              CANVAS_TEXT_SCALE, c);
+                    canvas_fill_rect(cv, x + col * CANVAS_TEXT_SCALE, y + row * CANVAS_TEXT_SCALE,
+                                     CANVAS_TEXT_SCALE, CANVAS_TEXT_SCALE, c);
     }
 }
 
@@ -77,8 +77,9 @@ void canvas_text_centred(canvas *cv, int x, int y, const char *s, canvas_colour 
 canvas_colour canvas_mix(canvas_colour a, canvas_colour b, double t)
 {
     t = t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
-    return (canvas_colour){(uint8_t)lround(a.r + (b.r - a.r) * t), (uint8_t)lround(a.g + (b.g - a.g) * t),
-                    (uint8_t)lround(a.b + (b.b - a.b) * t)};
+    return (canvas_colour){(uint8_t)lround(a.r + (b.r - a.r) * t),
+                           (uint8_t)lround(a.g + (b.g - a.g) * t),
+                           (uint8_t)lround(a.b + (b.b - a.b) * t)};
 }
 
 void canvas_bar(canvas *cv, int x0, int y0, int bw, double lo, double hi,

@@ -157,9 +157,10 @@ static int gen_fov_check(const dome_gen_opts *o, db_error *err)
                 need = fmax(need, 2 * off_axis_deg(&p, v));
             }
         if (need > o->fov + 1e-9) {
-            db_fail(err, DB_ERR_INPUT, 0, NULL, "channel %s: the band leaves the %.6g deg lens field "
-                     "(--fov must be at least %.2f)", side > 0 ? "A" : "B", o->fov,
-                     ceil(need * 100) / 100);
+            db_fail(err, DB_ERR_INPUT, 0, NULL,
+                    "channel %s: the band leaves the %.6g deg lens field "
+                    "(--fov must be at least %.2f)",
+                    side > 0 ? "A" : "B", o->fov, ceil(need * 100) / 100);
             return -1;
         }
     }

@@ -55,8 +55,9 @@ static int channel_light(const seam_view *sv, int c, const double v[3], double *
     double i0 = floor(fx), j0 = floor(fy);
     double wx = fx - i0, wy = fy - j0;
     int i = (int)i0, j = (int)j0;
-    double g = (1.0 - wy) * ((1.0 - wx) * pixel_gain(sv, c, i, j) + wx * pixel_gain(sv, c, i + 1, j)) +
-               wy * ((1.0 - wx) * pixel_gain(sv, c, i, j + 1) + wx * pixel_gain(sv, c, i + 1, j + 1));
+    double g =
+        (1.0 - wy) * ((1.0 - wx) * pixel_gain(sv, c, i, j) + wx * pixel_gain(sv, c, i + 1, j))
+        + wy * ((1.0 - wx) * pixel_gain(sv, c, i, j + 1) + wx * pixel_gain(sv, c, i + 1, j + 1));
     double r = sv->gamma == 1.0 ? g : pow(g, sv->gamma);
     *l = sv->black + (1.0 - sv->black) * r;
     return 1;
@@ -151,10 +152,13 @@ static db_status write_dome_png(const seam_view *sv, double dev, const char *pat
     canvas_fill_rect(&cv, 20, y0, 40, 20, C_NONE);
     canvas_fill_rect(&cv, 20, y0 + 20, 40, 1, C_TEXT);
     canvas_text(&cv, 14, y0 + 30, "NONE", C_TEXT);
-    static const canvas_tick t[] = {{0.0, "0"}, {0.5, "0.5"}, {1.0, "1"}, {1.5, "1.5"}, {2.0, ">=2"}};
+    static const canvas_tick t[] = {
+        {0.0, "0"}, {0.5, "0.5"}, {1.0, "1"}, {1.5, "1.5"}, {2.0, ">=2"}};
     canvas_bar(&cv, 120, y0, 900, 0.0, 2.0, dome_colour, t, 5, C_TEXT);
     char cap[128];
-    snprintf(cap, sizeof cap, "DOME L/LREF (WHITE: WITHIN 1%%)  AZ 0-360, LAT +90 TOP, GRID 30  SEAM DEV %.2f%%", dev);
+    snprintf(cap, sizeof cap,
+             "DOME L/LREF (WHITE: WITHIN 1%%)  AZ 0-360, LAT +90 TOP, GRID 30  SEAM DEV %.2f%%",
+             dev);
     canvas_text(&cv, 20, y0 + 56, cap, C_TEXT);
     return canvas_write(&cv, path, err);
 }
@@ -197,8 +201,8 @@ static db_status write_seam_png(const seam_view *sv, double band, double dev, co
 }
 
 /* Collects the projector channels of s. 0, or -1 with err. */
-static int seam_view_init(seam_view *sv, const scene *s, const dome_optics *o, const dome_view_input *in,
-                          double *band, db_error *err)
+static int seam_view_init(seam_view *sv, const scene *s, const dome_optics *o,
+                          const dome_view_input *in, double *band, db_error *err)
 {
     sv->n = 0;
     sv->gamma = o->resp_gamma;
@@ -208,7 +212,8 @@ static int seam_view_init(seam_view *sv, const scene *s, const dome_optics *o, c
         if (!o->lens[c].present)
             continue;
         if (dome_projector_init(&sv->proj[sv->n], &o->lens[c]) != 0) {
-            db_fail(err, DB_ERR_INPUT, 0, NULL, "channel %s: projector model is not a lens", s->ch[c].name);
+            db_fail(err, DB_ERR_INPUT, 0, NULL, "channel %s: projector model is not a lens",
+                    s->ch[c].name);
             return -1;
         }
         if (!in[c].vmem || !in[c].pal || in[c].w != s->w || in[c].h != s->h) {
@@ -221,20 +226,20 @@ static int seam_view_init(seam_view *sv, const scene *s, const dome_optics *o, c
             *band = o->lens[c].band_deg;
     }
     if (sv->n < 2) {
-        db_fail(err, DB_ERR_INPUT, 0, NULL, "the dome view needs two or more channels with a projector (%d)",
-                 sv->n);
+        db_fail(err, DB_ERR_INPUT, 0, NULL,
+                "the dome view needs two or more channels with a projector (%d)", sv->n);
         return -1;
     }
     if (!(sv->gamma > 0.0) || !(sv->black >= 0.0 && sv->black < 1.0)) {
-        db_fail(err, DB_ERR_INPUT, 0, NULL, "response gamma %g black %g is not a light valve", sv->gamma,
-                 sv->black);
+        db_fail(err, DB_ERR_INPUT, 0, NULL, "response gamma %g black %g is not a light valve",
+                sv->gamma, sv->black);
         return -1;
     }
     return 0;
 }
 
-db_status dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in, double *seam_dev_pct,
-              const char *dome_png, const char *seam_png, db_error *err)
+db_status dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in,
+                    double *seam_dev_pct, const char *dome_png, const char *seam_png, db_error *err)
 {
     seam_view sv;
     double band;
