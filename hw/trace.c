@@ -57,15 +57,20 @@ void trace_writer_init(trace_writer *w, FILE *f, const isa_bus *bus)
     w->bus = bus;
 }
 
-/* The comment line of the pending error. Its board's name and base come
- * from the bus map (at most ISA_MAX_DEVICES entries: this is the error
- * path only). */
-static void trace_writer_put_error(trace_writer *w)
+/* The comment line of the pending error. Its board's name and base are
+ * those of the device that took the access (port, when it is known: -1
+ * otherwise, and the board is looked for among the bus's devices). */
+static void trace_writer_put_error(trace_writer *w, int port)
 {
     const gc_error_info *e = &w->err;
     const char *name = "?";
     unsigned base = 0;
-    for (int i = 0; i < w->bus->nmap; i++)
+    const isa_mapping *m = port >= 0 ? isa_bus_owner(w->bus, (uint16_t)port) : NULL;
+    if (m) {
+        name = m->name;
+        base = m->base;
+    }
+    for (int i = 0; !m && i < w->bus->nmap; i++)
         if (w->bus->map[i].dev == e->gc) {
             name = w->bus->map[i].name;
             base = w->bus->map[i].base;
@@ -81,7 +86,7 @@ void trace_writer_sink(void *ctx, char dir, uint16_t port, uint8_t value)
     trace_writer *w = ctx;
     trace_put_access(w->f, dir, port, value);
     if (w->pending)
-        trace_writer_put_error(w);
+        trace_writer_put_error(w, port);
 }
 
 void trace_writer_error(void *ctx, const gc_error_info *e)
@@ -90,7 +95,7 @@ void trace_writer_error(void *ctx, const gc_error_info *e)
     /* One access makes at most one error, so this only happens when a board
      * is driven around the bus: keep the order, lose nothing. */
     if (w->pending)
-        trace_writer_put_error(w);
+        trace_writer_put_error(w, -1);
     w->err = *e;
     snprintf(w->cause, sizeof w->cause, "%s", e->cause);
     w->err.cause = w->cause;
@@ -108,6 +113,11 @@ typedef struct {
     const trace_replay *r;              /* the boards being replayed into */
     trace_replay_error_fn on_error;     /* NULL: no board gets a hook */
     void *on_error_ctx;
+    isa_bus *bus;                       /* where the accesses go */
+    int seated;                         /* 1: boards are the caller's, 0: made here */
+    trace_seat_fn seat;                 /* seated: called per board (may be NULL) */
+    void *seat_ctx;
+    uint8_t board_of[ISA_MAX_DEVICES];  /* bus mapping index -> board, 0xFF: none */
 } trace_reader;
 
 /* The boards' error hook during a replay (ctx: the trace_reader): passes
@@ -174,6 +184,23 @@ static void trace_tokenize(trace_reader *rd)
     }
 }
 
+/* Board r->decl[r->nboards] of line ln, handed to rd->seat (if any):
+ * afterwards a device must be mapped at exactly its base. */
+static db_status trace_seat_board(trace_reader *rd, trace_replay *r, long ln, db_error *err)
+{
+    const trace_board_decl *d = &r->decl[r->nboards];
+    db_error e;
+    if (rd->seat && rd->seat(rd->seat_ctx, d, &e) != DB_OK)
+        return db_fail(err, e.status, ln, NULL, "%s", e.msg);
+    const isa_mapping *m = isa_bus_owner(rd->bus, d->base);
+    if (!m || m->base != d->base)
+        return TRACE_BAD(err, ln, "board %s at 0x%03X: no device there", d->name,
+                         (unsigned)d->base);
+    rd->board_of[m - rd->bus->map] = (uint8_t)r->nboards;
+    r->nboards++;
+    return DB_OK;
+}
+
 /* "board NAME 0xBASE W H": checks it (the wire's board line, and against
  * the boards before it), then builds and maps the board (and hooks it to
  * rd->on_error). */
@@ -191,6 +218,8 @@ static db_status trace_add_board(trace_reader *rd, trace_replay *r, db_error *er
         return TRACE_BAD(err, ln, "%s", e.msg);
 
     int i = r->nboards;
+    if (rd->seated)
+        return trace_seat_board(rd, r, ln, err);
     db_error gerr;
     db_status st;
     /* The size was checked above: what fails here is memory (DB_ERR_NOMEM). */
@@ -201,13 +230,14 @@ static db_status trace_add_board(trace_reader *rd, trace_replay *r, db_error *er
     if (rd->on_error)
         gc_set_error_hook(&r->gc[i], trace_relay_error, rd);
     /* Cannot fail: the range was checked against every board above. */
-    if (gc_attach(&r->gc[i], &r->bus, d->base, d->name) != 0)
+    if (gc_attach(&r->gc[i], rd->bus, d->base, d->name) != 0)
         return db_fail(err, DB_ERR_IO, ln, NULL, "board %s: cannot map its ports", d->name);
+    rd->board_of[rd->bus->nmap - 1] = (uint8_t)i;
     return DB_OK;
 }
 
 /* "w 0xPPPP 0xVV" / "r 0xPPPP 0xVV": replays one access. */
-static db_status trace_do_access(const trace_reader *rd, trace_replay *r, db_error *err)
+static db_status trace_do_access(trace_reader *rd, trace_replay *r, db_error *err)
 {
     long ln = rd->lineno;
     if (rd->ntok < 3)
@@ -221,15 +251,17 @@ static db_status trace_do_access(const trace_reader *rd, trace_replay *r, db_err
         wire_parse_byte(rd->tok[2], &value, &e) != DB_OK)
         return TRACE_BAD(err, ln, "%s", e.msg);
 
+    const isa_mapping *m = isa_bus_owner(rd->bus, port);
+    int board = m ? rd->board_of[m - rd->bus->map] : 0xFF;
+    if (board != 0xFF)
+        r->board_accesses[board]++;
     if (rd->tok[0][0] == 'w') {
-        isa_outb(&r->bus, port, value);
-    } else if (isa_inb(&r->bus, port) != value) {
+        isa_outb(rd->bus, port, value);
+    } else if (isa_inb(rd->bus, port) != value) {
         if (r->read_mismatches++ == 0)
             r->first_mismatch_line = ln;
-        const isa_mapping *m = isa_bus_owner(&r->bus, port);
-        for (int i = 0; m && i < r->nboards; i++)
-            if (m->dev == &r->gc[i])
-                r->board_mismatches[i]++;
+        if (board != 0xFF)
+            r->board_mismatches[board]++;
     }
     r->accesses++;
     return DB_OK;
@@ -271,6 +303,39 @@ static db_status trace_statement(trace_reader *rd, trace_replay *r, int *phase, 
     return trace_do_access(rd, r, err);
 }
 
+/* The replay of f into rd's bus: trace_replay_file and trace_replay_into. */
+static db_status trace_replay_run(trace_reader *rd, trace_replay *out, db_error *err)
+{
+    memset(rd->board_of, 0xFF, sizeof rd->board_of);
+    int phase = 0, got;
+    db_status st;
+    while ((st = trace_read_line(rd, &got, err)) == DB_OK && got) {
+        trace_tokenize(rd);
+        if (rd->ntok == 0)
+            continue; /* blank or comment */
+        if ((st = trace_statement(rd, out, &phase, err)) != DB_OK)
+            break;
+    }
+    if (st == DB_OK && phase == 0)
+        st = TRACE_BAD(err, rd->lineno, "missing '" TRACE_MAGIC " " TRACE_VERSION "' head");
+    else if (st == DB_OK && out->nboards == 0)
+        st = TRACE_BAD(err, rd->lineno, "no board declared");
+    return st;
+}
+
+db_status trace_replay_into(FILE *f, isa_bus *bus, trace_seat_fn seat, void *ctx,
+                            trace_replay *out, db_error *err)
+{
+    db_error_clear(err);
+    memset(out, 0, sizeof *out);
+    isa_bus_init(&out->bus);
+    trace_reader rd = {.f = f, .r = out, .bus = bus, .seated = 1, .seat = seat, .seat_ctx = ctx};
+    db_status st = trace_replay_run(&rd, out, err);
+    if (st != DB_OK)
+        out->nboards = 0;
+    return st;
+}
+
 db_status trace_replay_file(FILE *f, trace_replay *out, trace_replay_error_fn on_error,
                             void *ctx, db_error *err)
 {
@@ -278,20 +343,9 @@ db_status trace_replay_file(FILE *f, trace_replay *out, trace_replay_error_fn on
     memset(out, 0, sizeof *out);
     isa_bus_init(&out->bus);
 
-    trace_reader rd = {.f = f, .lineno = 0, .r = out, .on_error = on_error, .on_error_ctx = ctx};
-    int phase = 0, got;
-    db_status st;
-    while ((st = trace_read_line(&rd, &got, err)) == DB_OK && got) {
-        trace_tokenize(&rd);
-        if (rd.ntok == 0)
-            continue; /* blank or comment */
-        if ((st = trace_statement(&rd, out, &phase, err)) != DB_OK)
-            break;
-    }
-    if (st == DB_OK && phase == 0)
-        st = TRACE_BAD(err, rd.lineno, "missing '" TRACE_MAGIC " " TRACE_VERSION "' head");
-    else if (st == DB_OK && out->nboards == 0)
-        st = TRACE_BAD(err, rd.lineno, "no board declared");
+    trace_reader rd = {.f = f, .lineno = 0, .r = out, .on_error = on_error, .on_error_ctx = ctx,
+                       .bus = &out->bus};
+    db_status st = trace_replay_run(&rd, out, err);
     for (int i = 0; i < out->nboards; i++)
         gc_set_error_hook(&out->gc[i], NULL, NULL); /* they pointed at rd */
     if (st != DB_OK)

@@ -72,6 +72,7 @@ typedef struct {
     uint64_t accesses;          /* access lines replayed */
     uint64_t read_mismatches;   /* reads whose value differs from the trace */
     uint64_t board_mismatches[ISA_MAX_DEVICES];  /* the same, per board */
+    uint64_t board_accesses[ISA_MAX_DEVICES];    /* access lines of each board's ports */
     long first_mismatch_line;   /* 0: none */
 } trace_replay;
 
@@ -91,5 +92,23 @@ typedef void (*trace_replay_error_fn)(void *ctx, long line, const char *board,
 db_status trace_replay_file(FILE *f, trace_replay *out, trace_replay_error_fn on_error,
                             void *ctx, db_error *err);
 void trace_replay_free(trace_replay *r);
+
+/* Seats one board of a trace's head on the bus of trace_replay_into (or
+ * checks that it is there): DB_OK, or the failure that ends the replay. */
+typedef db_status (*trace_seat_fn)(void *ctx, const trace_board_decl *b, db_error *err);
+
+/* As trace_replay_file, but into boards that are not made here: a board
+ * server's or a port file's (docs/remote.md, "Commands"). Each board of the
+ * head, once checked, is handed to seat (ctx; NULL: the boards are on bus
+ * already), which puts it on bus; it must then be a device mapped at its
+ * base ("board B at 0x310: no device there", DB_ERR_INPUT). Every access
+ * goes to bus; out->decl, accesses, board_accesses and the read mismatches
+ * are kept as by trace_replay_file;
+ * out->gc and out->bus stay unused (out->nboards counts the head's boards),
+ * and no invalid access can be told (the boards are not ours to hook).
+ * Errors as trace_replay_file, a seat's failure with the line of its
+ * board. trace_replay_free is harmless on the result. */
+db_status trace_replay_into(FILE *f, isa_bus *bus, trace_seat_fn seat, void *ctx,
+                            trace_replay *out, db_error *err);
 
 #endif

@@ -678,6 +678,159 @@ static void test_replay_out_of_memory_for_a_board_frees_everything(void **state)
     free(r);
 }
 
+/* A device in front of a board (as the twin of a board outside the
+ * process is reached, sim/rig/boards.c): the bus's device is not the
+ * board, yet the comment names the board that took the access. */
+typedef struct {
+    gc_board *gc;
+} front;
+
+static uint8_t front_read(void *dev, uint16_t off)
+{
+    return gc_io_read(((front *)dev)->gc, off);
+}
+
+static void front_write(void *dev, uint16_t off, uint8_t v)
+{
+    gc_io_write(((front *)dev)->gc, off, v);
+}
+
+static void test_writer_names_a_board_reached_through_another_device(void **state)
+{
+    (void)state;
+    isa_bus *bus = malloc(sizeof *bus);
+    assert_non_null(bus);
+    isa_bus_init(bus);
+    gc_board gc;
+    assert_int_equal(gc_init(&gc, 8, 4, NULL), DB_OK);
+    front dev = {&gc};
+    const isa_ops ops = {.read = front_read, .write = front_write};
+    assert_int_equal(isa_bus_map_ops(bus, 0x310, GC_PORT_COUNT, &ops, &dev, "B", NULL), DB_OK);
+    trace_writer w;
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    trace_writer_init(&w, f, bus);
+    isa_bus_set_trace(bus, trace_writer_sink, &w);
+    gc_set_error_hook(&gc, trace_writer_error, &w);
+    isa_outb(bus, 0x31E, 0x00);
+    char *s = slurp(f);
+    assert_string_equal(s, "w 0x031E 0x00\n"
+                           "# error 0x031E board=B bit=RO x=0 y=0 xend=0 value=0x00: "
+                           "write to read-only ID\n");
+    free(s);
+    fclose(f);
+    gc_free(&gc);
+    free(bus);
+}
+
+/* ---- replay into boards seated by the caller ---------------------------- */
+
+/* The boards a seat callback puts on the bus: made from the head as asked,
+ * but B is refused (as a server that does not serve it would). */
+typedef struct {
+    isa_bus bus;
+    gc_board gc[2];
+    int n;
+    int refuse_b;
+} seated;
+
+static db_status seat_board(void *ctx, const trace_board_decl *d, db_error *err)
+{
+    seated *s = ctx;
+    if (s->refuse_b && strcmp(d->name, "B") == 0)
+        return db_fail(err, DB_ERR_INPUT, 0, NULL, "board B at 0x%03X is not served",
+                       (unsigned)d->base);
+    assert_true(s->n < 2);
+    assert_int_equal(gc_init(&s->gc[s->n], d->w, d->h, NULL), DB_OK);
+    assert_int_equal(gc_attach(&s->gc[s->n], &s->bus, d->base, d->name), 0);
+    s->n++;
+    return DB_OK;
+}
+
+static db_status replay_into_text(const char *text, seated *s, trace_replay *r, db_error *e)
+{
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    assert_int_equal(fwrite(text, 1, strlen(text), f), strlen(text));
+    rewind(f);
+    db_status rc = trace_replay_into(f, &s->bus, seat_board, s, r, e);
+    fclose(f);
+    return rc;
+}
+
+static void test_replay_into_drives_the_seated_boards_and_counts_each(void **state)
+{
+    (void)state;
+    seated *s = calloc(1, sizeof *s);
+    trace_replay *r = new_replay();
+    assert_non_null(s);
+    isa_bus_init(&s->bus);
+    db_error e;
+    /* A second device at 0x200 before the boards: the map index is not the board's. */
+    assert_int_equal(isa_bus_map(&s->bus, 0x200, 4, NULL, NULL, NULL, "other"), 0);
+    assert_int_equal(replay_into_text("domeblend-trace 1\n"
+                                      "board A 0x300 4 4\n"
+                                      "board B 0x310 4 4\n"
+                                      "w 0x0314 0x05\n"
+                                      "w 0x0304 0x07\n"
+                                      "r 0x031E 0x00\n"   /* B's ID reads 0xDB */
+                                      "r 0x0200 0xFF\n",  /* nobody's board */
+                                      s, r, &e), DB_OK);
+    assert_int_equal(r->nboards, 2);
+    assert_string_equal(r->decl[1].name, "B");
+    assert_int_equal(r->accesses, 4);
+    assert_int_equal(r->board_accesses[0], 1);
+    assert_int_equal(r->board_accesses[1], 2);
+    assert_int_equal(r->read_mismatches, 1);
+    assert_int_equal(r->board_mismatches[1], 1);
+    assert_int_equal(r->first_mismatch_line, 6);
+    assert_int_equal(s->gc[0].vmem[0], 0x07);   /* the caller's boards took the writes */
+    assert_int_equal(s->gc[1].vmem[0], 0x05);
+    assert_null(r->gc[0].vmem);                 /* none made by the replay */
+    trace_replay_free(r);
+    gc_free(&s->gc[0]);
+    gc_free(&s->gc[1]);
+    free(r);
+    free(s);
+}
+
+static void test_replay_into_stops_at_a_board_it_cannot_seat(void **state)
+{
+    (void)state;
+    seated *s = calloc(1, sizeof *s);
+    trace_replay *r = new_replay();
+    assert_non_null(s);
+    isa_bus_init(&s->bus);
+    s->refuse_b = 1;
+    db_error e;
+    static const char text[] = "domeblend-trace 1\n"
+                               "board A 0x300 4 4\n"
+                               "board B 0x310 4 4\n"
+                               "w 0x0304 0x07\n";
+    assert_int_equal(replay_into_text(text, s, r, &e), DB_ERR_INPUT);
+    assert_int_equal(e.line, 3);
+    assert_string_equal(e.msg, "board B at 0x310 is not served");
+    assert_int_equal(r->nboards, 0);
+    assert_int_equal(s->gc[0].vmem[0], 0x00);   /* no access was replayed */
+    /* A seat that says yes but maps nothing is caught too. */
+    trace_replay_free(r);
+    gc_free(&s->gc[0]);
+    free(s);
+    s = calloc(1, sizeof *s);
+    assert_non_null(s);
+    isa_bus_init(&s->bus);
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    fputs(text, f);
+    rewind(f);
+    assert_int_equal(trace_replay_into(f, &s->bus, NULL, NULL, r, &e), DB_ERR_INPUT);
+    fclose(f);
+    assert_int_equal(e.line, 2);
+    assert_string_equal(e.msg, "board A at 0x300: no device there");
+    free(r);
+    free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -696,6 +849,9 @@ int main(void)
         cmocka_unit_test(test_replay_rejects_lines_longer_than_255),
         cmocka_unit_test(test_replay_rejects_more_than_max_boards),
         cmocka_unit_test(test_replay_out_of_memory_for_a_board_frees_everything),
+        cmocka_unit_test(test_writer_names_a_board_reached_through_another_device),
+        cmocka_unit_test(test_replay_into_drives_the_seated_boards_and_counts_each),
+        cmocka_unit_test(test_replay_into_stops_at_a_board_it_cannot_seat),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
