@@ -24,7 +24,8 @@
 #define MAX_NAMES 32
 #define NAME_LEN 32
 
-static const char *const commands[] = {"render", "gen", "replay", "diff", "report", "bench"};
+static const char *const commands[] = {"render", "gen",   "replay",  "diff",
+                                       "report", "bench", "conform", "dump", "board"};
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
 typedef struct {
@@ -353,6 +354,46 @@ static void test_arguments_missing_or_extra(void **state)
                        "diff", "a", "b", "c");
     EXPECT_USAGE_ERROR("domeblend: bench: unexpected argument '64' (see domeblend bench --help)\n",
                        "bench", "64");
+    /* A required option is missing like an argument; it has no brackets. */
+    EXPECT_USAGE_ERROR("domeblend: board: no --listen ADDR given (see domeblend board --help)\n",
+                       "board", "--raster", "8x8");
+    cli_result r;
+    CLI_RUN(&r, "board", "--help");
+    cli_check_contains(r.out, "usage: domeblend board --listen ADDR [--scene SCENE]");
+    cli_check_contains(r.out, " [--fault NAME]... ");
+    cli_result_free(&r);
+}
+
+static void test_a_repeatable_option_takes_each_value_up_to_its_limit(void **state)
+{
+    (void)state;
+    const char *args[40] = {"board", "--listen", "udp:1"};
+    int n = 3;
+    for (int i = 0; i < 17; i++) {
+        args[n++] = "--fault";
+        args[n++] = "none";
+    }
+    args[n] = NULL;
+    cli_result r;
+    assert_int_equal(cli_run(args, &r), 0);
+    assert_int_equal(r.status, 2);
+    assert_string_equal(r.err, "domeblend: board: --fault given more than 16 times\n");
+    cli_result_free(&r);
+    /* Sixteen are taken, each parsed: the seventeenth word is the address. */
+    args[n - 2] = NULL;
+    assert_int_equal(cli_run(args, &r), 0);
+    assert_string_equal(r.err, "domeblend: board: --listen: bad address 'udp:1': expected "
+                               "unix:PATH or tcp:HOST:PORT\n");
+    cli_result_free(&r);
+    EXPECT_USAGE_ERROR("domeblend: board: --fault: unknown fault 'x' (faults: fill-exclusive, "
+                       "no-autoinc, x-wraps, pal-bgr, hi-clears-lo, status-clears-on-read, "
+                       "errcnt-wraps, stuck-bit, drop, slow)\n",
+                       "board", "--listen", "unix:/nonexistent/s", "--fault", "pal-bgr",
+                       "--fault", "none,x");
+    EXPECT_USAGE_ERROR("domeblend: conform: --raster: '64' is not WxH\n", "conform", "--raster",
+                       "64");
+    EXPECT_USAGE_ERROR("domeblend: dump: --raster W: 0 is out of range 1..16384\n", "dump",
+                       "--raster", "0x8");
 }
 
 static void test_double_dash_ends_the_options(void **state)
@@ -423,6 +464,7 @@ int main(void)
         cmocka_unit_test(test_a_missing_value_names_what_it_needs),
         cmocka_unit_test(test_an_unknown_option_points_at_help),
         cmocka_unit_test(test_arguments_missing_or_extra),
+        cmocka_unit_test(test_a_repeatable_option_takes_each_value_up_to_its_limit),
         cmocka_unit_test(test_double_dash_ends_the_options),
         cmocka_unit_test(test_range_messages_show_the_range_as_accepted),
     };

@@ -11,7 +11,9 @@
  *   - a ten-million-line trace replays in bounded memory (the child's peak
  *     RSS from wait4);
  *   - every row of docs/errors.md is run here (the error_cases table), and
- *     the table and the document are checked against each other.
+ *     the table and the document are checked against each other; the rows
+ *     about boards outside the process run against a `domeblend board`
+ *     server or a fake one (tests/support/board_proc.h) on SOCK.
  *
  * Sanitizers and valgrind: ASan reserves terabytes of address space, so the
  * RLIMIT_AS tests are skipped under it (and under DOMEBLEND_VALGRIND=1,
@@ -33,6 +35,7 @@
 #include <time.h>
 
 #include "sim/io/png.h"
+#include "tests/support/board_proc.h"
 #include "tests/support/cli_check.h"
 #include "tests/support/tmpdir.h"
 
@@ -99,11 +102,12 @@ static int count_in(const char *dir, const char *part)
 /* ---- scenes written by hand --------------------------------------------- */
 
 /* The four rows of a small square loop, valid on any raster >= 32. */
-static const char SQUARE_ROWS[] =
-    "boundary   0  10 10   5  5\n"
-    "boundary  90  20 10  25  5\n"
-    "boundary 180  20 20  25 25\n"
-    "boundary 270  10 20   5 25\n";
+#define SQUARE_ROWS_TEXT \
+    "boundary   0  10 10   5  5\n" \
+    "boundary  90  20 10  25  5\n" \
+    "boundary 180  20 20  25 25\n" \
+    "boundary 270  10 20   5 25\n"
+static const char SQUARE_ROWS[] = SQUARE_ROWS_TEXT;
 
 /* A scene with nch channels of circles: 36 boundary rows (every 10
  * degrees), inner radius r - band/2, outer r + band/2, channel c centred at
@@ -572,11 +576,17 @@ typedef enum {
     RUN_PLAIN = 0,
     RUN_FULL_DISK,  /* RLIMIT_FSIZE of 100 bytes */
     RUN_NO_MEMORY,  /* RLIMIT_AS of 48 MiB (skipped under ASan, valgrind) */
-    RUN_STDOUT_FULL /* stdout is /dev/full */
+    RUN_STDOUT_FULL,/* stdout is /dev/full */
+    /* what listens on SOCK during the run (otherwise nothing, not a file): */
+    RUN_SRV_BOARD,  /* domeblend board --raster 64x64: board A at 0x300 */
+    RUN_SRV_STALE,  /* a socket nobody listens on */
+    RUN_SRV_SILENT, /* a fake that greets (A, B) and never answers */
+    RUN_SRV_GARBAGE /* a fake that answers an HTTP error */
 } run_kind;
 
 /* One row of docs/errors.md. In args and msg, FILE and OTHER stand for the
- * two input files' paths, OUT for the output folder (a fresh one). */
+ * two input files' paths, OUT for the output folder (a fresh one), SOCK
+ * for a socket's path in the same folder. */
 typedef struct {
     const char *cls;        /* the table: scene, trace, png, cli */
     const char *text;       /* FILE's content for MK_TEXT */
@@ -595,6 +605,8 @@ typedef struct {
 #define REPLAY {"replay", "FILE", "-o", "OUT"}
 #define DIFF {"diff", "OTHER", "FILE"}
 #define DIFF_RAW64 {"diff", "OTHER", "FILE", "--raw", "64x64"}
+#define ON_SOCK {"render", "FILE", "-o", "OUT", "--board", "unix:SOCK", "--timeout", "0.5"}
+#define SQUARE_AB HEAD "channel A\n" SQUARE_ROWS_TEXT "channel B\n" SQUARE_ROWS_TEXT
 
 static const error_case error_cases[] = {
     /* scene */
@@ -772,6 +784,55 @@ static const error_case error_cases[] = {
      "domeblend: /dev/full: not a regular file"},
     {"cli", NULL, 0, 0, RUN_STDOUT_FULL, {"--version"}, 3, "domeblend: stdout: No space left on device"},
     {"cli", NULL, MK_SCENE4096, 0, RUN_NO_MEMORY, RENDER, 3, "out of memory"},
+    /* board */
+    {"board", NULL, MK_SCENE, 0, 0, {"render", "FILE", "--board", "bogus"}, 2,
+     "domeblend: render: --board: 'bogus' is not emu, unix:PATH, tcp:HOST:PORT or devport:PATH"},
+    {"board", NULL, 0, 0, 0, {"conform", "--board", "tcp:127.0.0.1:0"}, 2,
+     "domeblend: conform: --board: bad port 0 in 'tcp:127.0.0.1:0': a board server's port is "
+     "1..65535"},
+    {"board", NULL, MK_SCENE, 0, 0, ON_SOCK, 3,
+     "domeblend: board unix:SOCK: connect: No such file or directory"},
+    {"board", NULL, MK_SCENE, 0, RUN_SRV_STALE, ON_SOCK, 3,
+     "domeblend: board unix:SOCK: connect: Connection refused"},
+    {"board", NULL, MK_SCENE, 0, RUN_SRV_SILENT, ON_SOCK, 3,
+     "domeblend: board unix:SOCK: no reply within 0.5 s"},
+    {"board", NULL, MK_SCENE, 0, RUN_SRV_GARBAGE, ON_SOCK, 3,
+     "domeblend: board unix:SOCK: not a board server: 'HTTP/1.1 400 Bad Request'"},
+    {"board", SQUARE_AB, MK_TEXT, 0, RUN_SRV_BOARD, ON_SOCK, 2,
+     "domeblend: board unix:SOCK: channel B at 0x310 is not served (it serves A at 0x300 64x64)"},
+    {"board", NULL, MK_SCENE32, 0, RUN_SRV_BOARD, ON_SOCK, 2,
+     "domeblend: board unix:SOCK: channel A at 0x300 is 64x64 there, not 32x32"},
+    {"board", NULL, 0, 0, RUN_SRV_BOARD, {"conform", "--board", "unix:SOCK", "--base", "0x320"}, 2,
+     "domeblend: board unix:SOCK: no board at 0x320 is served (it serves A at 0x300 64x64)"},
+    {"board", "domeblend-trace 1\nboard B 0x310 64 64\n", MK_TEXT, 0, RUN_SRV_BOARD,
+     {"replay", "FILE", "-o", "OUT", "--board", "unix:SOCK"}, 2,
+     "domeblend: FILE:2: board unix:SOCK: board B at 0x310 is not served (it serves A at 0x300 "
+     "64x64)"},
+    {"board", NULL, 0, 0, 0, {"conform", "--only", "id,nope"}, 2,
+     "domeblend: conform: --only: 'id,nope' names an unknown check"},
+    {"board", NULL, 0, 0, 0, {"dump", "--board", "devport:FILE", "-o", "OUT"}, 2,
+     "domeblend: dump: --board devport:FILE needs --raster WxH or --scene SCENE"},
+    {"board", "", MK_TEXT, MK_SCENE, 0, {"render", "OTHER", "-o", "OUT", "--board", "devport:FILE"},
+     3, "domeblend: board devport:FILE: read of port 0x030E: end of file"},
+    {"board", NULL, 0, 0, 0, {"conform", "--board", "devport:FILE"}, 3,
+     "domeblend: board devport:FILE: No such file or directory"},
+    {"board", NULL, 0, 0, 0, {"board"}, 2,
+     "domeblend: board: no --listen ADDR given (see domeblend board --help)"},
+    {"board", NULL, 0, 0, 0, {"board", "--listen", "udp:1"}, 2,
+     "domeblend: board: --listen: bad address 'udp:1': expected unix:PATH or tcp:HOST:PORT"},
+    {"board", NULL, MK_SCENE, 0, 0, {"board", "--listen", "unix:SOCK", "--scene", "FILE",
+                                     "--raster", "8x8"}, 2,
+     "domeblend: board: --scene and --raster exclude each other"},
+    {"board", NULL, 0, 0, 0, {"board", "--listen", "unix:SOCK", "--fault", "sticky"}, 2,
+     "domeblend: board: --fault: unknown fault 'sticky' (faults: fill-exclusive, no-autoinc, "
+     "x-wraps, pal-bgr, hi-clears-lo, status-clears-on-read, errcnt-wraps, stuck-bit, drop, "
+     "slow)"},
+    {"board", NULL, 0, 0, 0, {"board", "--listen", "unix:SOCK", "--fault", "drop:3,stuck-bit:8"},
+     2, "domeblend: board: --fault: fault stuck-bit: N must be 0..7, got '8'"},
+    {"board", NULL, 0, 0, RUN_SRV_BOARD, {"board", "--listen", "unix:SOCK"}, 3,
+     "domeblend: board: SOCK: another server is listening there"},
+    {"board", "x", MK_TEXT, 0, 0, {"board", "--listen", "unix:FILE"}, 3,
+     "domeblend: board: FILE exists and is not a socket: not replaced"},
 };
 #define N_CASES (sizeof error_cases / sizeof error_cases[0])
 
@@ -868,16 +929,16 @@ static void make_input(const error_case *c, make_kind k, const char *path)
     }
 }
 
-/* s with every FILE, OTHER and OUT replaced by the paths. */
-static void expand(const char *s, const char *file, const char *other, const char *out, char *buf,
-                   size_t cap)
+/* s with every FILE, OTHER, OUT and SOCK replaced by the paths. */
+static void expand(const char *s, const char *file, const char *other, const char *out,
+                   const char *sock, char *buf, size_t cap)
 {
-    static const char *const names[] = {"FILE", "OTHER", "OUT"};
-    const char *vals[] = {file, other, out};
+    static const char *const names[] = {"FILE", "OTHER", "OUT", "SOCK"};
+    const char *vals[] = {file, other, out, sock};
     size_t n = 0;
     while (*s && n + 1 < cap) {
         int hit = 0;
-        for (int i = 0; i < 3 && !hit; i++) {
+        for (int i = 0; i < 4 && !hit; i++) {
             size_t k = strlen(names[i]);
             if (!strncmp(s, names[i], k)) {
                 n += (size_t)snprintf(buf + n, cap - n, "%s", vals[i]);
@@ -893,27 +954,54 @@ static void expand(const char *s, const char *file, const char *other, const cha
     buf[n] = '\0';
 }
 
+/* What the case wants listening on sock, started. */
+static void start_case_server(run_kind run, const char *sock, board_proc *srv)
+{
+    char listen[700];
+    static const char *const one_board[] = {"--raster", "64x64", NULL};
+    switch (run) {
+    default:
+        return;
+    case RUN_SRV_BOARD:
+        snprintf(listen, sizeof listen, "unix:%s", sock);
+        if (board_proc_start(srv, listen, one_board, NULL) != 0)
+            fail_msg("board server: %s", srv->ready);
+        return;
+    case RUN_SRV_STALE:
+        assert_int_equal(stale_socket_make(sock), 0);
+        return;
+    case RUN_SRV_SILENT:
+    case RUN_SRV_GARBAGE:
+        assert_int_equal(fake_server_start(srv, sock, run == RUN_SRV_SILENT ? FAKE_SILENT
+                                                                            : FAKE_GARBAGE), 0);
+        return;
+    }
+}
+
 /* Runs one case in a fresh folder. */
 static void run_case(const error_case *c, int index)
 {
     tmpdir t;
     assert_int_equal(tmpdir_make(&t), 0);
-    char file[600], other[600], out[600];
+    char file[600], other[600], out[600], sock[600];
     tmpdir_file(&t, "FILE.in", file, sizeof file);
     tmpdir_file(&t, "OTHER.in", other, sizeof other);
     tmpdir_file(&t, "out", out, sizeof out);
+    tmpdir_file(&t, "board.sock", sock, sizeof sock);
     make_input(c, c->file, file);
     make_input(c, c->other, other);
+    board_proc srv = {0};
+    start_case_server(c->run, sock, &srv);
     char argbuf[8][1400];
     const char *args[9];
     int n = 0;
     for (; n < 8 && c->args[n]; n++) {
-        expand(c->args[n], file, other, out, argbuf[n], sizeof argbuf[n]);
+        expand(c->args[n], file, other, out, sock, argbuf[n], sizeof argbuf[n]);
         args[n] = argbuf[n];
     }
     args[n] = NULL;
     char want[2000];
-    expand(c->msg, file, other, out, want, sizeof want);
+    expand(c->msg, file, other, out, sock, want, sizeof want);
     cli_result r;
     int rc;
     if (c->run == RUN_FULL_DISK) {
@@ -929,6 +1017,7 @@ static void run_case(const error_case *c, int index)
     } else {
         rc = cli_run_redirected(args, NULL, c->run == RUN_STDOUT_FULL ? "/dev/full" : NULL, &r);
     }
+    board_proc_kill(&srv);
     if (rc != 0)
         fail_msg("case %d: %s", index, r.err);
     if (r.status != c->status || !strstr(r.err, want))
@@ -980,6 +1069,7 @@ CLASS_TEST(test_scene_errors, "scene")
 CLASS_TEST(test_trace_errors, "trace")
 CLASS_TEST(test_png_errors, "png")
 CLASS_TEST(test_command_line_errors, "cli")
+CLASS_TEST(test_board_errors, "board")
 
 /* The test that checks a case, as docs/errors.md names it. */
 static const char *case_test(const error_case *c)
@@ -989,6 +1079,7 @@ static const char *case_test(const error_case *c)
            : !strcmp(cls, "scene") ? "test_scene_errors"
            : !strcmp(cls, "trace") ? "test_trace_errors"
            : !strcmp(cls, "png")   ? "test_png_errors"
+           : !strcmp(cls, "board") ? "test_board_errors"
                                    : "test_command_line_errors";
 }
 
@@ -1067,6 +1158,7 @@ int main(void)
         cmocka_unit_test(test_trace_errors),
         cmocka_unit_test(test_png_errors),
         cmocka_unit_test(test_command_line_errors),
+        cmocka_unit_test(test_board_errors),
         cmocka_unit_test(test_out_of_memory_errors),
         cmocka_unit_test(test_errors_md_rows_are_the_checked_cases),
     };

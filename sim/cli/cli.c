@@ -1,6 +1,7 @@
 /* sim/cli/cli.c — what the subcommands share: messages, files, numbers. */
 #include "sim/cli/cmd.h"
 #include "sim/io/file.h"
+#include "sim/rig/boards.h"
 
 #include <errno.h>
 #include <math.h>
@@ -207,6 +208,55 @@ int cli_parse_ints(const char *cmd, const char *opt, const char *text, int nmax,
 {
     ints_ctx c = {lo, hi, v};
     return parse_list(cmd, opt, text, 1, nmax, NULL, one_int, &c, n);
+}
+
+/* One side of "WxH": its digits (leading zeros dropped: not octal here) in
+ * 1..GC_MAX_DIM. 0, or -1 after the message. */
+static int parse_dim(const char *cmd, const char *opt, const char *digits, size_t len, int *out)
+{
+    while (len > 1 && digits[0] == '0') {
+        digits++;
+        len--;
+    }
+    char *text = strndup(digits, len);
+    if (!text) {
+        cli_error("%s: out of memory", cmd);
+        return -1;
+    }
+    long v;
+    int rc = cli_parse_int(cmd, opt, text, 1, GC_MAX_DIM, &v);
+    free(text);
+    if (rc == 0)
+        *out = (int)v;
+    return rc;
+}
+
+int cli_parse_wxh(const char *cmd, const char *opt, const char *text, int *w, int *h)
+{
+    static const char digits[] = "0123456789";
+    size_t lw = strspn(text, digits);
+    size_t lh = text[lw] == 'x' ? strspn(text + lw + 1, digits) : 0;
+    if (lw == 0 || lh == 0 || text[lw + 1 + lh] != '\0') {
+        cli_error("%s: %s: '%s' is not WxH", cmd, opt, text);
+        return -1;
+    }
+    char ow[64], oh[64];
+    snprintf(ow, sizeof ow, "%s W", opt);
+    snprintf(oh, sizeof oh, "%s H", opt);
+    if (parse_dim(cmd, ow, text, lw, w) != 0 || parse_dim(cmd, oh, text + lw + 1, lh, h) != 0)
+        return -1;
+    return 0;
+}
+
+int cli_check_board(const char *cmd, const char *addr)
+{
+    rig_boards_kind kind;
+    db_error err;
+    if (rig_boards_parse(addr, &kind, &err) != DB_OK) {
+        cli_error("%s: --board: %s", cmd, err.msg);
+        return -1;
+    }
+    return 0;
 }
 
 int cli_make_dir_created(const char *dir, int parents, int *created)

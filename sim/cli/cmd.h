@@ -26,10 +26,13 @@ int cmd_replay(int argc, char **argv);
 int cmd_diff(int argc, char **argv);
 int cmd_report(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
+int cmd_board(int argc, char **argv);
+int cmd_conform(int argc, char **argv);
+int cmd_dump(int argc, char **argv);
 
 /* Their command lines (sim/cli/opts.h), for the top-level usage. */
 extern const opts_spec cmd_render_spec, cmd_gen_spec, cmd_replay_spec, cmd_diff_spec,
-    cmd_report_spec, cmd_bench_spec;
+    cmd_report_spec, cmd_bench_spec, cmd_board_spec, cmd_conform_spec, cmd_dump_spec;
 
 /* Prints "domeblend: " + message + newline to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -77,6 +80,25 @@ int cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n,
  * same list parser as cli_parse_doubles. */
 int cli_parse_ints(const char *cmd, const char *opt, const char *text, int nmax, long lo,
                    long hi, int *v, int *n);
+
+/* "WxH": decimal W, 'x', decimal H (leading zeros are not octal here), each
+ * 1..GC_MAX_DIM. 0, or -1 after "CMD: OPT: 'TEXT' is not WxH" or
+ * "CMD: OPT W: N is out of range 1..16384" (H likewise). */
+int cli_parse_wxh(const char *cmd, const char *opt, const char *text, int *w, int *h);
+
+/* The options every command that drives boards takes (docs/remote.md,
+ * "Commands"): where the boards are, and how long any wait for them may
+ * last. T's members: const char *board; double timeout. */
+#define CLI_BOARD_OPTS(T)                                                                    \
+    {OPTS_STRING_OPT("--board", "ADDR", T, board,                                           \
+                     "boards: emu (default), unix:PATH, tcp:HOST:PORT, devport:PATH")},     \
+    {OPTS_DOUBLE_OPT("--timeout", "SEC", T, timeout, 0.01, 3600,                            \
+                     "longest wait for a board, seconds (default 5)")}
+
+/* Checks a --board address (sim/rig/boards.h). 0, or -1 after
+ * "CMD: --board: 'X' is not emu, unix:PATH, tcp:HOST:PORT or devport:PATH"
+ * (or the address's own fault: "bad port ..."). */
+int cli_check_board(const char *cmd, const char *addr);
 
 /* Creates dir when missing: its parent must exist, or with parents set any
  * missing parents are made too (mkdir -p; the commands' default folders).

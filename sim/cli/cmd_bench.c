@@ -17,6 +17,8 @@ typedef struct {
     long raster, repeat;
     int method;             /* scene_method_names; -1: the generated scene's */
     int ramp;               /* scene_ramp_names */
+    const char *board;      /* --board ADDR: the wire's cost too; NULL: emu */
+    double timeout;
 } bench_args;
 
 static const opts_opt bench_opts_table[] = {
@@ -28,6 +30,7 @@ static const opts_opt bench_opts_table[] = {
                    "the ramp (default linear)")},
     {OPTS_INT_OPT("--repeat", "R", bench_args, repeat, 1, 1000,
                   "runs per timing, 1..1000 (default 7)")},
+    CLI_BOARD_OPTS(bench_args),
 };
 
 const opts_spec cmd_bench_spec = OPTS_SPEC(
@@ -35,7 +38,9 @@ const opts_spec cmd_bench_spec = OPTS_SPEC(
     "Blends channel A of a generated 2E6 dome at N x N (default 4096) and prints key=value\n"
     "lines: memset_us plan_us fill_direct_us fill_bus_us (span path) bus_writes_span\n"
     "bus_writes_auto bus_writes_pixel isa_ms_span isa_ms_auto isa_ms_pixel reference_us;\n"
-    "times are the median of R runs (default 7).\n");
+    "times are the median of R runs (default 7). With --board (a board server or\n"
+    "port file with channel A at 0x300, N x N) also remote_writes_per_s\n"
+    "remote_reads_per_s apply_remote_us: the same apply through that board.\n");
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -76,12 +81,102 @@ static db_status apply_once(render_rig *r, const scene *s, drv_poke_mode poke, r
     return st;
 }
 
+#define BENCH_REMOTE_WRITES     (1L << 21)  /* pipelined writes timed */
+#define BENCH_REMOTE_READ_BYTES (1L << 20)  /* bytes of the block read timed */
+
+/* 1 when --board names boards outside the process. */
+static int bench_outside(const bench_args *a)
+{
+    return a->board && strcmp(a->board, RIG_BOARDS_EMU) != 0;
+}
+
+/* Writes per second (pipelined, up to the sync that proves them done) and
+ * block-read bytes per second through the board at channel A's port.
+ * CLI_EXIT_OK, or the exit status after a message. */
+static int bench_wire(const bench_args *a, const scene *one, double *writes_s, double *reads_s)
+{
+    static isa_bus bus;
+    static rig_boards b;
+    db_error err;
+    isa_bus_init(&bus);
+    if (rig_boards_open(&b, a->board, a->timeout, &bus, 0, &err) != DB_OK)
+        return cli_fail(NULL, &err);
+    uint16_t base = (uint16_t)scene_channel_port(one, 0);
+    wire_board want = {.base = base, .w = one->w, .h = one->h};
+    snprintf(want.name, sizeof want.name, "%s", one->ch[0].name);
+    uint8_t *buf = malloc(BENCH_REMOTE_READ_BYTES);
+    int rc = CLI_EXIT_OK;
+    if (!buf) {
+        cli_error("bench: out of memory");
+        rc = CLI_EXIT_IO;
+    } else if (rig_boards_seat(&b, &want, NULL, "channel", &err) != DB_OK) {
+        rc = cli_fail(NULL, &err);
+    } else {
+        double t0 = render_now_us();
+        for (long i = 0; i < BENCH_REMOTE_WRITES; i++)
+            isa_outb(&bus, (uint16_t)(base + GC_REG_XLO), (uint8_t)i);
+        (void)rig_boards_sync(&b, NULL);
+        double t1 = render_now_us();
+        isa_outb(&bus, (uint16_t)(base + GC_REG_PALRIDX), 0);
+        (void)rig_boards_sync(&b, NULL);
+        double t2 = render_now_us();
+        isa_insb(&bus, (uint16_t)(base + GC_REG_PALDATA), buf, BENCH_REMOTE_READ_BYTES);
+        double t3 = render_now_us();
+        *writes_s = (double)BENCH_REMOTE_WRITES / ((t1 - t0) / 1e6);
+        *reads_s = (double)BENCH_REMOTE_READ_BYTES / ((t3 - t2) / 1e6);
+    }
+    free(buf);
+    if (rig_boards_close(&b, &err) != DB_OK && rc == CLI_EXIT_OK)
+        rc = cli_fail(NULL, &err);
+    return rc;
+}
+
+/* The wire's cost beside the in-process figures: bench_wire's rates, then
+ * the span apply of channel A through the board outside (its twin checked
+ * against the direct fill), the median of n. Appended to row. */
+static int bench_remote(const bench_args *a, const scene *one, int n, fig_row *row)
+{
+    double writes_s = 0, reads_s = 0;
+    int rc = bench_wire(a, one, &writes_s, &reads_s);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    double *t = calloc((size_t)n, sizeof *t);
+    render_rig r;
+    render_opts o = {.poke = DRV_POKE_SPAN, .board = a->board, .timeout_s = a->timeout};
+    db_error err;
+    if (!t) {
+        cli_error("bench: out of memory");
+        return CLI_EXIT_IO;
+    }
+    if (render_rig_open(&r, one, &o, &err) != DB_OK) {
+        free(t);
+        return cli_fail(NULL, &err);
+    }
+    render_figures f;
+    for (int i = 0; i < n && rc == CLI_EXIT_OK; i++) {
+        if (apply_once(&r, one, DRV_POKE_SPAN, &f, &err) != DB_OK)
+            rc = cli_fail(NULL, &err);
+        t[i] = f.bus_us;
+    }
+    if (rc == CLI_EXIT_OK) {
+        fig_count(row, FIG_REMOTE_WRITES_PER_S, (uint64_t)(writes_s + 0.5));
+        fig_count(row, FIG_REMOTE_READS_PER_S, (uint64_t)(reads_s + 0.5));
+        fig_real(row, FIG_APPLY_REMOTE_US, median(t, n));
+    }
+    render_rig_close(&r);
+    free(t);
+    return rc;
+}
+
 int cmd_bench(int argc, char **argv)
 {
-    bench_args a = {.raster = 4096, .repeat = 7, .method = -1, .ramp = BLEND_RAMP_LINEAR};
+    bench_args a = {.raster = 4096, .repeat = 7, .method = -1, .ramp = BLEND_RAMP_LINEAR,
+                    .timeout = WIRE_TIMEOUT_DEFAULT};
     int prc = opts_parse(&cmd_bench_spec, argc, argv, &a);
     if (prc != OPTS_GO_ON)
         return prc;
+    if (a.board && cli_check_board("bench", a.board) != 0)
+        return CLI_EXIT_BAD_INPUT;
     dome_gen_opts g;
     dome_gen_defaults(&g);
     g.raster = (int)a.raster;
@@ -158,7 +253,10 @@ int cmd_bench(int argc, char **argv)
         fig_real(&row, FIG_ISA_MS_PIXEL, pixel.cost.isa_us / 1000.0);
         fig_real(&row, FIG_REFERENCE_US, median(t_ref, nref));
         fig_real(&row, FIG_DIRECT_OVER_MEMSET, (plan + fill) / (ms > 0 ? ms : 1));
-        fig_print_kv(stdout, &row, '\n');
+        if (bench_outside(&a))
+            rc = bench_remote(&a, &one, n, &row);
+        if (rc == CLI_EXIT_OK)
+            fig_print_kv(stdout, &row, '\n');
     }
 out:
     free(t_memset);

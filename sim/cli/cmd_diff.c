@@ -85,41 +85,10 @@ typedef struct {
 
 /* ---- the command line ----------------------------------------------------- */
 
-/* One side of "WxH": decimal digits (leading zeros are not octal here), in
- * 1..GC_MAX_DIM. 0, or -1 after "diff: --raw W: ..." */
-static int diff_parse_dim(const char *digits, size_t len, const char *opt, int *out)
-{
-    while (len > 1 && digits[0] == '0') {
-        digits++;
-        len--;
-    }
-    char *text = strndup(digits, len);
-    if (!text) {
-        cli_error("diff: out of memory");
-        return -1;
-    }
-    long v;
-    int rc = cli_parse_int("diff", opt, text, 1, GC_MAX_DIM, &v);
-    free(text);
-    if (rc == 0)
-        *out = (int)v;
-    return rc;
-}
-
 /* --raw's value: decimal W, 'x', decimal H. CLI_EXIT_OK or CLI_EXIT_BAD_INPUT. */
 static int diff_parse_raw(const char *text, int *w, int *h)
 {
-    static const char digits[] = "0123456789";
-    size_t lw = strspn(text, digits);
-    size_t lh = text[lw] == 'x' ? strspn(text + lw + 1, digits) : 0;
-    if (lw == 0 || lh == 0 || text[lw + 1 + lh] != '\0') {
-        cli_error("diff: --raw: '%s' is not WxH", text);
-        return CLI_EXIT_BAD_INPUT;
-    }
-    if (diff_parse_dim(text, lw, "--raw W", w) != 0 ||
-        diff_parse_dim(text + lw + 1, lh, "--raw H", h) != 0)
-        return CLI_EXIT_BAD_INPUT;
-    return CLI_EXIT_OK;
+    return cli_parse_wxh("diff", "--raw", text, w, h) == 0 ? CLI_EXIT_OK : CLI_EXIT_BAD_INPUT;
 }
 
 /* ---- reading -------------------------------------------------------------- */

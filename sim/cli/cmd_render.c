@@ -31,6 +31,9 @@ static const char default_dir[] = "out";
 
 typedef struct {
     const char *scene, *dir, *trace, *input, *from;
+    const char *board;      /* --board ADDR; NULL: emu */
+    double timeout;         /* --timeout SEC */
+    int verify;             /* --verify: read every board back */
     int json;
     int poke, gain;         /* drv_poke_names, render_gain_names */
     int method;             /* scene_method_names; -1: the scene's */
@@ -62,14 +65,20 @@ static const opts_opt render_opts_table[] = {
     {OPTS_DOUBLES_OPT("--timing", "IO_US,FILL_PX_US", render_args, timing, 0, 1e6,
                       "ISA time model: us per access, per FILL pixel (default 1,0.1)")},
     {OPTS_FLAG_OPT("--json", render_args, json, "the figures as one JSON object")},
+    CLI_BOARD_OPTS(render_args),
+    {OPTS_FLAG_OPT("--verify", render_args, verify,
+                   "read every board back and compare it with the golden model")},
 };
 
 const opts_spec cmd_render_spec = OPTS_SPEC(
     "render", render_opts_table,
-    "Blends every channel of SCENE into emulated blend boards and writes DIR/NAME.png\n"
-    "(video memory, palette PNG), DIR/NAME.out.png with --input, DIR/dome.png and\n"
-    "DIR/seam.png when two or more channels carry projector models. DIR (default out)\n"
-    "is created if its parent exists. Prints one line of figures per channel (docs/cli.md).\n");
+    "Blends every channel of SCENE into emulated blend boards (or those --board\n"
+    "names) and writes DIR/NAME.png (video memory, palette PNG), DIR/NAME.out.png\n"
+    "with --input, DIR/dome.png and DIR/seam.png when two or more channels carry\n"
+    "projector models. DIR (default out) is created if its parent exists. Prints\n"
+    "one line of figures per channel (docs/cli.md). --verify reads each board back\n"
+    "(the outputs are then the read-back) and exits 1 when it differs from the\n"
+    "golden model.\n");
 
 /* OPTS_GO_ON with *a filled, or the exit status (help, a bad option). */
 static int parse_args(int argc, char **argv, render_args *a)
@@ -80,9 +89,14 @@ static int parse_args(int argc, char **argv, render_args *a)
     a->gain = GAIN_IN_MEMORY;
     a->method = -1;
     a->timing[0] = a->timing[1] = -1;
+    a->timeout = WIRE_TIMEOUT_DEFAULT;
     int rc = opts_parse(&cmd_render_spec, argc, argv, a);
     if (rc != OPTS_GO_ON)
         return rc;
+    if (a->board && cli_check_board("render", a->board) != 0)
+        return CLI_EXIT_BAD_INPUT;
+    a->o.board = a->board;
+    a->o.timeout_s = a->timeout;
     a->o.poke = (drv_poke_mode)a->poke;
     a->o.gain = (render_gain)a->gain;
     if (a->method >= 0) {
@@ -120,6 +134,9 @@ static int read_input(const char *path, const scene *s, uint8_t **rgb)
 typedef struct {
     int has_ref;
     dome_error e;
+    uint64_t verify_px;     /* --verify: pixels read back that differ */
+    int verify_pal;         /*   palette entries that differ */
+    int first_x, first_y;   /*   the first differing pixel in row order */
 } channel_ref;
 
 /* The names this run writes into DIR (the manifest's "files"). */
@@ -261,6 +278,10 @@ static void channel_figures(const render_args *a, const scene *s, const render_r
         fig_real(row, FIG_MAX_ERR, ref[c].e.max_err);
         fig_real(row, FIG_RMS_ERR, ref[c].e.rms_err);
         fig_real(row, FIG_OVER1_PCT, ref[c].e.over1_pct);
+    }
+    if (a->verify) {
+        fig_count(row, FIG_VERIFY_MISMATCH_PX, ref[c].verify_px);
+        fig_count(row, FIG_VERIFY_MISMATCH_PAL, (uint64_t)ref[c].verify_pal);
     }
 }
 
@@ -412,6 +433,75 @@ static void remove_stale(const char *dir, const out_files *old, const out_files 
     }
 }
 
+/* --verify (docs/remote.md, "Commands"): reads every board back through the
+ * bus and counts what differs from the golden model, the in-process board
+ * or twin r->gc[c]; that then takes the read-back, so every output shows
+ * what the boards hold. CLI_EXIT_OK (whatever differs), or the exit status
+ * after a message (a lost board). */
+static int verify_boards(const scene *s, render_rig *r, channel_ref *ref)
+{
+    size_t npx = (size_t)s->w * (size_t)s->h;
+    uint8_t *back = malloc(npx);
+    if (!back) {
+        cli_error("out of memory for the read-back of a %dx%d board", s->w, s->h);
+        return CLI_EXIT_IO;
+    }
+    for (int c = 0; c < s->nch; c++) {
+        gc_rgb pal[256];
+        db_error err;
+        rig_board_read_back(&r->bus, (uint16_t)scene_channel_port(s, c), s->w, s->h, back, pal);
+        if (rig_boards_error(&r->boards, &err) != DB_OK) {
+            free(back);
+            return cli_fail(NULL, &err);
+        }
+        channel_ref *v = &ref[c];
+        const uint8_t *gold = r->gc[c].vmem;
+        v->verify_px = 0;
+        for (size_t p = 0; p < npx; p++)
+            if (back[p] != gold[p] && v->verify_px++ == 0) {
+                v->first_x = (int)(p % (size_t)s->w);
+                v->first_y = (int)(p / (size_t)s->w);
+            }
+        v->verify_pal = 0;
+        for (int i = 0; i < 256; i++)
+            v->verify_pal += memcmp(&pal[i], &r->gc[c].pal[i], sizeof pal[i]) != 0;
+        memcpy(r->gc[c].vmem, back, npx);
+        memcpy(r->gc[c].pal, pal, sizeof pal);
+    }
+    free(back);
+    return CLI_EXIT_OK;
+}
+
+/* After the outputs: one line per channel whose read-back differs, and
+ * CLI_EXIT_DIFFERENT when any does. */
+static int verify_verdict(const scene *s, const channel_ref *ref)
+{
+    int rc = CLI_EXIT_OK;
+    for (int c = 0; c < s->nch; c++) {
+        const channel_ref *v = &ref[c];
+        if (v->verify_px == 0 && v->verify_pal == 0)
+            continue;
+        char first[64] = "";
+        if (v->verify_px)
+            snprintf(first, sizeof first, ", the first at x=%d y=%d", v->first_x, v->first_y);
+        cli_error("channel %s: %llu pixel(s) and %d palette entries differ from the golden "
+                  "model%s", s->ch[c].name, (unsigned long long)v->verify_px, v->verify_pal,
+                  first);
+        rc = CLI_EXIT_DIFFERENT;
+    }
+    return rc;
+}
+
+/* A blend that failed: a lost board says why itself, "domeblend: board
+ * ADDR: ..."; anything else is about the scene. */
+static int blend_failed(const render_rig *r, const char *scene_path, const db_error *err)
+{
+    db_error lost;
+    if (rig_boards_error(&r->boards, &lost) != DB_OK)
+        return cli_fail(NULL, &lost);
+    return cli_fail(scene_path, err);
+}
+
 /* 1 when the trace goes to standard output ("--trace -"). */
 static int trace_to_stdout(const render_args *a)
 {
@@ -447,11 +537,14 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
     } else if (rc == CLI_EXIT_OK) {
         rig_open = 1;
         if (old && render_blend(&r, old, &o, 0, &err) != DB_OK)
-            rc = cli_fail(a->from, &err);
+            rc = blend_failed(&r, a->from, &err);
         else if (render_blend(&r, s, &o, old != NULL, &err) != DB_OK)
-            rc = cli_fail(a->scene, &err);
+            rc = blend_failed(&r, a->scene, &err);
     }
     channel_ref ref[SCENE_MAX_CHANNELS];
+    memset(ref, 0, sizeof ref);
+    if (rc == CLI_EXIT_OK && a->verify)
+        rc = verify_boards(s, &r, ref);
     int has_dome = 0;
     double seam_dev = 0;
     out_files files = {0}, earlier;
@@ -479,6 +572,8 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
     if (rc == CLI_EXIT_OK)
         print_figures(a, s, &r, ref, has_dome, seam_dev, a->json,
                       trace_to_stdout(a) ? stderr : stdout);
+    if (rc == CLI_EXIT_OK && a->verify)
+        rc = verify_verdict(s, ref);
     if (rig_open)
         render_rig_close(&r);
     return rc;
@@ -497,8 +592,9 @@ static int run(const render_args *a, const scene *s, const dome_optics *op, cons
     if (rc == CLI_EXIT_OK)
         rc = run_staged(a, s, op, old, input, &set);
     atomic_dir_abort(&set);
-    /* A failed run leaves no folder it made. */
-    if (rc != CLI_EXIT_OK)
+    /* A failed run leaves no folder it made (a read-back that differs
+     * from the golden model is no failure: its outputs are there). */
+    if (rc != CLI_EXIT_OK && rc != CLI_EXIT_DIFFERENT)
         cli_remove_made_dir(a->dir, created);
     free(input);
     return rc;

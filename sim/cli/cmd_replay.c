@@ -20,18 +20,22 @@
 
 #include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
 #include "hw/trace.h"
 #include "sim/io/atomic.h"
 #include "sim/io/png.h"
+#include "sim/rig/boards.h"
 
 #define REPLAY_DEFAULT_DIR "out"
 #define REPLAY_CAUSES_SHOWN 10  /* invalid accesses explained on stderr */
 
 typedef struct {
     const char *trace, *dir;
+    const char *board;      /* --board ADDR; NULL: emu */
+    double timeout;
 } replay_args;
 
 static const opts_opt replay_opts_table[] = {
@@ -39,6 +43,7 @@ static const opts_opt replay_opts_table[] = {
     {OPTS_STRING_OPT("-o", "DIR", replay_args, dir,
                      "output folder, created if missing (default out)"),
      .needs = "a folder"},
+    CLI_BOARD_OPTS(replay_args),
 };
 
 const opts_spec cmd_replay_spec = OPTS_SPEC(
@@ -48,9 +53,11 @@ const opts_spec cmd_replay_spec = OPTS_SPEC(
     "its video memory as an 8-bit palette PNG whose PLTE is its palette.\n"
     "Prints one line per board:\n"
     "  board=NAME port=0xBASE raster=WxH accesses=N read_mismatches=M errors=E\n"
+    "With --board (not emu) the trace drives those boards instead, which must be\n"
+    "the trace's; the PNGs are read back from them and errors= is their ERRCNT.\n"
     "\n"
     "Exit status: 0 replayed (read mismatches only warn), 2 bad trace or\n"
-    "usage, 3 a PNG could not be written.\n");
+    "usage, 3 a PNG could not be written or a board was lost.\n");
 
 /* The invalid accesses of one replay, for stderr. */
 typedef struct {
@@ -67,10 +74,17 @@ static void replay_print_cause(void *ctx, long line, const char *board, const gc
         cli_error("%s:%ld: board %s: %s", c->path, line, board, e->cause);
 }
 
+/* A trace_seat_fn: the trace's board must be one of the boards at ctx. */
+static db_status replay_seat(void *ctx, const trace_board_decl *d, db_error *err)
+{
+    return rig_boards_seat(ctx, d, NULL, "board", err);
+}
+
 /* Replays the trace at path ('-': stdin) into *r, explaining its invalid
- * accesses on stderr. CLI_EXIT_OK, or a message and CLI_EXIT_BAD_INPUT (missing or
- * bad trace) / CLI_EXIT_IO (unreadable, out of memory). */
-static int replay_load(const char *path, trace_replay *r)
+ * accesses on stderr; with b, into b's boards on its bus instead.
+ * CLI_EXIT_OK, or a message and CLI_EXIT_BAD_INPUT (missing or bad trace, a
+ * board b does not have) / CLI_EXIT_IO (unreadable, out of memory). */
+static int replay_load(const char *path, trace_replay *r, rig_boards *b)
 {
     int is_stdin = !strcmp(path, "-");
     FILE *f = is_stdin ? stdin : fopen(path, "r");
@@ -88,7 +102,8 @@ static int replay_load(const char *path, trace_replay *r)
     }
     db_error err;
     replay_causes causes = {path, 0};
-    db_status rs = trace_replay_file(f, r, replay_print_cause, &causes, &err);
+    db_status rs = b ? trace_replay_into(f, b->bus, replay_seat, b, r, &err)
+                     : trace_replay_file(f, r, replay_print_cause, &causes, &err);
     if (!is_stdin)
         fclose(f);
     if (causes.seen > REPLAY_CAUSES_SHOWN)
@@ -106,19 +121,18 @@ static int replay_load(const char *path, trace_replay *r)
     return CLI_EXIT_OK;
 }
 
-/* Writes board i as NAME.png into the stage. CLI_EXIT_OK, or the exit status
- * after a message naming the output in dir. */
-static int replay_dump_board(const trace_replay *r, int i, const char *stage, const char *dir)
+/* Writes one board's video memory and palette as NAME.png into the stage.
+ * CLI_EXIT_OK, or the exit status after a message naming the output in dir. */
+static int replay_write_png(const trace_board_decl *d, const uint8_t *vmem, const gc_rgb *pal,
+                            const char *stage, const char *dir)
 {
-    const trace_board_decl *d = &r->decl[i];
-    const gc_board *gc = &r->gc[i];
     char path[4096];
     if (snprintf(path, sizeof path, "%s/%s.png", stage, d->name) >= (int)sizeof path) {
         cli_error("%s/%s.png: %s", dir, d->name, strerror(ENAMETOOLONG));
         return CLI_EXIT_IO;
     }
     db_error err;
-    if (pngio_write_indexed(path, gc->w, gc->h, gc->vmem, gc->pal, NULL, &err) != DB_OK) {
+    if (pngio_write_indexed(path, d->w, d->h, vmem, pal, NULL, &err) != DB_OK) {
         cli_error("%s/%s.png: %s", dir, d->name, strchr(err.msg, ':') ? strchr(err.msg, ':') + 2
                                                                        : err.msg);
         return cli_exit(err.status);
@@ -126,47 +140,89 @@ static int replay_dump_board(const trace_replay *r, int i, const char *stage, co
     return CLI_EXIT_OK;
 }
 
-/* The line of board i. */
-static void replay_print_board(const trace_replay *r, int i)
+/* Board i of a board server or port file: its ERRCNT into *errcnt, its
+ * video memory and palette read back into NAME.png. CLI_EXIT_OK, or the exit
+ * status after a message. */
+static int replay_dump_read_back(const trace_replay *r, int i, rig_boards *b, uint8_t *errcnt,
+                                 const char *stage, const char *dir)
+{
+    const trace_board_decl *d = &r->decl[i];
+    uint8_t *vmem = malloc((size_t)d->w * (size_t)d->h);
+    if (!vmem) {
+        cli_error("board %s: out of memory for its %dx%d video memory", d->name, d->w, d->h);
+        return CLI_EXIT_IO;
+    }
+    gc_rgb pal[256];
+    *errcnt = isa_inb(b->bus, (uint16_t)(d->base + GC_REG_ERRCNT));
+    rig_board_read_back(b->bus, d->base, d->w, d->h, vmem, pal);
+    db_error err;
+    int rc = rig_boards_error(b, &err) != DB_OK ? cli_fail(NULL, &err)
+                                                : replay_write_png(d, vmem, pal, stage, dir);
+    free(vmem);
+    return rc;
+}
+
+/* The line of board i: its counts from the model, or with errcnt (not
+ * NULL) those of a board outside. */
+static void replay_print_board(const trace_replay *r, int i, const uint8_t *errcnt)
 {
     const trace_board_decl *d = &r->decl[i];
     const gc_board *gc = &r->gc[i];
+    unsigned long long accesses = errcnt ? r->board_accesses[i]
+                                         : gc->stats.writes + gc->stats.reads;
+    unsigned long long errors = errcnt ? errcnt[i] : gc->stats.errors;
     printf("board=%s port=0x%03X raster=%dx%d accesses=%llu read_mismatches=%llu errors=%llu\n",
-           d->name, (unsigned)d->base, gc->w, gc->h,
-           (unsigned long long)(gc->stats.writes + gc->stats.reads),
-           (unsigned long long)r->board_mismatches[i], (unsigned long long)gc->stats.errors);
+           d->name, (unsigned)d->base, d->w, d->h, accesses,
+           (unsigned long long)r->board_mismatches[i], errors);
 }
 
 int cmd_replay(int argc, char **argv)
 {
     static const char default_dir[] = REPLAY_DEFAULT_DIR;
-    replay_args a = {.trace = NULL, .dir = default_dir};
+    replay_args a = {.trace = NULL, .dir = default_dir, .timeout = WIRE_TIMEOUT_DEFAULT};
     int rc = opts_parse(&cmd_replay_spec, argc, argv, &a);
     if (rc != OPTS_GO_ON)
         return rc;
+    if (a.board && cli_check_board("replay", a.board) != 0)
+        return CLI_EXIT_BAD_INPUT;
     const char *trace = a.trace, *dir = a.dir;
-    trace_replay r;
-    if ((rc = replay_load(trace, &r)) != CLI_EXIT_OK)
-        return rc;
-    if (cli_make_dir(dir, dir == default_dir) != 0) {
-        trace_replay_free(&r);
-        return CLI_EXIT_IO;
-    }
-    /* Every board's dump lands together or none does; figures after. */
-    atomic_dir set;
+    /* Boards outside: the trace drives them in place of its own. */
+    static isa_bus bus;
+    static rig_boards outside;
+    rig_boards *b = a.board && strcmp(a.board, RIG_BOARDS_EMU) != 0 ? &outside : NULL;
     db_error err;
-    if (atomic_dir_open(&set, dir, &err) != DB_OK)
+    if (b) {
+        isa_bus_init(&bus);
+        if (rig_boards_open(b, a.board, a.timeout, &bus, 0, &err) != DB_OK)
+            return cli_fail(NULL, &err);
+    }
+    static trace_replay r; /* 16 boards and a port map: not on the stack */
+    memset(&r, 0, sizeof r);
+    rc = replay_load(trace, &r, b);
+    if (rc == CLI_EXIT_OK && b && rig_boards_sync(b, &err) != DB_OK)
         rc = cli_fail(NULL, &err);
+    if (rc == CLI_EXIT_OK && cli_make_dir(dir, dir == default_dir) != 0)
+        rc = CLI_EXIT_IO;
+    /* Every board's dump lands together or none does; figures after. */
+    atomic_dir set = {0};
+    if (rc == CLI_EXIT_OK && atomic_dir_open(&set, dir, &err) != DB_OK)
+        rc = cli_fail(NULL, &err);
+    uint8_t errcnt[ISA_MAX_DEVICES];
     for (int i = 0; i < r.nboards && rc == CLI_EXIT_OK; i++)
-        rc = replay_dump_board(&r, i, atomic_dir_stage(&set), dir);
+        rc = b ? replay_dump_read_back(&r, i, b, &errcnt[i], atomic_dir_stage(&set), dir)
+               : replay_write_png(&r.decl[i], r.gc[i].vmem, r.gc[i].pal, atomic_dir_stage(&set),
+                                  dir);
     if (rc == CLI_EXIT_OK && atomic_dir_commit(&set, &err) != DB_OK)
         rc = cli_fail(NULL, &err);
     atomic_dir_abort(&set);
     for (int i = 0; i < r.nboards && rc == CLI_EXIT_OK; i++)
-        replay_print_board(&r, i);
+        replay_print_board(&r, i, b ? errcnt : NULL);
     if (rc == CLI_EXIT_OK && r.read_mismatches > 0)
-        cli_error("warning: %s: %llu read(s) differ from the model, the first at line %ld",
-                  trace, (unsigned long long)r.read_mismatches, r.first_mismatch_line);
+        cli_error("warning: %s: %llu read(s) differ from the %s, the first at line %ld", trace,
+                  (unsigned long long)r.read_mismatches, b ? "boards" : "model",
+                  r.first_mismatch_line);
     trace_replay_free(&r);
+    if (b && rig_boards_close(b, &err) != DB_OK && rc == CLI_EXIT_OK)
+        rc = cli_fail(NULL, &err);
     return rc;
 }

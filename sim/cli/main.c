@@ -27,6 +27,9 @@ static const main_command main_commands[] = {
     {&cmd_diff_spec, cmd_diff},
     {&cmd_report_spec, cmd_report},
     {&cmd_bench_spec, cmd_bench},
+    {&cmd_conform_spec, cmd_conform},
+    {&cmd_dump_spec, cmd_dump},
+    {&cmd_board_spec, cmd_board},
 };
 #define MAIN_NCOMMANDS (sizeof main_commands / sizeof main_commands[0])
 
@@ -38,9 +41,11 @@ static void main_usage(FILE *f)
     fputs("       domeblend --help | --version ; domeblend CMD --help ; domeblend help CMD\n"
           "\n"
           "Emulates the 1988 dome-simulator blend board, drives it with the\n"
-          "intensity-blending algorithm and shows what board and dome display.\n"
-          "Exit status: 0 success, 1 diff found differences, 2 bad input or usage,\n"
-          "3 I/O or internal failure. See docs/cli.md.\n",
+          "intensity-blending algorithm and shows what board and dome display;\n"
+          "--board drives a board outside the process instead (docs/remote.md).\n"
+          "Exit status: 0 success, 1 diff found differences (conform: a check\n"
+          "failed; render --verify: a board differs), 2 bad input or usage,\n"
+          "3 I/O or internal failure (a board lost). See docs/cli.md.\n",
           f);
 }
 

@@ -91,6 +91,15 @@ static int parse_value(const opts_spec *spec, const opts_opt *o, const char *opt
     case OPTS_INTS:
         return cli_parse_ints(cmd, opt, text, o->n, (long)o->lo, (long)o->hi, (int *)dst,
                               (int *)(args + o->count_off));
+    case OPTS_STRINGS: {
+        int *count = (int *)(args + o->count_off);
+        if (*count >= o->n) {
+            cli_error("%s: %s given more than %d times", cmd, opt, o->n);
+            return -1;
+        }
+        ((const char **)dst)[(*count)++] = text;
+        return 0;
+    }
     case OPTS_NAME: {
         int v = db_name_find(o->names, text);
         if (v < 0) {
@@ -136,6 +145,7 @@ int opts_parse(const opts_spec *spec, int argc, char **argv, void *args)
         return CLI_EXIT_OK;
     }
     int options = 1, npos = 0;
+    unsigned char given[OPTS_MAX] = {0};
     for (int i = 1; i < argc; i++) {
         const char *s = argv[i];
         if (options && strcmp(s, "--") == 0) {
@@ -148,6 +158,8 @@ int opts_parse(const opts_spec *spec, int argc, char **argv, void *args)
                 cli_error("%s: unknown option '%s' (see domeblend %s --help)", cmd, s, cmd);
                 return CLI_EXIT_BAD_INPUT;
             }
+            if (o - spec->opts < OPTS_MAX)
+                given[o - spec->opts] = 1;
             if (!takes_value(o)) {
                 parse_value(spec, o, s, NULL, args);    /* a flag: cannot fail */
                 continue;
@@ -174,20 +186,31 @@ int opts_parse(const opts_spec *spec, int argc, char **argv, void *args)
         cli_error("%s: no %s given (see domeblend %s --help)", cmd, missing->metavar, cmd);
         return CLI_EXIT_BAD_INPUT;
     }
+    for (int i = 0; i < spec->nopts && i < OPTS_MAX; i++)
+        if (spec->opts[i].required && !given[i]) {
+            char names[NAMES_MAX];
+            const char *meta = metavar(&spec->opts[i], names, sizeof names);
+            cli_error("%s: no %s%s%s given (see domeblend %s --help)", cmd, spec->opts[i].name,
+                      meta ? " " : "", meta ? meta : "", cmd);
+            return CLI_EXIT_BAD_INPUT;
+        }
     return OPTS_GO_ON;
 }
 
 /* ---- usage */
 
-/* One word of the synopsis: "SCENE", "[-o DIR]", "[--json]". */
+/* One word of the synopsis: "SCENE", "[-o DIR]", "[--json]", and for a
+ * repeatable option "[--fault NAME]...". */
 static void synopsis_word(const opts_opt *o, char *buf, size_t cap)
 {
     char names[NAMES_MAX];
     const char *meta = metavar(o, names, sizeof names);
     if (o->kind == OPTS_ARG)
         snprintf(buf, cap, "%s", o->metavar);
+    else if (meta && o->required)
+        snprintf(buf, cap, "%s %s", o->name, meta);
     else if (meta)
-        snprintf(buf, cap, "[%s %s]", o->name, meta);
+        snprintf(buf, cap, "[%s %s]%s", o->name, meta, o->kind == OPTS_STRINGS ? "..." : "");
     else
         snprintf(buf, cap, "[%s]", o->name);
 }

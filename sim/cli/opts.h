@@ -30,7 +30,8 @@ typedef enum {
     OPTS_DOUBLE,    /* double in lo..hi (cli_parse_double) */
     OPTS_DOUBLES,   /* exactly n comma-separated doubles in lo..hi: double[n] */
     OPTS_INTS,      /* 1..n comma-separated ints in lo..hi: int[n], their number in count */
-    OPTS_NAME       /* a name of names: int, its index (the enum value) */
+    OPTS_NAME,      /* a name of names: int, its index (the enum value) */
+    OPTS_STRINGS    /* repeatable: each value appended to const char *[n], their number in count */
 } opts_kind;
 
 typedef struct {
@@ -41,13 +42,15 @@ typedef struct {
                              * NULL: none (OPTS_FLAG), or for OPTS_NAME the
                              * names joined by '|' */
     size_t off;             /* offset of the destination in the args struct */
-    size_t count_off;       /* OPTS_INTS: offset of the int that gets their number */
-    int n;                  /* OPTS_DOUBLES, OPTS_INTS: length of the array */
+    size_t count_off;       /* OPTS_INTS, OPTS_STRINGS: offset of the int that gets their number */
+    int n;                  /* OPTS_DOUBLES, OPTS_INTS, OPTS_STRINGS: length of the array */
     double lo, hi;          /* number kinds: the range, both ends accepted */
     const char *const *names;   /* OPTS_NAME: the table (base/names.h) */
     const char *needs;      /* missing value: "OPT needs NEEDS"; NULL: the
                              * metavar (for OPTS_NAME the names) */
     const char *help;       /* one line for --help; NULL for OPTS_ARG */
+    int required;           /* 1: an option that must be given ("no OPT META
+                             * given"); the synopsis shows it unbracketed */
 } opts_opt;
 
 /* One command's command line. */
@@ -97,7 +100,14 @@ typedef struct opts_spec {
     .name = NAME, .kind = OPTS_NAME, .metavar = META, .names = NAMES, \
     .off = OPTS_AT(T, M, int), .help = HELP
 
+/* Repeatable: each time given, the value is appended to array member M of
+ * const char * (at most as many as it holds); int member COUNT gets how many. */
+#define OPTS_STRINGS_OPT(NAME, META, T, M, COUNT, HELP)                                       \
+    .name = NAME, .kind = OPTS_STRINGS, .metavar = META, .off = OPTS_AT(T, M[0], const char *), \
+    .count_off = OPTS_AT(T, COUNT, int), .n = OPTS_LEN(T, M), .help = HELP
+
 #define OPTS_GO_ON (-1)     /* opts_parse: the command goes on */
+#define OPTS_MAX   64       /* entries of one table */
 
 /* Parses argv[1..argc) (argv[0] is the command) into the args struct at
  * args, whose defaults the caller has set. Options and positional
@@ -105,7 +115,8 @@ typedef struct opts_spec {
  * argument (stdin). -h or --help anywhere among the options (not as an
  * option's value) prints opts_help on stdout and returns CLI_EXIT_OK. Returns
  * OPTS_GO_ON; or CLI_EXIT_BAD_INPUT after one message on stderr: an unknown
- * option, a missing or bad value, a missing or an extra argument. */
+ * option, a missing or bad value, a missing or an extra argument, a
+ * required option not given. */
 int opts_parse(const opts_spec *spec, int argc, char **argv, void *args);
 
 /* Writes "LEAD domeblend CMD ARGS [OPTIONS]" to f, wrapped at 80 columns,

@@ -39,6 +39,11 @@ static const fig_def FIG_DEFS[FIG_COUNT] = {
     [FIG_RMS_ERR] = {"rms_err", FIG_REAL, 3},
     [FIG_OVER1_PCT] = {"over1_pct", FIG_REAL, 3},
     [FIG_SEAM_DEV_PCT] = {"seam_dev_pct", FIG_REAL, 3},
+    [FIG_VERIFY_MISMATCH_PX] = {"verify_mismatch_px", FIG_COUNTER, 0},
+    [FIG_VERIFY_MISMATCH_PAL] = {"verify_mismatch_pal", FIG_COUNTER, 0},
+    [FIG_REMOTE_WRITES_PER_S] = {"remote_writes_per_s", FIG_COUNTER, 0},
+    [FIG_REMOTE_READS_PER_S] = {"remote_reads_per_s", FIG_COUNTER, 0},
+    [FIG_APPLY_REMOTE_US] = {"apply_remote_us", FIG_REAL, 3},
 };
 
 const fig_def *fig_def_of(fig_key k)

@@ -24,6 +24,9 @@ typedef enum {
     FIG_ISA_MS_SPAN, FIG_ISA_MS_AUTO, FIG_ISA_MS_PIXEL,
     /* against the reference */
     FIG_MAX_ERR, FIG_RMS_ERR, FIG_OVER1_PCT, FIG_SEAM_DEV_PCT,
+    /* boards outside the process (docs/remote.md, "Commands") */
+    FIG_VERIFY_MISMATCH_PX, FIG_VERIFY_MISMATCH_PAL,
+    FIG_REMOTE_WRITES_PER_S, FIG_REMOTE_READS_PER_S, FIG_APPLY_REMOTE_US,
     FIG_COUNT
 } fig_key;
 

@@ -61,12 +61,16 @@ db_status render_rig_open(render_rig *r, const scene *s, const render_opts *o, d
             return db_fail(err, e.status, 0, NULL, "channel %s: %s", s->ch[c].name, e.msg);
         }
         r->nboards = c + 1;
-        uint16_t port = (uint16_t)scene_channel_port(s, c);
-        if (gc_attach(&r->gc[c], &r->bus, port, s->ch[c].name) != 0) {
-            render_rig_close(r);
-            return db_fail(err, DB_ERR_INPUT, 0, NULL, "channel %s: port 0x%03X is taken",
-                           s->ch[c].name, port);
-        }
+    }
+    db_status st = rig_boards_open(&r->boards, o->board, o->timeout_s, &r->bus, 1, err);
+    for (int c = 0; c < s->nch && st == DB_OK; c++) {
+        wire_board want = {.base = (uint16_t)scene_channel_port(s, c), .w = s->w, .h = s->h};
+        snprintf(want.name, sizeof want.name, "%s", s->ch[c].name);
+        st = rig_boards_seat(&r->boards, &want, &r->gc[c], "channel", err);
+    }
+    if (st != DB_OK) {
+        render_rig_close(r);
+        return st;
     }
     if (o->trace) {
         trace_writer_init(&r->trace, o->trace, &r->bus);
@@ -78,8 +82,13 @@ db_status render_rig_open(render_rig *r, const scene *s, const render_opts *o, d
         db_error e;
         drv_board *d = &r->drv[c];
         if (drv_open(d, &r->bus, (uint16_t)scene_channel_port(s, c), s->w, s->h, &e) != DB_OK) {
+            db_error why;   /* a lost board's own reason first: why it did not answer */
+            if (rig_boards_error(&r->boards, &why) == DB_OK)
+                db_fail(&why, e.status, 0, NULL, "channel %s: %s", s->ch[c].name, e.msg);
             render_rig_close(r);
-            return db_fail(err, e.status, 0, NULL, "channel %s: %s", s->ch[c].name, e.msg);
+            if (err)
+                *err = why;
+            return why.status;
         }
         if (o->has_timing)
             d->timing = o->timing;
@@ -93,6 +102,7 @@ db_status render_rig_open(render_rig *r, const scene *s, const render_opts *o, d
 
 void render_rig_close(render_rig *r)
 {
+    rig_boards_close(&r->boards, NULL);
     for (int c = 0; c < r->nboards; c++) {
         drv_close(&r->drv[c]);
         gc_free(&r->gc[c]);
@@ -169,6 +179,8 @@ db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int 
         if (drv_apply_plan(d, &r->plan, o->poke, &f->cost, NULL) != DB_OK)
             return db_fail(err, DB_ERR_IO, 0, NULL,
                            "channel %s: plan raster differs from the board", s->ch[c].name);
+        if (rig_boards_sync(&r->boards, err) != DB_OK)
+            return DB_ERR_IO;
         double t3 = render_now_us();
         f->plan = r->plan.stats;
         f->plan_us = t1 - t0;

@@ -16,6 +16,7 @@
 #include "sim/optics/optics.h"
 #include "hw/trace.h"
 #include "sim/optics/scenegen.h"
+#include "sim/rig/boards.h"
 #include "sim/rig/figures.h"
 
 /* Where the gain lives (docs/driver.md, "Palette-shaped ramps"). */
@@ -52,6 +53,7 @@ typedef struct {
     blend_plan plan;        /* scratch, reused between channels */
     uint8_t *direct;        /* scratch w*h: the direct-fill oracle */
     trace_writer trace;     /* with opts.trace: the bus trace and its error comments */
+    rig_boards boards;      /* where the boards are; gc[] are their twins when outside */
 } render_rig;
 
 typedef struct {
@@ -62,20 +64,27 @@ typedef struct {
     FILE *trace;            /* bus trace sink (head already written), or NULL */
     int has_timing;         /* 1: use timing below, else GC_TIMING_DEFAULT */
     gc_timing timing;       /* the modeled ISA time (docs/registers.md) */
+    const char *board;      /* the boards' address (sim/rig/boards.h); NULL: emu */
+    double timeout_s;       /* every wait for a board outside; <= 0: 5 s */
 } render_opts;
 
 /* Seats one board per channel of s on a fresh bus (ports from the scene),
- * opens the drivers, loads the palettes. With o->trace, every bus access
- * from here on is traced, and an invalid one is followed by its cause as a
- * comment (trace_writer). DB_OK, or the status with err. */
+ * opens the drivers, loads the palettes. The boards are where o->board
+ * says: in process (gc[c] are the boards), or outside (gc[c] are their
+ * twins, holding what each board should hold: docs/remote.md, "Commands").
+ * With o->trace, every bus access from here on is traced, and an invalid
+ * one is followed by its cause as a comment (trace_writer). DB_OK, or the
+ * status with err (a lost board's own message first). */
 db_status render_rig_open(render_rig *r, const scene *s, const render_opts *o, db_error *err);
 void render_rig_close(render_rig *r);
 
 /* Blends every channel of s into the rig; with incremental set, the driver
  * writes only what differs from what the boards hold. Checks that each
- * board ends byte-identical to the direct fill of its plan. DB_OK, or
- * DB_ERR_INPUT (a plan the scene's geometry cannot give), DB_ERR_NOMEM or
- * DB_ERR_IO (an internal mismatch) with err. */
+ * board (or twin) ends byte-identical to the direct fill of its plan; the
+ * apply's time includes the wait until a board outside has done every
+ * write. DB_OK, or DB_ERR_INPUT (a plan the scene's geometry cannot give),
+ * DB_ERR_NOMEM or DB_ERR_IO (an internal mismatch, a lost board: then
+ * rig_boards_error says so) with err. */
 db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
                        db_error *err);
 

@@ -96,23 +96,23 @@ static int cli_run_failed(cli_result *r, const char *what, int e)
     return -1;
 }
 
-int cli_run_redirected(const char *const *args, const char *stdin_path, const char *stdout_path,
-                       cli_result *r)
+int cli_start(const char *const *args, const char *stdin_path, const char *stdout_path,
+              cli_proc *p)
 {
-    memset(r, 0, sizeof *r);
-    r->status = -1;
+    memset(p, 0, sizeof *p);
+    p->out = p->err = -1;
     const char *argv[CLI_RUN_MAX_ARGS + 8];
-    if (cli_build_argv(args, argv, sizeof argv / sizeof argv[0]) != 0)
-        return cli_run_failed(r, "arguments", E2BIG);
-
-    int out = cli_tmpfile(), err = cli_tmpfile();
-    if (out < 0 || err < 0) {
-        int e = errno;
-        if (out >= 0)
-            close(out);
-        if (err >= 0)
-            close(err);
-        return cli_run_failed(r, "temporary file", e);
+    if (cli_build_argv(args, argv, sizeof argv / sizeof argv[0]) != 0) {
+        p->what = "arguments";
+        p->errnum = E2BIG;
+        return -1;
+    }
+    p->out = cli_tmpfile();
+    p->err = cli_tmpfile();
+    if (p->out < 0 || p->err < 0) {
+        p->what = "temporary file";
+        p->errnum = errno;
+        return -1;
     }
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
@@ -120,23 +120,35 @@ int cli_run_redirected(const char *const *args, const char *stdin_path, const ch
     if (stdout_path)
         posix_spawn_file_actions_addopen(&fa, 1, stdout_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
     else
-        posix_spawn_file_actions_adddup2(&fa, out, 1);
-    posix_spawn_file_actions_adddup2(&fa, err, 2);
-    posix_spawn_file_actions_addclose(&fa, out);
-    posix_spawn_file_actions_addclose(&fa, err);
-    pid_t pid;
+        posix_spawn_file_actions_adddup2(&fa, p->out, 1);
+    posix_spawn_file_actions_adddup2(&fa, p->err, 2);
+    posix_spawn_file_actions_addclose(&fa, p->out);
+    posix_spawn_file_actions_addclose(&fa, p->err);
     /* The const-less argv of posix_spawn is historical; it does not write. */
-    int e = posix_spawnp(&pid, argv[0], &fa, NULL, (char *const *)argv, environ);
+    int e = posix_spawnp(&p->pid, argv[0], &fa, NULL, (char *const *)argv, environ);
     posix_spawn_file_actions_destroy(&fa);
-    int rc = 0;
     if (e != 0) {
-        rc = cli_run_failed(r, argv[0], e);
+        p->pid = 0;
+        p->what = argv[0];
+        p->errnum = e;
+        return -1;
+    }
+    return 0;
+}
+
+int cli_finish(cli_proc *p, cli_result *r)
+{
+    memset(r, 0, sizeof *r);
+    r->status = -1;
+    int rc = 0;
+    if (p->pid <= 0) {
+        rc = cli_run_failed(r, p->what ? p->what : "start", p->errnum);
     } else {
         int ws = 0;
         struct rusage ru;
         memset(&ru, 0, sizeof ru);
         pid_t w;
-        while ((w = wait4(pid, &ws, 0, &ru)) < 0 && errno == EINTR)
+        while ((w = wait4(p->pid, &ws, 0, &ru)) < 0 && errno == EINTR)
             ;
         if (w < 0) {
             rc = cli_run_failed(r, "wait4", errno);
@@ -144,13 +156,25 @@ int cli_run_redirected(const char *const *args, const char *stdin_path, const ch
             r->status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
             r->maxrss_kb = ru.ru_maxrss; /* Linux: KiB */
         }
-        if (rc == 0 && (cli_slurp(out, &r->out, &r->outlen) != 0 ||
-                        cli_slurp(err, &r->err, &r->errlen) != 0))
+        if (rc == 0 && (cli_slurp(p->out, &r->out, &r->outlen) != 0 ||
+                        cli_slurp(p->err, &r->err, &r->errlen) != 0))
             rc = cli_run_failed(r, "reading output", errno ? errno : EIO);
     }
-    close(out);
-    close(err);
+    if (p->out >= 0)
+        close(p->out);
+    if (p->err >= 0)
+        close(p->err);
+    p->out = p->err = -1;
+    p->pid = 0;
     return rc;
+}
+
+int cli_run_redirected(const char *const *args, const char *stdin_path, const char *stdout_path,
+                       cli_result *r)
+{
+    cli_proc p;
+    cli_start(args, stdin_path, stdout_path, &p);
+    return cli_finish(&p, r);
 }
 
 int cli_run_stdin(const char *const *args, const char *stdin_path, cli_result *r)

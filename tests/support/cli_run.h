@@ -11,6 +11,7 @@
 #define DOMEBLEND_TESTS_CLI_RUN_H
 
 #include <stddef.h>
+#include <sys/types.h>
 
 #define CLI_RUN_MAX_ARGS 32
 #define CLI_RUN_VALGRIND_STATUS 99
@@ -37,5 +38,22 @@ int cli_run_redirected(const char *const *args, const char *stdin_path, const ch
 int cli_run(const char *const *args, cli_result *r);
 
 void cli_result_free(cli_result *r);
+
+/* A run started and not yet waited for (two clients at once, a client
+ * whose server the test kills while it runs). */
+typedef struct {
+    pid_t pid;              /* 0: it could not be started */
+    int out, err;           /* the capture files, -1: none */
+    const char *what;       /* why it could not be started, with errnum */
+    int errnum;
+} cli_proc;
+
+/* Starts the binary as cli_run_redirected does, without waiting. 0, or -1
+ * (cli_finish then says why in r->err). */
+int cli_start(const char *const *args, const char *stdin_path, const char *stdout_path,
+              cli_proc *p);
+
+/* Waits for p and captures what it printed, as cli_run_redirected. */
+int cli_finish(cli_proc *p, cli_result *r);
 
 #endif

@@ -1,0 +1,154 @@
+/*
+ * sim/cli/cmd_conform.c — `domeblend conform`: the register-level
+ * conformance checks (hw/conform) on the board at --base, wherever --board
+ * says it is, one line per check as it completes (docs/remote.md,
+ * "Conformance checks", "Commands").
+ */
+#include "sim/cli/cmd.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "hw/conform.h"
+#include "sim/rig/boards.h"
+
+#define CONFORM_DEFAULT_BASE 0x300
+#define CONFORM_DEFAULT_W    1024
+#define CONFORM_DEFAULT_H    1024
+
+typedef struct {
+    const char *board, *raster, *only;
+    double timeout;
+    int base;
+    int tap;
+} conform_args;
+
+static const opts_opt conform_opts_table[] = {
+    CLI_BOARD_OPTS(conform_args),
+    {OPTS_INT_OPT("--base", "0xPPP", conform_args, base, 0, 0xFFF0,
+                  "the board's base port (default 0x300)")},
+    {OPTS_STRING_OPT("--raster", "WxH", conform_args, raster,
+                     "its raster (default: as served; emu, devport 1024x1024)")},
+    {OPTS_STRING_OPT("--only", "CHECKS", conform_args, only,
+                     "run only these checks (comma-separated names)")},
+    {OPTS_FLAG_OPT("--tap", conform_args, tap, "TAP version 13 instead of key=value lines")},
+};
+
+const opts_spec cmd_conform_spec = OPTS_SPEC(
+    "conform", conform_opts_table,
+    "Runs the conformance checks of docs/registers.md on the board at --base\n"
+    "through the bus alone (docs/remote.md, \"Conformance checks\"), one line each:\n"
+    "  check=NAME result=pass|FAIL|skip [expected=0xVV got=0xVV port=0xPPPP step=N]\n"
+    "then 'conform: N passed, M failed, K skipped'. The isolation check needs a\n"
+    "second board: for emu one at --base + 0x10, for a server the next it serves.\n"
+    "Exit status: 0 every check passed, 1 any failed, 2 bad usage or board list,\n"
+    "3 a board lost (no reply within --timeout, connection closed).\n");
+
+typedef struct {
+    int tap, number;
+} conform_out;
+
+static void conform_print(void *ctx, const conform_result *r)
+{
+    conform_out *o = ctx;
+    char line[1024];
+    if (o->tap)
+        conform_format_tap(r, ++o->number, line, sizeof line);
+    else
+        conform_format_line(r, line, sizeof line);
+    fputs(line, stdout);
+    if (!o->tap)
+        fputc('\n', stdout);
+    fflush(stdout);
+}
+
+/* The board under test and a second one, seated on b's bus: for a server,
+ * those it serves at base and after; otherwise made (emu) or mapped
+ * (devport) at base, of raster w x h. CLI_EXIT_OK or the exit status. */
+static int conform_seat(rig_boards *b, const conform_args *a, int w, int h, conform_options *o)
+{
+    db_error err;
+    wire_board want = {.base = (uint16_t)a->base, .w = w, .h = h};
+    int n;
+    const wire_board *served = rig_boards_served(b, &n);
+    /* A board of ours is A; a server's keeps its name (none: not served). */
+    if (b->kind != RIG_BOARDS_KIND_REMOTE)
+        snprintf(want.name, sizeof want.name, "A");
+    /* A served board keeps its name; its raster must be --raster's. */
+    for (int i = 0; i < n; i++)
+        if (served[i].base == want.base) {
+            want = served[i];
+            if (a->raster) {
+                want.w = w;
+                want.h = h;
+            }
+        }
+    if (rig_boards_seat(b, &want, NULL, "board", &err) != DB_OK)
+        return cli_fail(NULL, &err);
+    *o = (conform_options){.base = want.base, .w = want.w, .h = want.h, .only = a->only};
+    if (b->kind == RIG_BOARDS_KIND_REMOTE) {
+        for (int i = 0; i < n && !o->second; i++)
+            if (served[i].base != want.base && served[i].w >= CONFORM_MIN_W &&
+                served[i].h >= CONFORM_MIN_H) {
+                o->second = 1;
+                o->base2 = served[i].base;
+                o->w2 = served[i].w;
+                o->h2 = served[i].h;
+            }
+    } else if (b->kind == RIG_BOARDS_KIND_EMU) {
+        wire_board two = want;
+        snprintf(two.name, sizeof two.name, "B");
+        two.base = (uint16_t)(want.base <= 0xFFE0 ? want.base + 0x10 : want.base - 0x10);
+        if (rig_boards_seat(b, &two, NULL, "board", &err) != DB_OK)
+            return cli_fail(NULL, &err);
+        o->second = 1;
+        o->base2 = two.base;
+        o->w2 = two.w;
+        o->h2 = two.h;
+    }
+    return CLI_EXIT_OK;
+}
+
+int cmd_conform(int argc, char **argv)
+{
+    conform_args a = {.timeout = WIRE_TIMEOUT_DEFAULT, .base = CONFORM_DEFAULT_BASE};
+    int rc = opts_parse(&cmd_conform_spec, argc, argv, &a);
+    if (rc != OPTS_GO_ON)
+        return rc;
+    if (a.board && cli_check_board("conform", a.board) != 0)
+        return CLI_EXIT_BAD_INPUT;
+    int w = CONFORM_DEFAULT_W, h = CONFORM_DEFAULT_H;
+    if (a.raster && cli_parse_wxh("conform", "--raster", a.raster, &w, &h) != 0)
+        return CLI_EXIT_BAD_INPUT;
+    if (a.only && conform_planned(a.only) < 0) {
+        cli_error("conform: --only: '%s' names an unknown check", a.only);
+        return CLI_EXIT_BAD_INPUT;
+    }
+    static isa_bus bus;     /* 64 KiB of port map: not on the stack */
+    static rig_boards b;
+    db_error err;
+    isa_bus_init(&bus);
+    if (rig_boards_open(&b, a.board, a.timeout, &bus, 0, &err) != DB_OK)
+        return cli_fail(NULL, &err);
+    conform_options o;
+    rc = conform_seat(&b, &a, w, h, &o);
+    conform_out out = {a.tap, 0};
+    conform_summary sum = {0};
+    if (rc == CLI_EXIT_OK && a.tap) {
+        char head[64];
+        conform_format_tap_head(conform_planned(a.only), head, sizeof head);
+        fputs(head, stdout);
+    }
+    if (rc == CLI_EXIT_OK && conform_run(&bus, &o, conform_print, &out, &sum, &err) != DB_OK)
+        rc = cli_fail("conform", &err);
+    /* A board lost mid-way makes every verdict after it meaningless. */
+    db_error lost;
+    if (rig_boards_close(&b, &lost) != DB_OK && rc == CLI_EXIT_OK)
+        rc = cli_fail(NULL, &lost);
+    if (rc != CLI_EXIT_OK)
+        return rc;
+    char line[128];
+    conform_format_summary(&sum, line, sizeof line);
+    printf(a.tap ? "# %s\n" : "%s\n", line);
+    return sum.failed > 0 ? CLI_EXIT_DIFFERENT : CLI_EXIT_OK;
+}
