@@ -13,7 +13,10 @@ build=$(cd "${1:-build}" && pwd)
 bin="$build/domeblend"
 [ -x "$bin" ] || { echo "FAIL: no $bin"; exit 1; }
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT INT TERM
+bgpids=""
+# Servers README starts are stopped by their own pids, then the folder goes.
+trap 'for p in $bgpids; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done; rm -rf "$tmp"' \
+    EXIT INT TERM
 fail() { echo "FAIL: $*"; exit 1; }
 skip() { echo "skip: $*"; }
 # make with the existing binary (-o: never remade, so the copy's sources
@@ -129,6 +132,20 @@ while IFS= read -r line; do
         cmd="build/domeblend bench --raster 256 --repeat 1" ;;
     esac
     run=$(printf '%s' "$cmd" | sed -e "s|^build/domeblend|\"$bin\"|" -e "s|/tmp/|$tmp/|g")
+    case "$run" in
+    *"&")
+        # A server README starts in the background (domeblend board): its
+        # own pid, its log apart, stopped at the end; wait (bounded) for its
+        # ready line before the next command.
+        run=${run%&}
+        sh -c "exec $run" > "$tmp/bg.out" 2> "$tmp/bg.err" &
+        bgpids="$bgpids $!"
+        n=0
+        while [ ! -s "$tmp/bg.out" ] && [ $n -lt 100 ]; do sleep 0.1; n=$((n + 1)); done
+        [ -s "$tmp/bg.out" ] || { cat "$tmp/bg.err"; fail "README: $cmd: never ready"; }
+        ran=$((ran + 1))
+        continue ;;
+    esac
     sh -c "$run" > "$tmp/cmd.out" 2> "$tmp/cmd.err" || {
         cat "$tmp/cmd.err"; fail "README: $cmd (exit $?)"; }
     [ -s "$tmp/cmd.err" ] && { cat "$tmp/cmd.err"; fail "README: $cmd: said something on stderr"; }
