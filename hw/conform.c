@@ -666,14 +666,14 @@ static int conform_isolated(conform_ctx *c, const conform_options *o)
     conform_pal_write(c, 0, 9, 9, 9);
     conform_out(c, GC_REG_RSVD, 0);
     conform_use(c, o->base2, o->w2, o->h2);
-    if (!conform_expect_fill(c, 0, 0, 0x00, (size_t)o->w2) || !conform_expect_entry(c, 0, 0, 0, 0) ||
-        !conform_expect_status(c, 0, 0))
+    if (!conform_expect_fill(c, 0, 0, 0x00, (size_t)o->w2) || !conform_expect_entry(c, 0, 0, 0, 0)
+        || !conform_expect_status(c, 0, 0))
         return 0;
     conform_fill(c, 0, (unsigned)o->w2 - 1, (unsigned)o->h2 - 1, 0x42);
     conform_reset(c);
     conform_use(c, o->base, o->w, o->h);
-    return conform_expect_fill(c, 0, 0, 0x5A, (size_t)o->w) && conform_expect_entry(c, 0, 9, 9, 9) &&
-           conform_expect_status(c, GC_ST_RO, 1);
+    return conform_expect_fill(c, 0, 0, 0x5A, (size_t)o->w) && conform_expect_entry(c, 0, 9, 9, 9)
+           && conform_expect_status(c, GC_ST_RO, 1);
 }
 
 static void conform_check_isolation(conform_ctx *c)
@@ -813,7 +813,8 @@ static void conform_check_random_diff(conform_ctx *c)
     free(golden);
 }
 
-/* ---- access time ------------------------------------------------------------------------------ */
+/* ---- access time ------------------------------------------------------------------------------
+ */
 
 static double conform_now(void)
 {
@@ -837,7 +838,8 @@ static void conform_check_access_time(conform_ctx *c)
                           CONFORM_TIMED + 1, limit);
 }
 
-/* ---- the table and the run ----------------------------------------------------------------------- */
+/* ---- the table and the run
+ * ----------------------------------------------------------------------- */
 
 typedef struct {
     const char *name;
@@ -1042,7 +1044,8 @@ db_status conform_run(isa_bus *bus, const conform_options *o, conform_report_fn 
     return c.st == DB_OK ? DB_OK : db_fail(err, c.st, 0, NULL, "out of memory for the checks");
 }
 
-/* ---- output forms ------------------------------------------------------------------------------- */
+/* ---- output forms -------------------------------------------------------------------------------
+ */
 
 static const char *conform_verdict_word(conform_verdict v)
 {

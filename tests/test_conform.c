@@ -240,9 +240,11 @@ static void test_output_forms(void **state)
     conform_format_line(&pass, buf, sizeof buf);
     assert_string_equal(buf, "check=id result=pass");
     conform_format_line(&skip, buf, sizeof buf);
-    assert_string_equal(buf, "check=isolation result=skip note=\"one board: isolation needs a second\"");
+    assert_string_equal(buf,
+                        "check=isolation result=skip note=\"one board: isolation needs a second\"");
     conform_format_line(&fail, buf, sizeof buf);
-    assert_string_equal(buf, "check=fill-inclusive result=FAIL expected=0x3C got=0x00 port=0x0304 step=19");
+    assert_string_equal(
+        buf, "check=fill-inclusive result=FAIL expected=0x3C got=0x00 port=0x0304 step=19");
     conform_format_line(&slow, buf, sizeof buf);
     assert_string_equal(buf, "check=access-time result=FAIL note=\"412.0 us per access\"");
     conform_summary s = {39, 1, 1};

@@ -568,7 +568,8 @@ static void stale_indicators_ignore_the_drift(void **state)
     for (int k = 0; k < 36; k++) {
         const scene_row *a = &plain.ch[0].rows[k], *d = &drifted.ch[0].rows[k],
                         *st = &stale.ch[0].rows[k];
-        assert_true(fabs(st->inner.x - a->inner.x) < 1e-12 && fabs(st->outer.y - a->outer.y) < 1e-12);
+        assert_true(fabs(st->inner.x - a->inner.x) < 1e-12
+                    && fabs(st->outer.y - a->outer.y) < 1e-12);
         assert_true(hypot(d->inner.x - a->inner.x, d->inner.y - a->inner.y) > 1.0);
         /* Channel B has no drift: identical in all three. */
         assert_true(drifted.ch[1].rows[k].inner.x == plain.ch[1].rows[k].inner.x);

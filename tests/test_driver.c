@@ -91,7 +91,13 @@ static void synth_plan(blend_plan *p, int w, int h, int transposed)
         {.sx = 1, .sy = 1, .quadrant = 1, .ox = 0, .oy = 0, .nlines = sy, .width = sx},
         {.sx = -1, .sy = 1, .quadrant = 2, .ox = w - 1, .oy = 0, .nlines = sy, .width = w - sx},
         {.sx = 1, .sy = -1, .quadrant = 3, .ox = 0, .oy = h - 1, .nlines = h - sy, .width = sx},
-        {.sx = -1, .sy = -1, .quadrant = 4, .ox = w - 1, .oy = h - 1, .nlines = h - sy, .width = w - sx},
+        {.sx = -1,
+         .sy = -1,
+         .quadrant = 4,
+         .ox = w - 1,
+         .oy = h - 1,
+         .nlines = h - sy,
+         .width = w - sx},
     };
     for (int i = 0; i < 4; i++)
         if (q[i].nlines > 0 && q[i].width > 0)
@@ -118,7 +124,8 @@ static void oracle(const blend_plan *p, uint8_t *mem)
                     int32_t i, j;
                     blend_region_to_raster(r, x, y, &i, &j);
                     mem[(size_t)j * (size_t)p->w + (size_t)i] =
-                        u->kind == BLEND_RUN_CONST ? u->value : p->vals[u->vals + (size_t)(x - u->x0)];
+                        u->kind == BLEND_RUN_CONST ? u->value
+                                                   : p->vals[u->vals + (size_t)(x - u->x0)];
                 }
             }
     }

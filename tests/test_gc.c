@@ -58,7 +58,8 @@ static void scribble(rig *r, uint64_t seed)
     for (size_t i = 0; i < (size_t)W * H; i++)
         r->gc.vmem[i] = (uint8_t)hwt_next(&g);
     for (int i = 0; i < 256; i++)
-        r->gc.pal[i] = (gc_rgb){(uint8_t)hwt_next(&g), (uint8_t)hwt_next(&g), (uint8_t)hwt_next(&g)};
+        r->gc.pal[i] =
+            (gc_rgb){(uint8_t)hwt_next(&g), (uint8_t)hwt_next(&g), (uint8_t)hwt_next(&g)};
 }
 
 /* Every register read through its port holds its power-on value. */
@@ -91,7 +92,8 @@ static void assert_power_on_registers(rig *r)
 static void test_init_rejects_raster_out_of_range(void **state)
 {
     (void)state;
-    static const int bad[][2] = {{0, 1}, {1, 0}, {-5, 10}, {GC_MAX_DIM + 1, 1}, {1, GC_MAX_DIM + 1}};
+    static const int bad[][2] = {
+        {0, 1}, {1, 0}, {-5, 10}, {GC_MAX_DIM + 1, 1}, {1, GC_MAX_DIM + 1}};
     gc_board gc;
     db_error err;
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
@@ -801,7 +803,8 @@ static void test_fault_hi_clears_lo_of_every_address(void **state)
 {
     rig *r = *state;
     set_fault(r, "hi-clears-lo");
-    for (uint16_t lo = GC_REG_XLO; lo <= GC_REG_XENDLO; lo = lo == GC_REG_YLO ? GC_REG_XENDLO : lo + 2) {
+    for (uint16_t lo = GC_REG_XLO; lo <= GC_REG_XENDLO;
+         lo = lo == GC_REG_YLO ? GC_REG_XENDLO : lo + 2) {
         out(r, lo, 0x34);
         out(r, (uint16_t)(lo + 1), 0x01);
         assert_int_equal(in(r, lo), 0x00);

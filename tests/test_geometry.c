@@ -65,7 +65,8 @@ static void test_circle3_collinear_falls_back_to_line(void **state)
     assert_int_equal(blend_circle_left_x(&c, 5.0, &x), 0);
     NEAR(x, 5);
     /* nearly collinear (sine 1e-12): still a line, not a 1e12 radius */
-    assert_int_equal(blend_circle3((blend_pt){0, 0}, (blend_pt){1000, 1e-9}, (blend_pt){2000, 0}, &c), 1);
+    assert_int_equal(
+        blend_circle3((blend_pt){0, 0}, (blend_pt){1000, 1e-9}, (blend_pt){2000, 0}, &c), 1);
 }
 
 static void test_circle3_refuses_coincident_points(void **state)

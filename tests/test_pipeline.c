@@ -91,11 +91,12 @@ static void all_paths_identical(const scene *s, const char *what)
         /* Auto regroups them into raster rows: span-like cost for all. */
         assert_true(fa[c].cost.bus_writes * 5 < fp[c].cost.bus_writes);
         assert_true(fa[c].cost.isa_us <= fs[c].cost.isa_us + 1e-6);
-        print_message("%s %s: bus writes span %llu auto %llu pixel %llu (span/pixel %.4f), band %llu px\n",
-                      what, s->ch[c].name, (unsigned long long)fs[c].cost.bus_writes,
-                      (unsigned long long)fa[c].cost.bus_writes, (unsigned long long)fp[c].cost.bus_writes,
-                      (double)fs[c].cost.bus_writes / (double)fp[c].cost.bus_writes,
-                      (unsigned long long)fs[c].band_px);
+        print_message(
+            "%s %s: bus writes span %llu auto %llu pixel %llu (span/pixel %.4f), band %llu px\n",
+            what, s->ch[c].name, (unsigned long long)fs[c].cost.bus_writes,
+            (unsigned long long)fa[c].cost.bus_writes, (unsigned long long)fp[c].cost.bus_writes,
+            (double)fs[c].cost.bus_writes / (double)fp[c].cost.bus_writes,
+            (unsigned long long)fs[c].band_px);
     }
     free(span);
     free(pixel);
@@ -112,7 +113,8 @@ static void test_paths_identical_every_method_and_ramp(void **state)
             s.method = (blend_method)m;
             s.ramp = ramps[r];
             char what[64];
-            snprintf(what, sizeof what, "%s/%s", scene_method_name(s.method), scene_ramp_name(s.ramp.kind));
+            snprintf(what, sizeof what, "%s/%s", scene_method_name(s.method),
+                     scene_ramp_name(s.ramp.kind));
             all_paths_identical(&s, what);
         }
     scene_free(&s);
@@ -184,7 +186,8 @@ static void test_incremental_after_local_drift_equals_full_apply(void **state)
     render_figures inc[SCENE_MAX_CHANNELS], full[SCENE_MAX_CHANNELS];
     reblend(&a, &b, inc, full);
     print_message("local drift: full %llu writes, incremental %llu (%.1f%%), runs skipped %llu\n",
-                  (unsigned long long)full[0].cost.bus_writes, (unsigned long long)inc[0].cost.bus_writes,
+                  (unsigned long long)full[0].cost.bus_writes,
+                  (unsigned long long)inc[0].cost.bus_writes,
                   100.0 * (double)inc[0].cost.bus_writes / (double)full[0].cost.bus_writes,
                   (unsigned long long)inc[0].cost.runs_skipped);
     assert_true(inc[0].cost.bus_writes * 3 < full[0].cost.bus_writes);
@@ -209,7 +212,8 @@ static void test_incremental_after_projector_drift_equals_full_apply(void **stat
     render_figures inc[SCENE_MAX_CHANNELS], full[SCENE_MAX_CHANNELS];
     reblend(&a, &b, inc, full);
     print_message("projector drift: full %llu writes, incremental %llu (%.1f%%)\n",
-                  (unsigned long long)full[0].cost.bus_writes, (unsigned long long)inc[0].cost.bus_writes,
+                  (unsigned long long)full[0].cost.bus_writes,
+                  (unsigned long long)inc[0].cost.bus_writes,
                   100.0 * (double)inc[0].cost.bus_writes / (double)full[0].cost.bus_writes);
     assert_true(inc[0].cost.bus_writes < full[0].cost.bus_writes);
     scene_free(&a);

@@ -51,7 +51,8 @@ static void test_power_ramp_halves_add_to_one_with_a_half(void **state)
     (void)state;
     blend_ramp r = ramp(BLEND_RAMP_POWER, 0, 2.5, 1.0, 0.5);
     for (double t = 0.0; t <= 1.0; t += 0.0625)
-        assert_true(fabs(blend_ramp_eval(&r, 255, t) + blend_ramp_eval(&r, 255, 1.0 - t) - 255.0) < 1e-9);
+        assert_true(fabs(blend_ramp_eval(&r, 255, t) + blend_ramp_eval(&r, 255, 1.0 - t) - 255.0)
+                    < 1e-9);
 }
 
 static void test_power_ramp_hand_value_with_gamma(void **state)

@@ -162,8 +162,9 @@ static void test_render_prints_finite_figures_and_writes_views(void **state)
     cli_result r;
     CLI_RUN(&r, "render", scene_path, "-o", out, "--input", "pattern", "--method", "normal");
     expect_status(&r, 0);
-    static const char *const keys[] = {"band_px", "eval_px", "runs", "bus_writes", "isa_ms", "plan_us",
-                                       "fill_us", "max_err", "rms_err", "over1_pct", "seam_dev_pct"};
+    static const char *const keys[] = {"band_px", "eval_px",   "runs",        "bus_writes",
+                                       "isa_ms",  "plan_us",   "fill_us",     "max_err",
+                                       "rms_err", "over1_pct", "seam_dev_pct"};
     for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
         double v = figure(r.out, keys[k]);
         assert_true(isfinite(v));
@@ -175,7 +176,8 @@ static void test_render_prints_finite_figures_and_writes_views(void **state)
     /* eval_px is the band, not the raster. */
     assert_true(figure(r.out, "eval_px") < 128.0 * 128.0 / 4);
     cli_result_free(&r);
-    static const char *const files[] = {"A.png", "B.png", "A.out.png", "B.out.png", "dome.png", "seam.png"};
+    static const char *const files[] = {"A.png",     "B.png",    "A.out.png",
+                                        "B.out.png", "dome.png", "seam.png"};
     for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
         struct stat st;
         snprintf(f, sizeof f, "%s/%s", out, files[k]);

@@ -249,8 +249,10 @@ static void test_loop_beside_its_origin_moves_the_origin(void **state)
         }
     free(vm);
     /* a loop bent round the origin, its centroid outside it: refused */
-    blend_pt ci[8] = {{10, 10}, {100, 10}, {100, 100}, {90, 100}, {90, 20}, {20, 20}, {20, 100}, {10, 100}};
-    blend_pt co[8] = {{5, 5}, {105, 5}, {105, 105}, {85, 105}, {85, 25}, {25, 25}, {25, 105}, {5, 105}};
+    blend_pt ci[8] = {{10, 10}, {100, 10}, {100, 100}, {90, 100},
+                      {90, 20}, {20, 20},  {20, 100},  {10, 100}};
+    blend_pt co[8] = {{5, 5},   {105, 5}, {105, 105}, {85, 105},
+                      {85, 25}, {25, 25}, {25, 105},  {5, 105}};
     blend_channel u = bt_channel(128, 128, 55, 60, 8, ci, co);
     db_error err = {0};
     assert_int_equal(blend_plan_build(&u, &p, &err), DB_ERR_INPUT);
@@ -391,7 +393,8 @@ static void test_random_geometry_is_planned_or_refused(void **state)
         ch.method = (blend_method)(it % 3);
         ch.kmax = 1 + (int)(rnd(&seed) * 255);
         if (it % 5 == 0)
-            ch.ramp = (blend_ramp){BLEND_RAMP_POWER, 0, 0.5 + 3 * rnd(&seed), 0.5 + 2 * rnd(&seed), 0.5};
+            ch.ramp =
+                (blend_ramp){BLEND_RAMP_POWER, 0, 0.5 + 3 * rnd(&seed), 0.5 + 2 * rnd(&seed), 0.5};
         blend_plan p;
         db_error err = {0};
         blend_plan_init(&p);
@@ -435,8 +438,9 @@ static void test_largest_raster_plans_cheaply(void **state)
                     assert_int_equal(r->x0, next);
                     next = r->x1 + 1;
                     int first = r->kind == BLEND_RUN_CONST ? r->value : p.vals[r->vals];
-                    int end = r->kind == BLEND_RUN_CONST ? r->value
-                                                         : p.vals[r->vals + (size_t)(r->x1 - r->x0)];
+                    int end = r->kind == BLEND_RUN_CONST
+                                  ? r->value
+                                  : p.vals[r->vals + (size_t)(r->x1 - r->x0)];
                     assert_true(first >= last && end >= first);
                     last = end;
                 }

@@ -262,7 +262,8 @@ static void stab_circle_ref(const scene *s, const stab_circles *rc, float *kref)
                 t = (rc->ro - d) / (rc->ro - rc->ri);
             else
                 t = d < rc->ri ? 1.0 : 0.0;
-            kref[(size_t)j * (size_t)s->w + (size_t)i] = (float)blend_ramp_eval(&s->ramp, s->kmax, t);
+            kref[(size_t)j * (size_t)s->w + (size_t)i] =
+                (float)blend_ramp_eval(&s->ramp, s->kmax, t);
         }
 }
 
@@ -602,10 +603,11 @@ static void test_zero_width_band_is_a_step(void **state)
                 }
                 wrong += (v == 255) != (d < 200.0);
             }
-        print_message("band-zero %-8s: %llu pixels on the wrong side of r = 200 (%llu within 1e-3 px "
-                      "not counted)\n",
-                      scene_method_name(stab_methods[m]), (unsigned long long)wrong,
-                      (unsigned long long)near);
+        print_message(
+            "band-zero %-8s: %llu pixels on the wrong side of r = 200 (%llu within 1e-3 px "
+            "not counted)\n",
+            scene_method_name(stab_methods[m]), (unsigned long long)wrong,
+            (unsigned long long)near);
         assert_int_equal(wrong, 0);
     }
     stab_case_free(&k);
@@ -837,7 +839,7 @@ static void test_dome_offset_projectors(void **state)
     stab_dome_defaults(&g);
     g.offset[0] = 0.3;
     g.offset[1] = 0.2;
-    g.fov = 186.0;                      /* the off-centre band stays in the lens field (gen needs 184.7) */
+    g.fov = 186.0; /* the off-centre band stays in the lens field (gen needs 184.7) */
     stab_dome("dome offset .3,.2,0", &g, &k);
     stab_assert_dome(&k, &g, 90.0, 45.0 + stab_asin_deg(hypot(g.offset[0], g.offset[1])));
     stab_case_free(&k);
@@ -876,7 +878,9 @@ static void test_dome_drifted_light_valve(void **state)
     g.drift[1] = -2.0;
     g.drift[2] = 1.0;
     stab_dome("dome drift 3,-2,1", &g, &k);
-    stab_assert_dome(&k, &g, 90.0, 45.0 + stab_asin_deg(hypot(g.drift[0], g.drift[1]) / (0.48 * g.raster * 88.5 / 91.5)));
+    stab_assert_dome(
+        &k, &g, 90.0,
+        45.0 + stab_asin_deg(hypot(g.drift[0], g.drift[1]) / (0.48 * g.raster * 88.5 / 91.5)));
     stab_case_free(&k);
 }
 

@@ -604,7 +604,8 @@ static void test_replay_errors_name_the_line_and_free_everything(void **state)
 static void test_replay_rejects_nul_byte(void **state)
 {
     (void)state;
-    static const char text[] = "domeblend-trace 1\nboard A 0x300 2 2\nw 0x0300 0x00\nw\0 0x0300 0x00\n";
+    static const char text[] =
+        "domeblend-trace 1\nboard A 0x300 2 2\nw 0x0300 0x00\nw\0 0x0300 0x00\n";
     FILE *f = tmpfile();
     assert_non_null(f);
     assert_int_equal(fwrite(text, 1, sizeof text - 1, f), sizeof text - 1);
@@ -676,8 +677,8 @@ static void test_replay_out_of_memory_for_a_board_frees_everything(void **state)
     db_error e;
     struct rlimit saved;
     assert_int_equal(hwt_alloc_limit(&saved), 0);
-    db_status rc = replay_text("domeblend-trace 1\nboard A 0x300 16 16\nboard B 0x310 16384 16384\n",
-                               r, &e);
+    db_status rc =
+        replay_text("domeblend-trace 1\nboard A 0x300 16 16\nboard B 0x310 16384 16384\n", r, &e);
     hwt_alloc_limit_restore(&saved);
     assert_int_equal(rc, DB_ERR_NOMEM);
     assert_int_equal(e.line, 3);

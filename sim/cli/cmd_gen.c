@@ -1,4 +1,5 @@
-/* sim/cli/cmd_gen.c — `domeblend gen` (docs/cli.md): options, then the scene of sim/optics/scenegen.h. */
+/* sim/cli/cmd_gen.c — `domeblend gen` (docs/cli.md): options, then the scene of
+ * sim/optics/scenegen.h. */
 #include <stdio.h>
 #include <string.h>
 

@@ -626,7 +626,8 @@ int cmd_render(int argc, char **argv)
             return rc;
         }
         if (!same_boards(&old, &s)) {
-            cli_error("%s: --from %s: the scenes must have the same raster and channels", a.scene, a.from);
+            cli_error("%s: --from %s: the scenes must have the same raster and channels", a.scene,
+                      a.from);
             scene_free(&old);
             scene_free(&s);
             return CLI_EXIT_BAD_INPUT;

@@ -104,7 +104,8 @@ int main(int argc, char **argv)
     int rc = main_dispatch(argc, argv);
     /* Output that never reached its file (a full disk, a closed pipe) is a
      * failure even when the command itself succeeded. */
-    if ((fflush(stdout) != 0 || ferror(stdout)) && (rc == CLI_EXIT_OK || rc == CLI_EXIT_DIFFERENT)) {
+    if ((fflush(stdout) != 0 || ferror(stdout))
+        && (rc == CLI_EXIT_OK || rc == CLI_EXIT_DIFFERENT)) {
         /* A command that failed has said why already: one line a cause. */
         int e = errno ? errno : EIO;
         cli_error("stdout: %s", strerror(e));

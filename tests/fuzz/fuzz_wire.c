@@ -47,7 +47,8 @@ static void fuzz_wire_lines(const uint8_t *data, size_t size)
  * error line. Aborts on anything else. */
 static void fuzz_wire_check_output(const char *out, size_t n, uint64_t nreplies, int refused)
 {
-    static const char head[] = "domeblend-board 1\nboard A 0x300 37 29\nboard B 0x310 16 16\nready\n";
+    static const char head[] =
+        "domeblend-board 1\nboard A 0x300 37 29\nboard B 0x310 16 16\nready\n";
     if (n < sizeof head - 1 || memcmp(out, head, sizeof head - 1) != 0)
         abort();
     uint64_t lines = 0;

@@ -82,7 +82,8 @@ int board_child_start(board_child *b, const wire_board *decl, int n, const board
         snprintf(addr, sizeof addr, "unix:%s/board.sock", b->dir.path);
     else
         snprintf(addr, sizeof addr, "tcp:127.0.0.1:0");
-    if (server_init(&s, &bus, decl, n, &cfg, NULL) != DB_OK || server_listen(&s, addr, NULL) != DB_OK)
+    if (server_init(&s, &bus, decl, n, &cfg, NULL) != DB_OK
+        || server_listen(&s, addr, NULL) != DB_OK)
         goto out;
     snprintf(b->addr, sizeof b->addr, "%s", s.addr);
     fflush(NULL);
