@@ -131,7 +131,8 @@ while IFS= read -r line; do
         skip "$cmd: takes some 11 s; bench --raster 256 --repeat 1 instead"
         cmd="build/domeblend bench --raster 256 --repeat 1" ;;
     esac
-    run=$(printf '%s' "$cmd" | sed -e "s|^build/domeblend|\"$bin\"|" -e "s|/tmp/|$tmp/|g")
+    # /tmp/ first: the binary itself may live under /tmp (a clone there).
+    run=$(printf '%s' "$cmd" | sed -e "s|/tmp/|$tmp/|g" -e "s|^build/domeblend|\"$bin\"|")
     case "$run" in
     *"&")
         # A server README starts in the background (domeblend board): its
