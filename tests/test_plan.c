@@ -8,7 +8,10 @@
 #include <cmocka.h>
 #include <stdio.h>
 
+#include "blend/scene.h"
 #include "tests/blend_test.h"
+#include "tests/dome_test.h"
+#include "tests/plan_golden.h"
 
 #define N 36
 #define W 512
@@ -569,6 +572,115 @@ static void test_rasterize_writes_every_pixel_as_the_runs_say(void **state)
     }
 }
 
+/* ---- the plans of the report's domes, against checksums recorded from the
+ * planner before its band loops were vectorised and its fill rewritten
+ * (docs/results.md, "Speed"): every run, every level, every figure must stay
+ * what it was. */
+
+static uint64_t fnv_u64(uint64_t h, uint64_t v)
+{
+    for (int b = 0; b < 8; b++) {
+        h ^= (v >> (8 * b)) & 0xFF;
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+/* A checksum of what a plan says: its regions, every line's runs and their
+ * levels in standard order, its figures. Independent of how the plan lays
+ * out its buffers. */
+static uint64_t plan_checksum(const blend_plan *p)
+{
+    uint64_t h = 0xcbf29ce484222325ULL;
+    h = fnv_u64(h, (uint64_t)p->nregions);
+    for (int k = 0; k < p->nregions; k++) {
+        const blend_region *g = &p->region[k];
+        h = fnv_u64(h, (uint64_t)(g->sx + 2) | (uint64_t)(g->sy + 2) << 8 |
+                           (uint64_t)g->transposed << 16 | (uint64_t)g->quadrant << 24);
+        h = fnv_u64(h, (uint64_t)(uint32_t)g->ox | (uint64_t)(uint32_t)g->oy << 32);
+        h = fnv_u64(h, (uint64_t)(uint32_t)g->nlines | (uint64_t)(uint32_t)g->width << 32);
+    }
+    h = fnv_u64(h, p->nlines);
+    for (size_t L = 0; L < p->nlines; L++) {
+        h = fnv_u64(h, p->line_start[L + 1] - p->line_start[L]);
+        for (size_t q = p->line_start[L]; q < p->line_start[L + 1]; q++) {
+            const blend_run *r = &p->runs[q];
+            h = fnv_u64(h, (uint64_t)(uint32_t)r->x0 | (uint64_t)(uint32_t)r->x1 << 32);
+            h = fnv_u64(h, (uint64_t)r->kind | (uint64_t)r->value << 8);
+            if (r->kind == BLEND_RUN_RAMP)
+                for (int32_t xs = r->x0; xs <= r->x1; xs++)
+                    h = fnv_u64(h, p->vals[r->vals + (size_t)(xs - r->x0)]);
+        }
+    }
+    const blend_stats *st = &p->stats;
+    uint64_t figs[] = {st->eval_px, st->runs, st->lines, st->lines_masked, st->lines_display,
+                       st->xmid_lines, st->missed_regions, st->loops_swapped, st->origin_moved};
+    for (size_t k = 0; k < sizeof figs / sizeof figs[0]; k++)
+        h = fnv_u64(h, figs[k]);
+    return h;
+}
+
+/* One case of the golden table: the loops in the order they run. */
+typedef struct {
+    int raster, geom, channel, method, ramp, kmax;
+} golden_case;
+
+static const int golden_rasters[] = {256, 512, 1024, 2048, 4096};
+#define GOLDEN_ALL_RAMPS 1024   /* the raster planned with every ramp and kmax 200 too */
+
+static blend_ramp golden_ramp(int kind)
+{
+    blend_ramp r = BLEND_RAMP_DEFAULT;
+    r.kind = (blend_ramp_kind)kind;
+    if (kind == BLEND_RAMP_POWER) { r.p = 2; r.gamma = 2.2; }
+    if (kind == BLEND_RAMP_SMOOTH) r.gamma = 2.2;
+    return r;
+}
+
+static void test_plans_of_the_report_domes_are_unchanged(void **state)
+{
+    (void)state;
+    size_t at = 0, bad = 0;
+    blend_plan p;
+    blend_plan_init(&p);
+    for (size_t ri = 0; ri < sizeof golden_rasters / sizeof golden_rasters[0]; ri++) {
+        int n = golden_rasters[ri];
+        /* ramp kinds 0..3 at kmax 255, then the linear ramp at kmax 200 */
+        int nvar = n == GOLDEN_ALL_RAMPS ? 5 : 1;
+        for (int gi = 0; gi < DT_NGEOM; gi++) {
+            scene s;
+            dome_optics op;
+            assert_int_equal(dt_gen_scene(&dt_geometries[gi], n, &s, &op), 0);
+            blend_pt *pts = malloc(2 * (size_t)s.ch[0].nrows * sizeof *pts);
+            assert_non_null(pts);
+            for (int c = 0; c < s.nch; c++)
+                for (int m = 0; m < 3; m++)
+                    for (int v = 0; v < nvar; v++) {
+                        blend_channel ch;
+                        scene_channel_input(&s, c, pts, &ch);
+                        ch.method = (blend_method)m;
+                        ch.ramp = golden_ramp(v < 4 ? v : BLEND_RAMP_LINEAR);
+                        ch.kmax = v < 4 ? 255 : 200;
+                        assert_int_equal(blend_plan_build(&ch, &p, NULL), DB_OK);
+                        uint64_t h = plan_checksum(&p);
+                        if (at >= PLAN_GOLDEN_N || plan_golden[at] != h) {
+                            bad++;
+                            fprintf(stderr, "    0x%016llxULL, /* [%zu] %s %d ch %d %s ramp %d "
+                                    "kmax %d */\n", (unsigned long long)h, at,
+                                    dt_geometries[gi].name, n, c, scene_method_name(ch.method),
+                                    (int)ch.ramp.kind, ch.kmax);
+                        }
+                        at++;
+                    }
+            free(pts);
+            scene_free(&s);
+        }
+    }
+    blend_plan_free(&p);
+    assert_int_equal(at, PLAN_GOLDEN_N);
+    assert_int_equal(bad, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -588,6 +700,7 @@ int main(void)
         cmocka_unit_test(test_nonlinear_ramp_levels_follow_the_ramp),
         cmocka_unit_test(test_any_ramp_equals_linear_plan_through_ramp_palette),
         cmocka_unit_test(test_rasterize_writes_every_pixel_as_the_runs_say),
+        cmocka_unit_test(test_plans_of_the_report_domes_are_unchanged),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
