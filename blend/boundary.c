@@ -222,19 +222,6 @@ void blend_loop_profile(const blend_pt *p, int n, int32_t w, double *y,
             }
         }
     }
-    /* Then on the local circles (adjacent columns share an arc). */
-    int last = -1;
-    blend_circle c;
-    for (int32_t xs = 0; xs < w; xs++) {
-        int k = kbuf[xs];
-        if (k < 0)
-            continue;
-        if (k != last) {
-            blend_local_circle(p, n, k, &c);
-            last = k;
-        }
-        y[xs] = blend_arc_cross(p, n, k, &c, 1, xs + 0.5, y[xs], 0.0);
-    }
 }
 
 double blend_loop_low(const blend_pt *p, int n, double reach, double *xlow)

@@ -73,9 +73,9 @@ double blend_arc_cross(const blend_pt *p, int n, int k, const blend_circle *c,
  * returns 1 with *k and *y; 0 when the loop does not reach x = xv. */
 int blend_loop_bottom(const blend_pt *p, int n, double xv, int *k, double *y);
 
-/* For each pixel column xs in [0, w): y[xs] = the loop's lowest crossing
- * with the vertical x = xs + 0.5, on the local circle of edge k[xs];
- * +inf and -1 where it does not cross. */
+/* For each pixel column xs in [0, w): k[xs] = the edge of the loop's
+ * lowest crossing with the vertical x = xs + 0.5 and y[xs] that linear
+ * crossing; -1 and +inf where it does not cross. */
 void blend_loop_profile(const blend_pt *p, int n, int32_t w, double *y,
                         int *k);
 
@@ -95,5 +95,55 @@ int blend_loop_dip(const blend_pt *p, int n, double reach, double low, int *k,
 
 /* Twice the signed area of a closed polygon (shoelace). */
 double blend_loop_area2(const blend_pt *p, int n);
+
+/* ---- the band loops (blend/band.c): one value per band pixel xs in
+ * [a, b) of a line, at its centre x = xs + 0.5. */
+
+/* A local circle of the normal method on the line y = yj: the signed
+ * distance blend_circle_side gives at (x, yj) is, exactly,
+ * (neg ? -1 : 1) (r - sqrt((x - xc)^2 + ey2)). */
+typedef struct {
+    double xc, r, ey2;
+    int neg;
+} blend_band_circle;
+
+/* c as such for the line yj, with blend_circle_side's at and nrm: 0; -1
+ * when c is a line (which has no such form). */
+int blend_band_circle_of(const blend_circle *c, blend_pt at, blend_pt nrm,
+                         double yj, blend_band_circle *out);
+
+/* Bytes a loop may write past the last pixel's (the linear loops store
+ * whole vectors): the caller's buffer holds them. */
+#define BLEND_BAND_SLACK 16
+
+/* The loops of one form; every form gives the same bits. The quantised
+ * loops write the running maximum of q (from qmax on) and return it: the
+ * levels stay monotone along a line whatever the geometry (docs/algorithm.md
+ * section 8). */
+typedef struct {
+    int width;      /* pixels per instruction: 1 plain C, 2 SSE2, 4 AVX2, 8 AVX-512F */
+    /* q[xs - a] = round(255 t), t = t0 + (x - x0) slope clamped to [0, 1]:
+     * the linear methods' positions (docs/algorithm.md section 7) */
+    uint8_t (*linear)(double x0, double t0, double slope, int32_t a, int32_t b,
+                      uint8_t *q, uint8_t qmax);
+    /* the normal method's distance ratio t[xs - a] = dO / (dO + dI),
+     * dO = max(side_o, 0) (side_o the smaller of o's and o2's when o2 is
+     * not NULL), dI = max(-side_i, 0); returns how many t are not finite
+     * (the caller replaces those) */
+    size_t (*normal)(const blend_band_circle *o, const blend_band_circle *o2,
+                     const blend_band_circle *i, int32_t a, int32_t b,
+                     double *t);
+    /* q[k] = round(255 t[k]), t clamped to [0, 1] (NaN to 0) */
+    uint8_t (*quantise)(const double *t, size_t n, uint8_t *q, uint8_t qmax);
+} blend_band_kernels;
+
+/* The widest form this build and processor run, at most max_width pixels
+ * wide (1: the plain C definitions; tests compare the others with them). */
+blend_band_kernels blend_band_pick(int max_width);
+#define BLEND_BAND_WIDEST 8
+
+/* blend_plan_build with the band loops at most max_width wide. */
+db_status blend_plan_build_with(const blend_channel *ch, blend_plan *p,
+                                db_error *err, int max_width);
 
 #endif

@@ -160,19 +160,18 @@ void blend_plan_free(blend_plan *p)
  * one rounding and one load per band pixel, whatever the ramp. */
 typedef struct {
     uint8_t lut[256];
+    int identity;           /* lut[q] = q (the linear ramp at kmax 255) */
+    blend_band_kernels k;   /* the band loops (blend/band.c) */
 } level_table;
 
-static void level_table_init(level_table *lt, const blend_ramp *r, int kmax)
+static void level_table_init(level_table *lt, const blend_ramp *r, int kmax, int width)
 {
-    for (int q = 0; q < 256; q++)
+    lt->identity = 1;
+    for (int q = 0; q < 256; q++) {
         lt->lut[q] = blend_ramp_level(r, kmax, q / 255.0);
-}
-
-/* q = round(255 t), t clamped to [0, 1] (NaN to 0: it fails t > 0). */
-static int quantise(double t)
-{
-    t = t > 0.0 ? (t < 1.0 ? t : 1.0) : 0.0;
-    return (int)(255.0 * t + 0.5);
+        lt->identity &= lt->lut[q] == q;
+    }
+    lt->k = blend_band_pick(width);
 }
 
 /* ---- one region */
@@ -282,13 +281,17 @@ static void region_prepare(region_ctx *r, const blend_region *g,
     else
         r->low = r->col;
     /* Per column, the lowest edge of each loop (the normal method's
-     * circles on those lines), continued past the loops' ends. */
-    blend_loop_profile(out, n, g->width, prof, kprof);
-    blend_loop_profile(in, n, g->width, prof, kprof + g->width);
-    profile_extend(kprof, g->width, out, n, r->reach);
-    profile_extend(kprof + g->width, g->width, in, n, r->reach);
-    r->ko_prof = kprof;
-    r->ki_prof = kprof + g->width;
+     * circles on those lines), continued past the loops' ends; the other
+     * methods do not use them. */
+    r->ko_prof = r->ki_prof = NULL;
+    if (ch->method == BLEND_NORMAL) {
+        blend_loop_profile(out, n, g->width, prof, kprof);
+        blend_loop_profile(in, n, g->width, prof, kprof + g->width);
+        profile_extend(kprof, g->width, out, n, r->reach);
+        profile_extend(kprof + g->width, g->width, in, n, r->reach);
+        r->ko_prof = kprof;
+        r->ki_prof = kprof + g->width;
+    }
     r->orient_o = blend_loop_area2(out, n) > 0.0 ? 1.0 : -1.0;
     r->orient_i = blend_loop_area2(in, n) > 0.0 ? 1.0 : -1.0;
     r->ko_last = r->ki_last = -1;
@@ -583,50 +586,104 @@ static double ramp_piece(const line_eval *le, int seg, double *x0, double *t0,
     return x1;
 }
 
-/* BLEND_NORMAL: positions t of the band pixels a..b-1 into t[], the
- * distance ratio; where the line lacks the bounds for it, the linear ramp
- * through the knots (as line_levels_linear). */
-static void line_positions_normal(const line_eval *le, double yj, int32_t a, int32_t b,
-                                  double *t)
+/* The first pixel xs in [from, to) whose centre lies past x (to if none):
+ * where the ramp piece that ends at x stops. */
+static int32_t first_past(double x, int32_t from, int32_t to)
 {
-    const region_ctx *r = le->region;
-    int seg = 0, kco = -1, kci = -1;
-    int normal = le->bo.ok && (le->bi.ok || r);
-    bound co, ci;
-    double x0, t0, slope, x1 = ramp_piece(le, 0, &x0, &t0, &slope);
-    for (int32_t xs = a; xs < b; xs++) {
-        double x = xs + 0.5;
-        while (seg < le->nk && x > x1)
-            x1 = ramp_piece(le, ++seg, &x0, &t0, &slope);
-        double v = t0 + (x - x0) * slope;  /* slope 0 on a null piece */
-        if (normal && r) {
-            column_bound(&co, &kco, r->out, r->n, r->ko_prof[xs], r->orient_o);
-            column_bound(&ci, &kci, r->in, r->n, r->ki_prof[xs], r->orient_i);
-            v = t_normal(&le->bo, &co, &ci, (blend_pt){x, yj}, v);
-        } else if (normal) {
-            v = t_normal(&le->bo, NULL, &le->bi, (blend_pt){x, yj}, v);
-        }
-        t[xs - a] = v;
+    double f = floor(x - 0.5) + 1.0;
+    int32_t c = !(f > from) ? from : f >= to ? to : (int32_t)f;
+    while (c > from && (c - 1) + 0.5 > x)
+        c--;
+    while (c < to && !(c + 0.5 > x))
+        c++;
+    return c;
+}
+
+/* The linear ramp through the knots (quadrant, octant; normal without its
+ * bounds), quantised, at the pixels a..b-1 into q[] (with the running
+ * maximum: monotone along the line whatever the geometry; q[] holds
+ * BLEND_BAND_SLACK bytes more). A pixel belongs to the
+ * first piece whose right end its centre does not pass; each piece's pixels
+ * go through the band loop together (the hot loop of the linear methods: a
+ * multiply-add and the rounding per band pixel). */
+static void line_ramp_q(const blend_band_kernels *k, const line_eval *le, int32_t a,
+                        int32_t b, uint8_t *q)
+{
+    int32_t xs = a;
+    uint8_t qmax = 0;
+    for (int seg = 0; xs < b; seg++) {
+        double x0, t0, slope, x1 = ramp_piece(le, seg, &x0, &t0, &slope);
+        int32_t e = seg < le->nk ? first_past(x1, xs, b) : b;
+        qmax = k->linear(x0, t0, slope, xs, e, q + (xs - a), qmax);
+        xs = e;
     }
 }
 
-/* The linear ramp through the knots (quadrant, octant) straight to levels:
- * the same positions as line_positions_normal's fallback, in one pass without the buffer
- * (the hot loop of the planner: one multiply-add, a rounding and a table
- * load per band pixel). */
-static void line_levels_linear(const line_eval *le, int32_t a, int32_t b,
-                               const level_table *lt, uint8_t *v)
+/* The same ramp, unquantised, at one pixel. */
+static double ramp_at(const line_eval *le, int32_t xs)
 {
-    int seg = 0, qmax = 0;
-    double x0, t0, slope, x1 = ramp_piece(le, 0, &x0, &t0, &slope);
+    double x = xs + 0.5, x0, t0, slope, x1 = ramp_piece(le, 0, &x0, &t0, &slope);
+    for (int seg = 0; seg < le->nk && x > x1;)
+        x1 = ramp_piece(le, ++seg, &x0, &t0, &slope);
+    return t0 + (x - x0) * slope;
+}
+
+/* Does the line have the bounds the distance ratio needs? */
+static int has_normal_bounds(const line_eval *le)
+{
+    return le->bo.ok && (le->bi.ok || le->region);
+}
+
+/* BLEND_NORMAL between the bounds bo (and bo2, if not NULL) and bi: the
+ * distance ratio of t_normal at the pixels a..b-1 into t[], the band loop
+ * when the three are circles, else pixel by pixel. Returns how many are not
+ * finite. */
+static size_t positions_between(const blend_band_kernels *k, const bound *bo,
+                                const bound *bo2, const bound *bi, double yj, int32_t a,
+                                int32_t b, double *t)
+{
+    blend_band_circle o, o2, i;
+    if (blend_band_circle_of(&bo->c, bo->at, bo->nrm, yj, &o) == 0 &&
+        (!bo2 || blend_band_circle_of(&bo2->c, bo2->at, bo2->nrm, yj, &o2) == 0) &&
+        blend_band_circle_of(&bi->c, bi->at, bi->nrm, yj, &i) == 0)
+        return k->normal(&o, bo2 ? &o2 : NULL, &i, a, b, t);
+    size_t bad = 0;
     for (int32_t xs = a; xs < b; xs++) {
-        double x = xs + 0.5;
-        while (seg < le->nk && x > x1)
-            x1 = ramp_piece(le, ++seg, &x0, &t0, &slope);
-        int q = quantise(t0 + (x - x0) * slope);
-        qmax = q > qmax ? q : qmax;
-        v[xs - a] = lt->lut[qmax];
+        double v = t_normal(bo, bo2, bi, (blend_pt){xs + 0.5, yj}, NAN);
+        bad += !isfinite(v);
+        t[xs - a] = v;
     }
+    return bad;
+}
+
+/* BLEND_NORMAL: positions t of the band pixels a..b-1 into t[], the
+ * distance ratio; where it is not finite, the linear ramp through the
+ * knots. On a line below the inner polygon each pixel takes the circles of
+ * its own column's lowest edges (runs of columns sharing both edges go
+ * through the band loop together). */
+static void line_positions_normal(const blend_band_kernels *k, const line_eval *le,
+                                  double yj, int32_t a, int32_t b, double *t)
+{
+    const region_ctx *r = le->region;
+    size_t bad = 0;
+    if (!r) {
+        bad = positions_between(k, &le->bo, NULL, &le->bi, yj, a, b, t);
+    } else {
+        int kco = -1, kci = -1;
+        bound co, ci;
+        for (int32_t xs = a, e; xs < b; xs = e) {
+            column_bound(&co, &kco, r->out, r->n, r->ko_prof[xs], r->orient_o);
+            column_bound(&ci, &kci, r->in, r->n, r->ki_prof[xs], r->orient_i);
+            for (e = xs + 1; e < b && r->ko_prof[e] == kco && r->ki_prof[e] == kci; e++)
+                ;
+            bad += positions_between(k, &le->bo, &co, &ci, yj, xs, e, t + (xs - a));
+        }
+    }
+    for (int32_t xs = a; bad && xs < b; xs++)
+        if (!isfinite(t[xs - a])) {
+            t[xs - a] = ramp_at(le, xs);
+            bad--;
+        }
 }
 
 /* Emits the runs of one evaluated line of e pixels (Figure 19). */
@@ -646,22 +703,17 @@ static int line_emit(blend_plan *p, const blend_channel *ch,
             b = !(c > a) ? a : c >= e ? e : (int32_t)c;
         }
         size_t len = (size_t)(b - a);
-        if (grow((void **)&p->vals, &p->cap_vals, p->nvals + len + 1, 1) < 0)
+        if (grow((void **)&p->vals, &p->cap_vals, p->nvals + len + BLEND_BAND_SLACK, 1) < 0)
             return -1;
         uint8_t *v = p->vals + p->nvals;
-        if (ch->method == BLEND_NORMAL) {
-            line_positions_normal(le, yj, a, b, tbuf);
-            int qmax = 0;
-            for (size_t k = 0; k < len; k++) {
-                /* Monotone along the line whatever the geometry: the
-                 * running maximum of the quantised position. */
-                int q = quantise(tbuf[k]);
-                qmax = q > qmax ? q : qmax;
-                v[k] = lt->lut[qmax];
-            }
+        if (ch->method == BLEND_NORMAL && has_normal_bounds(le)) {
+            line_positions_normal(&lt->k, le, yj, a, b, tbuf);
+            lt->k.quantise(tbuf, len, v, 0);
         } else {
-            line_levels_linear(le, a, b, lt, v);
+            line_ramp_q(&lt->k, le, a, b, v);
         }
+        for (size_t k = 0; !lt->identity && k < len; k++)
+            v[k] = lt->lut[v[k]];
         p->stats.eval_px += len;
         /* Fold leading 0 and trailing Kmax levels into the CONST runs:
          * fewer runs, fewer bus writes, the same pixels. */
@@ -764,6 +816,12 @@ static void plan_layout(blend_plan *p, const blend_channel *c)
 
 db_status blend_plan_build(const blend_channel *ch, blend_plan *p, db_error *err)
 {
+    return blend_plan_build_with(ch, p, err, BLEND_BAND_WIDEST);
+}
+
+db_status blend_plan_build_with(const blend_channel *ch, blend_plan *p, db_error *err,
+                                int max_width)
+{
     if (!ch || !p)
         return db_fail(err, DB_ERR_INPUT, 0, "channel", "no channel or plan");
     plan_clear(p);      /* until it succeeds: never a stale earlier plan */
@@ -811,7 +869,7 @@ db_status blend_plan_build(const blend_channel *ch, blend_plan *p, db_error *err
     double *tbuf = (double *)(eb + 2 * n), *prof = tbuf + longest;
     int *ab = (int *)(prof + longest), *kprof = ab + 2 * n;
     level_table lt;
-    level_table_init(&lt, &c.ramp, c.kmax);
+    level_table_init(&lt, &c.ramp, c.kmax, max_width);
     size_t line = 0;
     int rc = 0;
     for (int k = 0; k < p->nregions && rc == 0; k++) {

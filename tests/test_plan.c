@@ -8,6 +8,7 @@
 #include <cmocka.h>
 #include <stdio.h>
 
+#include "blend/internal.h"
 #include "blend/scene.h"
 #include "tests/blend_test.h"
 #include "tests/dome_test.h"
@@ -637,9 +638,9 @@ static blend_ramp golden_ramp(int kind)
     return r;
 }
 
-static void test_plans_of_the_report_domes_are_unchanged(void **state)
+/* The golden table with the band loops at most `width` pixels wide. */
+static void check_report_plans(int width)
 {
-    (void)state;
     size_t at = 0, bad = 0;
     blend_plan p;
     blend_plan_init(&p);
@@ -661,14 +662,14 @@ static void test_plans_of_the_report_domes_are_unchanged(void **state)
                         ch.method = (blend_method)m;
                         ch.ramp = golden_ramp(v < 4 ? v : BLEND_RAMP_LINEAR);
                         ch.kmax = v < 4 ? 255 : 200;
-                        assert_int_equal(blend_plan_build(&ch, &p, NULL), DB_OK);
+                        assert_int_equal(blend_plan_build_with(&ch, &p, NULL, width), DB_OK);
                         uint64_t h = plan_checksum(&p);
                         if (at >= PLAN_GOLDEN_N || plan_golden[at] != h) {
                             bad++;
                             fprintf(stderr, "    0x%016llxULL, /* [%zu] %s %d ch %d %s ramp %d "
-                                    "kmax %d */\n", (unsigned long long)h, at,
+                                    "kmax %d, width %d */\n", (unsigned long long)h, at,
                                     dt_geometries[gi].name, n, c, scene_method_name(ch.method),
-                                    (int)ch.ramp.kind, ch.kmax);
+                                    (int)ch.ramp.kind, ch.kmax, width);
                         }
                         at++;
                     }
@@ -679,6 +680,126 @@ static void test_plans_of_the_report_domes_are_unchanged(void **state)
     blend_plan_free(&p);
     assert_int_equal(at, PLAN_GOLDEN_N);
     assert_int_equal(bad, 0);
+}
+
+/* Every form of the band loops this machine runs (plain C, SSE2, AVX2,
+ * AVX-512F) gives the recorded plans. */
+static void test_plans_of_the_report_domes_are_unchanged(void **state)
+{
+    (void)state;
+    for (int w = 1, last = 0; w <= BLEND_BAND_WIDEST; w *= 2) {
+        int got = blend_band_pick(w).width;
+        if (got == last)
+            continue;       /* not built or not run here */
+        last = got;
+        check_report_plans(got);
+    }
+}
+
+/* ---- the band loops' forms against the plain C one, value for value */
+
+static uint64_t kernel_rng = 0x9e3779b97f4a7c15ULL;
+
+static double kernel_unit(void)
+{
+    kernel_rng = kernel_rng * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(kernel_rng >> 11) / 9007199254740992.0;
+}
+
+/* A double near the interesting values: exact steps of 1/255 (rounding
+ * ties), signed zeros, the clamp ends, NaN and infinities, or any. */
+static double kernel_pick(double scale)
+{
+    static const double special[] = {0.0, -0.0, 1.0, -1.0, 0.5, INFINITY, -INFINITY, NAN};
+    double u = kernel_unit();
+    if (u < 0.1)
+        return special[(int)(kernel_unit() * 8) % 8];
+    if (u < 0.3)
+        return (floor(kernel_unit() * 256.0) + 0.5) / 255.0 - 1e-17;
+    return (2.0 * kernel_unit() - 1.0) * scale;
+}
+
+/* A circle about the line: anywhere, or one that pixels a.. meet exactly
+ * (a 3-4-5 triangle or on the line: a side of +-0), or not a number. */
+static void kernel_circle(blend_band_circle *c, int32_t a)
+{
+    double u = kernel_unit();
+    c->neg = kernel_unit() < 0.5;
+    if (u < 0.3) {
+        c->xc = a + 0.5 + floor(kernel_unit() * 30.0);
+        c->ey2 = u < 0.15 ? 9.0 : 0.0;
+        c->r = u < 0.15 ? 5.0 : floor(kernel_unit() * 20.0);
+        return;
+    }
+    if (u < 0.33) {
+        c->xc = a;
+        c->r = kernel_unit() < 0.5 ? NAN : INFINITY;
+        c->ey2 = 1.0;
+        return;
+    }
+    c->xc = (2.0 * kernel_unit() - 1.0) * 3000.0;
+    c->r = kernel_unit() * 4000.0;
+    double ey = (2.0 * kernel_unit() - 1.0) * 3000.0;
+    c->ey2 = ey * ey;
+}
+
+static void test_band_loops_give_the_plain_c_values(void **state)
+{
+    (void)state;
+    blend_band_kernels ref = blend_band_pick(1);
+    assert_int_equal(ref.width, 1);
+    enum { LEN = 300 };
+    uint8_t qa[LEN + BLEND_BAND_SLACK], qb[LEN + BLEND_BAND_SLACK];
+    double ta[LEN], tb[LEN];
+    int forms = 0;
+    for (int w = 2, last = 1; w <= BLEND_BAND_WIDEST; w *= 2) {
+        blend_band_kernels k = blend_band_pick(w);
+        if (k.width == last)
+            continue;
+        last = k.width;
+        forms++;
+        for (int trial = 0; trial < 20000; trial++) {
+            int32_t a = (int32_t)(kernel_unit() * 5000.0) - 1000;
+            int32_t n = (int32_t)(kernel_unit() * (trial % 4 ? 40 : LEN));
+            uint8_t q0 = kernel_unit() < 0.7 ? 0 : (uint8_t)(kernel_unit() * 256.0);
+            /* linear: the ramp from x0 with slope about one band */
+            double x0 = a + kernel_pick(60.0), t0 = kernel_pick(1.0);
+            double slope = kernel_unit() < 0.9 ? kernel_pick(1.0) / (1.0 + kernel_unit() * 80.0)
+                                               : kernel_pick(1e300);
+            memset(qa, 0xA5, sizeof qa);
+            memset(qb, 0x5A, sizeof qb);
+            uint8_t ra = ref.linear(x0, t0, slope, a, a + n, qa, q0);
+            uint8_t rb = k.linear(x0, t0, slope, a, a + n, qb, q0);
+            assert_int_equal(ra, rb);
+            if (n)
+                assert_memory_equal(qa, qb, (size_t)n);
+            /* normal: three circles about the line, one of them optional */
+            blend_band_circle o, o2, i;
+            kernel_circle(&o, a);
+            kernel_circle(&o2, a);
+            kernel_circle(&i, a);
+            if (trial % 7 == 0)
+                i = o;      /* dO + dI = 0 on both sides: not finite */
+            const blend_band_circle *po2 = trial % 3 ? NULL : &o2;
+            memset(ta, 0, sizeof ta);
+            memset(tb, 0, sizeof tb);
+            size_t ba = ref.normal(&o, po2, &i, a, a + n, ta);
+            size_t bb = k.normal(&o, po2, &i, a, a + n, tb);
+            assert_int_equal(ba, bb);
+            assert_memory_equal(ta, tb, sizeof ta);
+            /* quantise: those distance ratios, or any doubles */
+            if (trial % 2)
+                for (int32_t j = 0; j < n; j++)
+                    ta[j] = tb[j] = kernel_pick(2.0);
+            ra = ref.quantise(ta, (size_t)n, qa, q0);
+            rb = k.quantise(tb, (size_t)n, qb, q0);
+            assert_int_equal(ra, rb);
+            if (n)
+                assert_memory_equal(qa, qb, (size_t)n);
+        }
+    }
+    if (!forms)
+        fprintf(stderr, "    (only the plain C band loops are built here)\n");
 }
 
 int main(void)
@@ -701,6 +822,7 @@ int main(void)
         cmocka_unit_test(test_any_ramp_equals_linear_plan_through_ramp_palette),
         cmocka_unit_test(test_rasterize_writes_every_pixel_as_the_runs_say),
         cmocka_unit_test(test_plans_of_the_report_domes_are_unchanged),
+        cmocka_unit_test(test_band_loops_give_the_plain_c_values),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
