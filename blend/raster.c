@@ -9,6 +9,13 @@
 #include <stdint.h>
 #include <string.h>
 
+#if defined(__SSE2__) && !defined(BLEND_NO_SIMD)
+#include <emmintrin.h>
+#define FILL_SSE2 1
+#else
+#define FILL_SSE2 0
+#endif
+
 /* A constant stretch not yet written, so that adjacent stretches of one
  * value become one memset: the display spans of the left and right
  * quadrants meet at the centre column, and wholly masked rows follow each
@@ -37,6 +44,32 @@ static void pending_add(pending_fill *f, uint8_t *at, size_t len, uint8_t value)
     *f = (pending_fill){at, len, value};
 }
 
+static inline uint64_t bswap64(uint64_t v)
+{
+#if defined(__GNUC__) || defined(__clang__)
+    return __builtin_bswap64(v);
+#else
+    v = (v & 0x00FF00FF00FF00FFull) << 8 | (v >> 8 & 0x00FF00FF00FF00FFull);
+    v = (v & 0x0000FFFF0000FFFFull) << 16 | (v >> 16 & 0x0000FFFF0000FFFFull);
+    return v << 32 | v >> 32;
+#endif
+}
+
+/* dst[k] = src[n - 1 - k]: a mirrored region's ramp, whose levels run
+ * right to left in raster space, eight bytes at a time. */
+static void copy_reversed(uint8_t *dst, const uint8_t *src, size_t n)
+{
+    size_t k = 0;
+    for (; n - k >= 8; k += 8) {
+        uint64_t v;
+        memcpy(&v, src + (n - 8 - k), 8);
+        v = bswap64(v);
+        memcpy(dst + k, &v, 8);
+    }
+    for (; k < n; k++)
+        dst[k] = src[n - 1 - k];
+}
+
 /* A run of a row region on its raster row: a constant stretch, or the
  * ramp's levels copied (reversed in mirrored regions). */
 static void write_row_run(const blend_plan *p, const blend_region *g,
@@ -57,42 +90,213 @@ static void write_row_run(const blend_plan *p, const blend_region *g,
     if (g->sx > 0)
         memcpy(row + i0, src, len);
     else
-        for (size_t k = 0; k < len; k++)
-            row[i0 - (int32_t)k] = src[k];
+        copy_reversed(row + i0 - (len - 1), src, len);
 }
 
-/* A transposed region's lines are raster columns. Writing them one by one
- * strides a whole row per pixel; instead a block of adjacent lines walks
- * down together, so each raster row receives a contiguous piece. */
-#define COLUMN_BLOCK 64
-static void write_columns(const blend_plan *p, const blend_region *g,
-                          uint8_t *vmem)
+/* ---- transposed regions (octant's steep halves): their lines are raster
+ * columns. Walking a column strides a whole row per pixel; instead the
+ * region is cut into tiles of TILE lines by TILE rows, walked in strips of
+ * TILE raster rows. Where every line of a tile holds one constant (most
+ * tiles: masked or displayed), the tile is that constant, and runs of such
+ * tiles along the strip are filled together, row by row. Only tiles the
+ * band, or the octant's diagonal, passes are built line by line and
+ * transposed (16 x 16 bytes at a time), then copied row by row. */
+#define TILE 64
+
+/* What lines l0 .. l0+nb-1 of a transposed region hold: every line has the
+ * constant hv on rows [0, head) and the constant tv on [tail, end_min);
+ * the lines end between end_min and end_max. */
+typedef struct {
+    int32_t l0, nb;
+    int32_t head, tail, end_min, end_max;
+    uint8_t hv, tv;
+    int32_t col;            /* the leftmost raster column of the lines */
+} tile_column;
+
+static void tile_column_of(const blend_plan *p, const blend_region *g, int32_t l0, int nb,
+                           tile_column *t)
 {
-    size_t q[COLUMN_BLOCK], qend[COLUMN_BLOCK], w = (size_t)p->w;
-    for (int32_t l0 = 0; l0 < g->nlines; l0 += COLUMN_BLOCK) {
-        int nb = g->nlines - l0 < COLUMN_BLOCK ? g->nlines - l0 : COLUMN_BLOCK;
-        int32_t end = 0;
-        for (int b = 0; b < nb; b++) {
-            size_t L = g->line0 + (size_t)(l0 + b);
-            q[b] = p->line_start[L];
-            qend[b] = p->line_start[L + 1];
-            if (qend[b] > q[b] && p->runs[qend[b] - 1].x1 + 1 > end)
-                end = p->runs[qend[b] - 1].x1 + 1;
+    *t = (tile_column){l0, nb, INT32_MAX, 0, INT32_MAX, 0, 0, 0,
+                       g->sx > 0 ? g->ox + l0 : g->ox - (l0 + nb - 1)};
+    int head_ok = 1, tail_ok = 1;
+    for (int b = 0; b < nb; b++) {
+        size_t L = g->line0 + (size_t)(l0 + b), a = p->line_start[L], e = p->line_start[L + 1];
+        if (a == e) {
+            t->end_min = 0;     /* a line with no pixel (octant) */
+            head_ok = tail_ok = 0;
+            continue;
         }
-        for (int32_t xs = 0; xs < end; xs++) {
-            int32_t i0, j;
-            blend_region_to_raster(g, xs, l0, &i0, &j);
-            uint8_t *row = vmem + (size_t)j * w;   /* line l0 + b: i0 + sx b */
-            for (int b = 0; b < nb; b++) {
-                if (q[b] == qend[b])
-                    continue;
-                const blend_run *r = &p->runs[q[b]];
-                if (xs < r->x0)
-                    continue;
-                row[i0 + g->sx * b] = r->kind == BLEND_RUN_CONST
-                    ? r->value : p->vals[r->vals + (size_t)(xs - r->x0)];
-                if (xs == r->x1)
-                    q[b]++;
+        const blend_run *f = &p->runs[a], *l = &p->runs[e - 1];
+        t->end_min = l->x1 + 1 < t->end_min ? l->x1 + 1 : t->end_min;
+        t->end_max = l->x1 + 1 > t->end_max ? l->x1 + 1 : t->end_max;
+        if (f->kind != BLEND_RUN_CONST || (b && f->value != t->hv))
+            head_ok = 0;
+        t->hv = f->value;
+        t->head = f->x1 + 1 < t->head ? f->x1 + 1 : t->head;
+        if (l->kind != BLEND_RUN_CONST || (b && l->value != t->tv))
+            tail_ok = 0;
+        t->tv = l->value;
+        t->tail = l->x0 > t->tail ? l->x0 : t->tail;
+    }
+    if (!head_ok)
+        t->head = 0;
+    if (!tail_ok || t->tail > t->end_min)
+        t->tail = t->end_min;
+    /* rows in both hold one run of one value: write them once */
+    if (t->tail < t->head)
+        t->tail = t->head;
+}
+
+/* Raster row of standard row xs of g. */
+static uint8_t *tile_row(const blend_plan *p, const blend_region *g, uint8_t *vmem,
+                         int32_t xs)
+{
+    return vmem + (size_t)(g->oy + g->sy * xs) * (size_t)p->w;
+}
+
+/* Rows [r0, r1) of columns col .. col+n-1 set to v. */
+static void tile_rect(const blend_plan *p, const blend_region *g, uint8_t *vmem, int32_t r0,
+                      int32_t r1, int32_t col, size_t n, uint8_t v)
+{
+    for (int32_t r = r0; r < r1; r++)
+        memset(tile_row(p, g, vmem, r) + col, v, n);
+}
+
+/* out[c * ostride + r] = in[r * istride + c] for r, c < 16. */
+static void transpose16(const uint8_t *in, size_t istride, uint8_t *out, size_t ostride)
+{
+#if FILL_SSE2
+    /* Each round interleaves rows k and k + 8, which rotates the 8-bit
+     * index (row, column) left by one bit; four rounds swap its halves. */
+    __m128i x[16], y[16];
+    for (int k = 0; k < 16; k++)
+        x[k] = _mm_loadu_si128((const __m128i *)(const void *)(in + (size_t)k * istride));
+    for (int round = 0; round < 4; round++) {
+        for (int k = 0; k < 8; k++) {
+            y[2 * k] = _mm_unpacklo_epi8(x[k], x[k + 8]);
+            y[2 * k + 1] = _mm_unpackhi_epi8(x[k], x[k + 8]);
+        }
+        memcpy(x, y, sizeof x);
+    }
+    for (int k = 0; k < 16; k++)
+        _mm_storeu_si128((__m128i *)(void *)(out + (size_t)k * ostride), x[k]);
+#else
+    for (int r = 0; r < 16; r++)
+        for (int c = 0; c < 16; c++)
+            out[(size_t)c * ostride + (size_t)r] = in[(size_t)r * istride + (size_t)c];
+#endif
+}
+
+/* Rows [ra, rb) of the lines of t (1 .. TILE rows), built line by line,
+ * transposed and copied to the raster; rows past a line's end (by the
+ * octant's diagonal) are left to the row half. */
+static void tile_mixed(const blend_plan *p, const blend_region *g, uint8_t *vmem,
+                       const tile_column *t, int32_t ra, int32_t rb)
+{
+    /* line (in raster column order) by row, and row by line */
+    uint8_t lines[TILE * TILE], rows[TILE * TILE];
+    int32_t end[TILE];
+    for (int b = 0; b < t->nb; b++) {
+        int c = g->sx > 0 ? b : t->nb - 1 - b;
+        size_t L = g->line0 + (size_t)(t->l0 + b);
+        end[c] = 0;
+        for (size_t q = p->line_start[L]; q < p->line_start[L + 1]; q++) {
+            const blend_run *r = &p->runs[q];
+            int32_t lo = r->x0 > ra ? r->x0 : ra, hi = r->x1 + 1 < rb ? r->x1 + 1 : rb;
+            end[c] = r->x1 + 1;
+            if (lo >= hi)
+                continue;
+            uint8_t *dst = lines + (size_t)c * TILE + (size_t)(lo - ra);
+            if (r->kind == BLEND_RUN_CONST)
+                memset(dst, r->value, (size_t)(hi - lo));
+            else
+                memcpy(dst, p->vals + r->vals + (size_t)(lo - r->x0), (size_t)(hi - lo));
+        }
+    }
+    for (int c0 = 0; c0 < t->nb; c0 += 16)
+        for (int32_t r0 = 0; r0 < rb - ra; r0 += 16)
+            transpose16(lines + (size_t)c0 * TILE + (size_t)r0, TILE,
+                        rows + (size_t)r0 * TILE + (size_t)c0, TILE);
+    for (int32_t r = ra; r < rb; r++) {
+        uint8_t *dst = tile_row(p, g, vmem, r) + t->col;
+        const uint8_t *src = rows + (size_t)(r - ra) * TILE;
+        if (r < t->end_min) {
+            memcpy(dst, src, (size_t)t->nb);
+            continue;
+        }
+        for (int c = 0; c < t->nb;) {      /* the lines that reach row r */
+            if (end[c] <= r) {
+                c++;
+                continue;
+            }
+            int e = c + 1;
+            while (e < t->nb && end[e] > r)
+                e++;
+            memcpy(dst + c, src + c, (size_t)(e - c));
+            c = e;
+        }
+    }
+}
+
+/* One tile: rows [s0, s1) of t's lines. */
+static void tile_write(const blend_plan *p, const blend_region *g, uint8_t *vmem,
+                       const tile_column *t, int32_t s0, int32_t s1)
+{
+    int32_t e = s1 < t->end_max ? s1 : t->end_max;
+    int32_t h = t->head < s0 ? s0 : t->head > e ? e : t->head;
+    int32_t u0 = t->tail < h ? h : t->tail > e ? e : t->tail;
+    int32_t u1 = t->end_min < u0 ? u0 : t->end_min > e ? e : t->end_min;
+    /* [s0, h) head, [h, u0) mixed, [u0, u1) tail, [u1, e) mixed */
+    tile_rect(p, g, vmem, s0, h, t->col, (size_t)t->nb, t->hv);
+    if (h < u0)
+        tile_mixed(p, g, vmem, t, h, u0);
+    tile_rect(p, g, vmem, u0, u1, t->col, (size_t)t->nb, t->tv);
+    if (u1 < e)
+        tile_mixed(p, g, vmem, t, u1, e);
+}
+
+/* The value of a tile that is one constant, or -1. */
+static int tile_uniform(const tile_column *t, int32_t s0, int32_t s1)
+{
+    if (t->head >= s1)
+        return t->hv;
+    if (t->tail <= s0 && t->end_min >= s1)
+        return t->tv;
+    return -1;
+}
+
+static void write_columns(const blend_plan *p, const blend_region *g, uint8_t *vmem)
+{
+    tile_column cols[(BLEND_MAX_DIM + TILE - 1) / TILE];
+    int ncol = 0;
+    int32_t rows = 0;
+    for (int32_t l0 = 0; l0 < g->nlines; l0 += TILE, ncol++) {
+        tile_column_of(p, g, l0, g->nlines - l0 < TILE ? g->nlines - l0 : TILE, &cols[ncol]);
+        rows = cols[ncol].end_max > rows ? cols[ncol].end_max : rows;
+    }
+    for (int32_t s0 = 0; s0 < rows; s0 += TILE) {
+        int32_t s1 = rows - s0 < TILE ? rows : s0 + TILE;
+        /* runs of tiles of one constant: one stretch per row */
+        int32_t col = 0;
+        size_t width = 0;
+        int run = -1;
+        for (int k = 0; k <= ncol; k++) {
+            int v = k < ncol ? tile_uniform(&cols[k], s0, s1) : -1;
+            if (run >= 0 && v != run) {
+                tile_rect(p, g, vmem, s0, s1, col, width, (uint8_t)run);
+                run = -1;
+            }
+            if (k == ncol)
+                break;
+            if (v < 0) {
+                tile_write(p, g, vmem, &cols[k], s0, s1);
+            } else if (run < 0) {
+                run = v;
+                col = cols[k].col;
+                width = (size_t)cols[k].nb;
+            } else {
+                col = cols[k].col < col ? cols[k].col : col;
+                width += (size_t)cols[k].nb;
             }
         }
     }

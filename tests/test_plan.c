@@ -538,6 +538,37 @@ static void test_any_ramp_equals_linear_plan_through_ramp_palette(void **state)
     }
 }
 
+/* The direct fill of p equals the plan walked pixel by pixel (the oracle
+ * the fast memset / copy / tile paths must reproduce), and writes every
+ * pixel whatever the buffer held. */
+static void check_rasterize(const blend_plan *p)
+{
+    size_t npx = (size_t)p->w * (size_t)p->h;
+    uint8_t *a = malloc(npx), *b = malloc(npx);
+    assert_non_null(a);
+    assert_non_null(b);
+    memset(a, 0x5a, npx);
+    memset(b, 0xa5, npx);
+    blend_plan_rasterize(p, a);
+    blend_plan_rasterize(p, b);
+    assert_memory_equal(a, b, npx);
+    for (int k = 0; k < p->nregions; k++) {
+        const blend_region *g = &p->region[k];
+        for (int32_t ys = 0; ys < g->nlines; ys++)
+            for (size_t q = p->line_start[g->line0 + ys]; q < p->line_start[g->line0 + ys + 1]; q++)
+                for (int32_t xs = p->runs[q].x0; xs <= p->runs[q].x1; xs++) {
+                    const blend_run *r = &p->runs[q];
+                    int32_t i, j;
+                    blend_region_to_raster(g, xs, ys, &i, &j);
+                    b[(size_t)j * (size_t)p->w + (size_t)i] = r->kind == BLEND_RUN_CONST
+                        ? r->value : p->vals[r->vals + (size_t)(xs - r->x0)];
+                }
+    }
+    assert_memory_equal(a, b, npx);
+    free(a);
+    free(b);
+}
+
 static void test_rasterize_writes_every_pixel_as_the_runs_say(void **state)
 {
     (void)state;
@@ -547,30 +578,33 @@ static void test_rasterize_writes_every_pixel_as_the_runs_say(void **state)
         blend_plan p;
         blend_plan_init(&p);
         assert_int_equal(blend_plan_build(&c.ch, &p, NULL), 0);
-        uint8_t *a = malloc(W * W), *b = malloc(W * W);
-        memset(a, 0x5a, W * W);
-        memset(b, 0xa5, W * W);
-        blend_plan_rasterize(&p, a);
-        blend_plan_rasterize(&p, b);
-        assert_memory_equal(a, b, W * W);
-        /* and equals the plan walked pixel by pixel (the oracle the fast
-         * memset / copy / column-block paths must reproduce) */
-        for (int k = 0; k < p.nregions; k++) {
-            const blend_region *g = &p.region[k];
-            for (int32_t ys = 0; ys < g->nlines; ys++)
-                for (size_t q = p.line_start[g->line0 + ys]; q < p.line_start[g->line0 + ys + 1]; q++)
-                    for (int32_t xs = p.runs[q].x0; xs <= p.runs[q].x1; xs++) {
-                        int32_t i, j;
-                        blend_region_to_raster(g, xs, ys, &i, &j);
-                        b[j * W + i] = p.runs[q].kind == BLEND_RUN_CONST
-                            ? p.runs[q].value : p.vals[p.runs[q].vals + (size_t)(xs - p.runs[q].x0)];
-                    }
-        }
-        assert_memory_equal(a, b, W * W);
-        free(a);
-        free(b);
+        check_rasterize(&p);
         blend_plan_free(&p);
     }
+    /* the report's domes, at sizes that cut the fill's 64 x 64 tiles and
+     * 16 x 16 transposes anywhere, every method, both channels */
+    static const int sizes[] = {100, 255, 256, 517, 1000, 1024};
+    blend_plan p;
+    blend_plan_init(&p);
+    for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++)
+        for (int gi = 0; gi < DT_NGEOM; gi++) {
+            scene s;
+            dome_optics op;
+            assert_int_equal(dt_gen_scene(&dt_geometries[gi], sizes[si], &s, &op), 0);
+            blend_pt *pts = malloc(2 * (size_t)s.ch[0].nrows * sizeof *pts);
+            assert_non_null(pts);
+            for (int ch = 0; ch < s.nch; ch++)
+                for (int m = 0; m < 3; m++) {
+                    blend_channel bc;
+                    scene_channel_input(&s, ch, pts, &bc);
+                    bc.method = (blend_method)m;
+                    assert_int_equal(blend_plan_build(&bc, &p, NULL), DB_OK);
+                    check_rasterize(&p);
+                }
+            free(pts);
+            scene_free(&s);
+        }
+    blend_plan_free(&p);
 }
 
 /* ---- the plans of the report's domes, against checksums recorded from the
