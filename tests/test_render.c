@@ -524,7 +524,10 @@ static void test_bench_and_report_print_their_figures(void **state)
     expect_status(&r, 0);
     static const char *const keys[] = {"memset_us", "plan_us", "fill_direct_us", "fill_bus_us",
                                        "bus_writes_span", "bus_writes_auto", "bus_writes_pixel",
-                                       "isa_ms_span", "isa_ms_pixel", "reference_us"};
+                                       "isa_ms_span", "isa_ms_pixel", "reference_us",
+                                       "memset_warm_us", "direct_over_memset",
+                                       "direct_over_memset_warm", "fill_over_memset",
+                                       "fill_over_memset_warm", "reference_over_plan"};
     for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
         char pat[64];
         snprintf(pat, sizeof pat, "\n%s=", keys[k]);

@@ -34,8 +34,8 @@ const opts_spec cmd_bench_spec = OPTS_SPEC(
     "bench", bench_opts_table,
     "Blends channel A of a generated 2E6 dome at N x N (default 4096) and prints key=value\n"
     "lines: memset_us plan_us fill_direct_us fill_bus_us (span path) bus_writes_span\n"
-    "bus_writes_auto bus_writes_pixel isa_ms_span isa_ms_auto isa_ms_pixel reference_us;\n"
-    "times are the median of R runs (default 7).\n");
+    "bus_writes_auto bus_writes_pixel isa_ms_span isa_ms_auto isa_ms_pixel reference_us,\n"
+    "memset_warm_us and the ratios; times are the median of R runs (default 7).\n");
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -115,6 +115,14 @@ int cmd_bench(int argc, char **argv)
         goto out;
     }
     size_t npx = (size_t)s.w * (size_t)s.h;
+    /* The warm floor: the best of memsets back to back, right before. */
+    double warm = 0.0;
+    for (int i = 0; i < (n < 9 ? 9 : n); i++) {
+        double t0 = render_now_us();
+        memset(r.direct, i & 0xFF, npx);
+        double t = render_now_us() - t0;
+        warm = i == 0 || t < warm ? t : warm;
+    }
     for (int i = 0; i < n && rc == CLI_EXIT_OK; i++) {
         double t0 = render_now_us();
         memset(r.direct, i & 0xFF, npx);
@@ -158,6 +166,11 @@ int cmd_bench(int argc, char **argv)
         fig_real(&row, FIG_ISA_MS_PIXEL, pixel.cost.isa_us / 1000.0);
         fig_real(&row, FIG_REFERENCE_US, median(t_ref, nref));
         fig_real(&row, FIG_DIRECT_OVER_MEMSET, (plan + fill) / (ms > 0 ? ms : 1));
+        fig_real(&row, FIG_MEMSET_WARM_US, warm);
+        fig_real(&row, FIG_DIRECT_OVER_MEMSET_WARM, (plan + fill) / (warm > 0 ? warm : 1));
+        fig_real(&row, FIG_FILL_OVER_MEMSET, fill / (ms > 0 ? ms : 1));
+        fig_real(&row, FIG_FILL_OVER_MEMSET_WARM, fill / (warm > 0 ? warm : 1));
+        fig_real(&row, FIG_REFERENCE_OVER_PLAN, median(t_ref, nref) / (plan > 0 ? plan : 1));
         fig_print_kv(stdout, &row, '\n');
     }
 out:

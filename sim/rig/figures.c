@@ -39,6 +39,11 @@ static const fig_def FIG_DEFS[FIG_COUNT] = {
     [FIG_RMS_ERR] = {"rms_err", FIG_REAL, 3},
     [FIG_OVER1_PCT] = {"over1_pct", FIG_REAL, 3},
     [FIG_SEAM_DEV_PCT] = {"seam_dev_pct", FIG_REAL, 3},
+    [FIG_MEMSET_WARM_US] = {"memset_warm_us", FIG_REAL, 3},
+    [FIG_DIRECT_OVER_MEMSET_WARM] = {"direct_over_memset_warm", FIG_REAL, 3},
+    [FIG_FILL_OVER_MEMSET] = {"fill_over_memset", FIG_REAL, 3},
+    [FIG_FILL_OVER_MEMSET_WARM] = {"fill_over_memset_warm", FIG_REAL, 3},
+    [FIG_REFERENCE_OVER_PLAN] = {"reference_over_plan", FIG_REAL, 3},
 };
 
 const fig_def *fig_def_of(fig_key k)

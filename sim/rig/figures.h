@@ -24,6 +24,9 @@ typedef enum {
     FIG_ISA_MS_SPAN, FIG_ISA_MS_AUTO, FIG_ISA_MS_PIXEL,
     /* against the reference */
     FIG_MAX_ERR, FIG_RMS_ERR, FIG_OVER1_PCT, FIG_SEAM_DEV_PCT,
+    /* the floors of bench (docs/results.md, "Speed") */
+    FIG_MEMSET_WARM_US, FIG_DIRECT_OVER_MEMSET_WARM, FIG_FILL_OVER_MEMSET,
+    FIG_FILL_OVER_MEMSET_WARM, FIG_REFERENCE_OVER_PLAN,
     FIG_COUNT
 } fig_key;
 
