@@ -22,6 +22,7 @@
 #include "sim/optics/seam.h"
 #include "sim/optics/pattern.h"
 #include "sim/optics/scenegen.h"
+#include "tests/dome_test.h"
 
 /* ---- helpers */
 
@@ -203,6 +204,87 @@ static void reference_follows_latitude_on_known_radii(void **state)
     assert_int_equal(dome_reference(&s, &s_o, 0, k), -1);
     assert_int_equal(dome_reference(&s, &s_o, 1, k), -1);
     free(k);
+}
+
+/* The fast reference (rays only where the gain is not certain) gives the
+ * brute force's floats, bit for bit: every report geometry at 256 and 512,
+ * both channels, every ramp at 256. */
+static void reference_equals_the_brute_force_on_every_report_dome(void **state)
+{
+    (void)state;
+    static const int rasters[] = {256, 512};
+    for (size_t ri = 0; ri < sizeof rasters / sizeof rasters[0]; ri++)
+        for (int g = 0; g < DT_NGEOM; g++) {
+            scene s;
+            dome_optics op;
+            assert_int_equal(dt_gen_scene(&dt_geometries[g], rasters[ri], &s, &op), 0);
+            size_t npx = (size_t)s.w * (size_t)s.h;
+            float *fast = malloc(npx * sizeof *fast), *brute = malloc(npx * sizeof *brute);
+            assert_non_null(fast);
+            assert_non_null(brute);
+            int nramps = rasters[ri] == 256 ? 4 : 1;
+            for (int rk = 0; rk < nramps; rk++) {
+                s.ramp = BLEND_RAMP_DEFAULT;
+                s.ramp.kind = (blend_ramp_kind)rk;
+                if (rk == BLEND_RAMP_POWER) { s.ramp.p = 2; s.ramp.gamma = 2.2; }
+                if (rk == BLEND_RAMP_SMOOTH) s.ramp.gamma = 2.2;
+                for (int c = 0; c < s.nch; c++) {
+                    memset(fast, 0xA5, npx * sizeof *fast);
+                    assert_int_equal(dome_reference(&s, &op, c, fast), 0);
+                    assert_int_equal(dome_reference_brute(&s, &op, c, brute), 0);
+                    if (memcmp(fast, brute, npx * sizeof *fast) != 0)
+                        fail_msg("%s at %d, channel %d, ramp %d: the references differ",
+                                 dt_geometries[g].name, rasters[ri], c, rk);
+                }
+            }
+            free(fast);
+            free(brute);
+            scene_free(&s);
+        }
+}
+
+/* ... and on lenses gen would not make: wide and narrow fields, a
+ * projector near the dome, turned and shifted light valves, no band, odd
+ * rasters (fixed seed). */
+static void reference_equals_the_brute_force_on_odd_lenses(void **state)
+{
+    (void)state;
+    uint64_t rng = 42;
+    scene s;
+    dome_optics o;
+    memset(&s, 0, sizeof s);
+    s.kmax = 255;
+    s.ramp = BLEND_RAMP_DEFAULT;
+    s.nch = 1;
+    for (int trial = 0; trial < 24; trial++) {
+        s.w = 40 + (int)(unit_random(&rng) * 160);
+        s.h = 40 + (int)(unit_random(&rng) * 160);
+        dome_lens *p = &o.lens[0];
+        *p = centred_projector(s.w, unit_random(&rng) < 0.5 ? 1 : -1);
+        p->fov_deg = 20.0 + unit_random(&rng) * 335.0;
+        p->radius_px = (0.1 + unit_random(&rng)) * s.w;
+        p->cx = unit_random(&rng) * s.w;
+        p->cy = unit_random(&rng) * s.h;
+        for (int k = 0; k < 3; k++)
+            p->pos[k] = (unit_random(&rng) - 0.5) * (trial % 4 == 3 ? 1.1 : 0.4);
+        p->aim_az = unit_random(&rng) * 360.0;
+        p->aim_el = unit_random(&rng) * 180.0 - 90.0;
+        p->roll_deg = unit_random(&rng) * 360.0;
+        p->drift[0] = (unit_random(&rng) - 0.5) * 20.0;
+        p->drift[1] = (unit_random(&rng) - 0.5) * 20.0;
+        p->drift[2] = (unit_random(&rng) - 0.5) * 10.0;
+        p->band_deg = trial % 6 == 5 ? 0.0 : unit_random(&rng) * 30.0;
+        size_t npx = (size_t)s.w * (size_t)s.h;
+        float *fast = malloc(npx * sizeof *fast), *brute = malloc(npx * sizeof *brute);
+        assert_non_null(fast);
+        assert_non_null(brute);
+        assert_int_equal(dome_reference(&s, &o, 0, fast), 0);
+        assert_int_equal(dome_reference_brute(&s, &o, 0, brute), 0);
+        if (memcmp(fast, brute, npx * sizeof *fast) != 0)
+            fail_msg("trial %d: the references differ", trial);
+        free(fast);
+        free(brute);
+    }
 }
 
 static void points_outside_the_field_are_reported(void **state)
@@ -652,6 +734,8 @@ int main(void)
         cmocka_unit_test(zenith_projector_maps_azimuth_to_raster_angle),
         cmocka_unit_test(centred_projector_puts_band_edges_on_closed_form_circles),
         cmocka_unit_test(reference_follows_latitude_on_known_radii),
+        cmocka_unit_test(reference_equals_the_brute_force_on_every_report_dome),
+        cmocka_unit_test(reference_equals_the_brute_force_on_odd_lenses),
         cmocka_unit_test(points_outside_the_field_are_reported),
         cmocka_unit_test(band_position_is_clamped_and_sided),
         cmocka_unit_test(error_counts_only_band_pixels),

@@ -7,8 +7,22 @@
 #include "sim/optics/projector.h"
 
 #include <math.h>
+#include <string.h>
 
-int dome_reference(const scene *s, const dome_optics *o, int c, float *kref)
+/* The gain of raster point (x, y): one ray, no shortcut. The one
+ * definition both references evaluate, so a pixel either computes gives
+ * the same bits. */
+static float point_gain(const dome_projector *p, const dome_lens *sp, const scene *s, double x,
+                        double y)
+{
+    double v[3];
+    if (dome_raster_to_dome(p, x, y, v) != 0)
+        return 0.0f;
+    double t = dome_band_t(dome_latitude_deg(v), sp->band_deg, sp->side);
+    return (float)blend_ramp_eval(&s->ramp, s->kmax, t);
+}
+
+int dome_reference_brute(const scene *s, const dome_optics *o, int c, float *kref)
 {
     if (c < 0 || c >= s->nch)
         return -1;
@@ -18,17 +32,156 @@ int dome_reference(const scene *s, const dome_optics *o, int c, float *kref)
         return -1;
     /* One ray per pixel centre, no shortcut: whatever the blend gets wrong,
      * the reference must not share it. */
-    for (int j = 0; j < s->h; j++) {
-        for (int i = 0; i < s->w; i++) {
-            double v[3];
-            float k = 0.0f;
-            if (dome_raster_to_dome(&p, i + 0.5, j + 0.5, v) == 0) {
-                double t = dome_band_t(dome_latitude_deg(v), sp->band_deg, sp->side);
-                k = (float)blend_ramp_eval(&s->ramp, s->kmax, t);
-            }
-            kref[(size_t)j * (size_t)s->w + (size_t)i] = k;
-        }
+    for (int j = 0; j < s->h; j++)
+        for (int i = 0; i < s->w; i++)
+            kref[(size_t)j * (size_t)s->w + (size_t)i] = point_gain(&p, sp, s, i + 0.5, j + 0.5);
+    return 0;
+}
+
+/* ---- the same gains, rays only where the answer is not certain
+ * (docs/dome-model.md, "Reference"). A block of pixels is certain when
+ * its centres all lie inside the lens field (or all outside: 0) and the
+ * latitude of every one lies beyond the band: then dome_band_t clamps each
+ * to exactly 0 or 1 and the gain is blend_ramp_eval at 0 or 1. The
+ * latitude varies over the raster by at most `lip` degrees per pixel
+ * (lip_deg_per_px), so the latitude at the block's centre and the
+ * distance to its farthest pixel centre bound every one. Anything else is
+ * split, down to BLOCK_MIN, then each pixel is evaluated as the brute
+ * force does. */
+
+#define BLOCK_TOP 64
+#define BLOCK_MIN 8
+/* Margins far above rounding (the latitude chain is good to ~1e-13 deg,
+ * a squared radius to ~1e-15 relative) and far below a pixel. */
+#define LAT_MARGIN_DEG 1e-7
+#define FIELD_MARGIN   1e-9
+
+typedef struct {
+    const scene *s;
+    const dome_lens *sp;
+    dome_projector p;
+    float *kref;
+    double lx, ly;          /* the lens centre in the raster, after the drift */
+    double r2;              /* the lens field's squared radius, px^2 */
+    double lip;             /* latitude change per pixel of raster, at most, deg */
+    double half;            /* band / 2, deg (0 for no band: a step) */
+    float k0, k1;           /* the gains at t = 0 and t = 1 */
+} ref_ctx;
+
+/* The bound on the latitude's change per pixel. The raster point goes to
+ * the lens frame by a rotation and a shift (distances kept), then to the
+ * ray direction d at theta = rho / R * fov/2: moving by one pixel turns d
+ * by at most K = fov/2 / R radians (radially exactly that; tangentially
+ * sin(theta) / rho = K sin(theta) / theta). The dome point V = pos + s d
+ * then moves by at most s / (V.d) per radian of d (|pos| = q < 1: s <=
+ * 1 + q, V.d >= sqrt(1 - q^2)), and a latitude changes by at most the arc
+ * V travels. So lip = K sqrt((1 + q) / (1 - q)), here with 1e-6 to spare. */
+static double lip_deg_per_px(const dome_projector *p)
+{
+    double q = sqrt(p->pos[0] * p->pos[0] + p->pos[1] * p->pos[1] + p->pos[2] * p->pos[2]);
+    double k = p->half_fov / p->radius;
+    return k * sqrt((1.0 + q) / (1.0 - q)) / DOME_DEG * (1.0 + 1e-6);
+}
+
+/* Squared distances from the lens centre to the nearest and the farthest
+ * pixel centre of the block [x0, x1) x [y0, y1). */
+static void block_reach(const ref_ctx *c, int x0, int y0, int x1, int y1, double *near2,
+                        double *far2)
+{
+    double ax = x0 + 0.5 - c->lx, bx = x1 - 0.5 - c->lx;
+    double ay = y0 + 0.5 - c->ly, by = y1 - 0.5 - c->ly;
+    double nx = ax > 0.0 ? ax : bx < 0.0 ? -bx : 0.0;
+    double ny = ay > 0.0 ? ay : by < 0.0 ? -by : 0.0;
+    double fx = fmax(fabs(ax), fabs(bx)), fy = fmax(fabs(ay), fabs(by));
+    *near2 = nx * nx + ny * ny;
+    *far2 = fx * fx + fy * fy;
+}
+
+static void block_fill(ref_ctx *c, int x0, int y0, int x1, int y1, float k)
+{
+    size_t n = (size_t)(x1 - x0);
+    for (int j = y0; j < y1; j++) {
+        float *row = c->kref + (size_t)j * (size_t)c->s->w + (size_t)x0;
+        if (k == 0.0f && !signbit(k))
+            memset(row, 0, n * sizeof *row);    /* +0.0f is all zero bits */
+        else
+            for (size_t i = 0; i < n; i++)
+                row[i] = k;
     }
+}
+
+/* 1 when every pixel of the block (all in the lens field) certainly has
+ * the same clamped t, with its gain in *k; else 0. */
+static int block_certain(const ref_ctx *c, int x0, int y0, int x1, int y1, float *k)
+{
+    double xc = 0.5 * (x0 + x1), yc = 0.5 * (y0 + y1), v[3];
+    if (dome_raster_to_dome(&c->p, xc, yc, v) != 0)
+        return 0;
+    double lat = dome_latitude_deg(v), s = c->sp->side < 0 ? -lat : lat;
+    /* the farthest pixel centre from (xc, yc) */
+    double dx = 0.5 * (x1 - x0) - 0.5, dy = 0.5 * (y1 - y0) - 0.5;
+    double d = c->lip * sqrt(dx * dx + dy * dy) + LAT_MARGIN_DEG;
+    if (s - d > c->half) {
+        *k = c->k1;
+        return 1;
+    }
+    if (s + d < -c->half) {
+        *k = c->k0;
+        return 1;
+    }
+    return 0;
+}
+
+static void ref_block(ref_ctx *c, int x0, int y0, int x1, int y1)
+{
+    double near2, far2;
+    block_reach(c, x0, y0, x1, y1, &near2, &far2);
+    if (near2 > c->r2 * (1.0 + FIELD_MARGIN)) {
+        block_fill(c, x0, y0, x1, y1, 0.0f);   /* outside the field: dark */
+        return;
+    }
+    float k;
+    if (far2 < c->r2 * (1.0 - FIELD_MARGIN) && block_certain(c, x0, y0, x1, y1, &k)) {
+        block_fill(c, x0, y0, x1, y1, k);
+        return;
+    }
+    if (x1 - x0 <= BLOCK_MIN && y1 - y0 <= BLOCK_MIN) {
+        for (int j = y0; j < y1; j++)
+            for (int i = x0; i < x1; i++)
+                c->kref[(size_t)j * (size_t)c->s->w + (size_t)i] =
+                    point_gain(&c->p, c->sp, c->s, i + 0.5, j + 0.5);
+        return;
+    }
+    int xm = x1 - x0 > BLOCK_MIN ? x0 + (x1 - x0 + 1) / 2 : x1;
+    int ym = y1 - y0 > BLOCK_MIN ? y0 + (y1 - y0 + 1) / 2 : y1;
+    ref_block(c, x0, y0, xm, ym);
+    if (xm < x1)
+        ref_block(c, xm, y0, x1, ym);
+    if (ym < y1) {
+        ref_block(c, x0, ym, xm, y1);
+        if (xm < x1)
+            ref_block(c, xm, ym, x1, y1);
+    }
+}
+
+int dome_reference(const scene *s, const dome_optics *o, int c, float *kref)
+{
+    if (c < 0 || c >= s->nch)
+        return -1;
+    ref_ctx x = {.s = s, .sp = &o->lens[c], .kref = kref};
+    if (dome_projector_init(&x.p, x.sp) != 0)
+        return -1;
+    x.lx = x.p.cx + x.p.dx;
+    x.ly = x.p.cy + x.p.dy;
+    x.r2 = x.p.radius * x.p.radius;
+    x.lip = lip_deg_per_px(&x.p);
+    x.half = x.sp->band_deg > 0.0 ? 0.5 * x.sp->band_deg : 0.0;
+    x.k0 = (float)blend_ramp_eval(&s->ramp, s->kmax, 0.0);
+    x.k1 = (float)blend_ramp_eval(&s->ramp, s->kmax, 1.0);
+    for (int y0 = 0; y0 < s->h; y0 += BLOCK_TOP)
+        for (int x0 = 0; x0 < s->w; x0 += BLOCK_TOP)
+            ref_block(&x, x0, y0, x0 + BLOCK_TOP < s->w ? x0 + BLOCK_TOP : s->w,
+                      y0 + BLOCK_TOP < s->h ? y0 + BLOCK_TOP : s->h);
     return 0;
 }
 

@@ -11,9 +11,15 @@
 
 /* Reference gains of channel c: w*h floats into kref, each
  * blend_ramp_eval(ramp, kmax, t) at the pixel centre (i+0.5, j+0.5), 0 where
- * the pixel misses the dome. Exact and slow on purpose: the oracle.
- * Returns 0; -1 when c has no projector (or c is out of range). */
+ * the pixel misses the dome. Exact: one ray per pixel wherever the gain is
+ * not certainly 0 or the gain at t = 1 (the band, the lens rim), bit for bit
+ * the floats of dome_reference_brute. Returns 0; -1 when c has no projector
+ * (or c is out of range). */
 int dome_reference(const scene *s, const dome_optics *o, int c, float *kref);
+
+/* The same, one ray through every pixel centre, no shortcut: the oracle as
+ * first written, what dome_reference is checked against. */
+int dome_reference_brute(const scene *s, const dome_optics *o, int c, float *kref);
 
 /* The error of gain levels against a reference. */
 typedef struct {
