@@ -20,6 +20,7 @@
  * under valgrind. Each says so in a message.
  */
 #include <setjmp.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -393,6 +394,16 @@ static int sweep_below_least_limit(const char *s, const char *out, int with_inpu
     int nseen = 0, fails = 0;
     for (size_t lim = hi - 3 * MIB; lim < hi; lim += 64 * KIB) {
         render_limited(s, out, lim, with_input, &r);
+        /* Within a few KiB of the limit, the heap can fit while the stack
+         * cannot grow under it: the kernel then kills the run with SIGSEGV,
+         * before any call the program could check (where that window lies
+         * moves with the binary's size and with ASLR: it hit about one run
+         * in fifteen at one limit of the sweep). A run killed so is run
+         * again; a crash on a failed allocation would recur each time. */
+        for (int again = 0; again < 4 && r.status == 128 + SIGSEGV; again++) {
+            cli_result_free(&r);
+            render_limited(s, out, lim, with_input, &r);
+        }
         if (r.status == 0) {
             /* Not monotone near the edge: fine, it was a whole render. */
             cli_result_free(&r);
