@@ -95,6 +95,20 @@ static uint8_t quantise_c(const double *t, size_t n, uint8_t *q, uint8_t qmax)
     return qmax;
 }
 
+static size_t normal_q_c(const blend_band_circle *o, const blend_band_circle *o2,
+                         const blend_band_circle *i, int32_t a, int32_t b, uint8_t *q,
+                         uint8_t *qmax)
+{
+    double t[64];
+    size_t bad = 0;
+    for (int32_t xs = a; xs < b; xs += 64) {
+        int32_t e = b - xs < 64 ? b : xs + 64;
+        bad += normal_c(o, o2, i, xs, e, t);
+        *qmax = quantise_c(t, (size_t)(e - xs), q + (xs - a), *qmax);
+    }
+    return bad;
+}
+
 /* ---- SSE2: two doubles, sixteen bytes */
 
 #if BAND_SSE2
@@ -136,9 +150,18 @@ static inline __m128i last_byte16(__m128i m)
 }
 
 /* Stores 16 running maxima of 16 fresh bytes at q (which has the slack,
- * BLEND_BAND_SLACK, for the lanes past the end); the carry for the next. */
-static inline __m128i store_running16(uint8_t *q, __m128i by, __m128i carry)
+ * BLEND_BAND_SLACK, for the lanes past the end); the carry for the next.
+ * Bytes already in order (rising) need only the carry: rising is true of
+ * the linear loops' bytes when the slope is >= 0, for every operation on
+ * the way from xs to q is monotone (IEEE rounding is, and so are the clamp
+ * and the truncation; a NaN becomes 0 and lies between the -inf and +inf
+ * sides of the 0 * inf it came from). */
+static inline __m128i store_running16(uint8_t *q, __m128i by, __m128i carry, int rising)
 {
+    if (rising) {
+        _mm_storeu_si128((__m128i *)(void *)q, _mm_max_epu8(by, carry));
+        return carry;
+    }
     __m128i m = running_max16(by, carry);
     _mm_storeu_si128((__m128i *)(void *)q, m);
     return last_byte16(m);
@@ -156,12 +179,13 @@ static uint8_t linear_sse2(double x0, double t0, double slope, int32_t a, int32_
     __m128d vx0 = _mm_set1_pd(x0), vt0 = _mm_set1_pd(t0), vs = _mm_set1_pd(slope);
     __m128d two = _mm_set1_pd(2.0);
     __m128i carry = _mm_set1_epi8((char)qmax);
+    int rising = slope >= 0.0;
     for (int32_t xs = a; xs < b; xs += 16) {
         __m128d x = centres2(xs);
         __m128i p[8];
         for (int k = 0; k < 8; k++, x = _mm_add_pd(x, two))
             p[k] = quantise2(_mm_add_pd(vt0, _mm_mul_pd(_mm_sub_pd(x, vx0), vs)));
-        carry = store_running16(q + (xs - a), bytes16(p), carry);
+        carry = store_running16(q + (xs - a), bytes16(p), carry, rising);
     }
     return b > a ? q[b - 1 - a] : qmax;
 }
@@ -184,30 +208,87 @@ static inline __m128d side2(const circle2 *c, __m128d x)
     return _mm_xor_pd(_mm_sub_pd(c->r, d), c->neg);
 }
 
+typedef struct {
+    circle2 o, o2, i;
+    int has2;
+} sides2;
+
+static inline sides2 sides2_of(const blend_band_circle *o, const blend_band_circle *o2,
+                               const blend_band_circle *i)
+{
+    return (sides2){circle2_of(o), circle2_of(o2 ? o2 : o), circle2_of(i), o2 != NULL};
+}
+
+/* normal_c's ratio on two lanes; *fin gets the finite lanes as bits. */
+static inline __m128d ratio2(const sides2 *c, __m128d x, int *fin)
+{
+    __m128d zero = _mm_setzero_pd(), so = side2(&c->o, x);
+    if (c->has2) {
+        /* fmin(so, so2): so < so2 ? so : so2, and so where so2 is NaN */
+        __m128d s2 = side2(&c->o2, x), nan2 = _mm_cmpunord_pd(s2, s2);
+        so = _mm_or_pd(_mm_and_pd(nan2, so), _mm_andnot_pd(nan2, _mm_min_pd(so, s2)));
+    }
+    __m128d si = side2(&c->i, x);
+    /* so > 0 ? so : 0, and si < 0 ? -si : 0 as -si > 0 ? -si : 0 */
+    __m128d dO = _mm_max_pd(so, zero);
+    __m128d dI = _mm_max_pd(_mm_xor_pd(si, _mm_set1_pd(-0.0)), zero);
+    __m128d v = _mm_div_pd(dO, _mm_add_pd(dO, dI));
+    /* finite: v - v is 0 (inf - inf and NaN - NaN are NaN) */
+    *fin = _mm_movemask_pd(_mm_cmpeq_pd(_mm_sub_pd(v, v), zero));
+    return v;
+}
+
+/* The lanes of a vector of w that hold the n pixels left (as bits). */
+static inline unsigned valid_lanes(int32_t n, int w)
+{
+    return n >= w ? (1u << w) - 1u : n <= 0 ? 0u : (1u << n) - 1u;
+}
+
+static size_t count_bad(unsigned fin, unsigned valid)
+{
+    size_t bad = 0;
+    for (unsigned nf = valid & ~fin; nf; nf &= nf - 1)
+        bad++;
+    return bad;
+}
+
 static size_t normal_sse2(const blend_band_circle *o, const blend_band_circle *o2,
                           const blend_band_circle *i, int32_t a, int32_t b, double *t)
 {
-    circle2 co = circle2_of(o), ci = circle2_of(i), co2 = circle2_of(o2 ? o2 : o);
-    __m128d zero = _mm_setzero_pd(), sign = _mm_set1_pd(-0.0);
+    sides2 c = sides2_of(o, o2, i);
     size_t bad = 0;
     int32_t xs = a;
     for (; b - xs >= 2; xs += 2) {
-        __m128d x = centres2(xs), so = side2(&co, x);
-        if (o2) {
-            /* fmin(so, so2): so < so2 ? so : so2, and so where so2 is NaN */
-            __m128d s2 = side2(&co2, x), nan2 = _mm_cmpunord_pd(s2, s2);
-            so = _mm_or_pd(_mm_and_pd(nan2, so), _mm_andnot_pd(nan2, _mm_min_pd(so, s2)));
-        }
-        __m128d si = side2(&ci, x);
-        /* so > 0 ? so : 0, and si < 0 ? -si : 0 as -si > 0 ? -si : 0 */
-        __m128d dO = _mm_max_pd(so, zero), dI = _mm_max_pd(_mm_xor_pd(si, sign), zero);
-        __m128d v = _mm_div_pd(dO, _mm_add_pd(dO, dI));
-        /* finite: v - v is 0 (inf - inf and NaN - NaN are NaN) */
-        int fin = _mm_movemask_pd(_mm_cmpeq_pd(_mm_sub_pd(v, v), zero));
-        bad += (size_t)((fin & 1) == 0) + (size_t)((fin & 2) == 0);
+        int fin;
+        __m128d v = ratio2(&c, centres2(xs), &fin);
+        bad += count_bad((unsigned)fin, 3u);
         _mm_storeu_pd(t + (xs - a), v);
     }
     return bad + normal_c(o, o2, i, xs, b, t + (xs - a));
+}
+
+/* normal, quantised, with the running maximum from *qmax on: q holds the
+ * levels (BLEND_BAND_SLACK past b may be written), *qmax the last. When t
+ * is not finite somewhere (the count returned), q is not the answer. */
+static size_t normal_q_sse2(const blend_band_circle *o, const blend_band_circle *o2,
+                            const blend_band_circle *i, int32_t a, int32_t b, uint8_t *q,
+                            uint8_t *qmax)
+{
+    sides2 c = sides2_of(o, o2, i);
+    __m128i carry = _mm_set1_epi8((char)*qmax);
+    size_t bad = 0;
+    for (int32_t xs = a; xs < b; xs += 16) {
+        __m128i p[8];
+        for (int k = 0; k < 8; k++) {
+            int fin;
+            p[k] = quantise2(ratio2(&c, centres2(xs + 2 * k), &fin));
+            bad += count_bad((unsigned)fin, valid_lanes(b - xs - 2 * k, 2));
+        }
+        carry = store_running16(q + (xs - a), bytes16(p), carry, 0);
+    }
+    if (b > a)
+        *qmax = q[b - 1 - a];
+    return bad;
 }
 
 static uint8_t quantise_sse2(const double *t, size_t n, uint8_t *q, uint8_t qmax)
@@ -218,7 +299,7 @@ static uint8_t quantise_sse2(const double *t, size_t n, uint8_t *q, uint8_t qmax
         __m128i p[8];
         for (int j = 0; j < 8; j++)
             p[j] = quantise2(_mm_loadu_pd(t + k + 2 * j));
-        carry = store_running16(q + k, bytes16(p), carry);
+        carry = store_running16(q + k, bytes16(p), carry, 0);
     }
     return quantise_c(t + k, n - k, q + k, k ? q[k - 1] : qmax);
 }
@@ -247,13 +328,14 @@ TARGET_AVX2 static uint8_t linear_avx2(double x0, double t0, double slope, int32
     __m256d vx0 = _mm256_set1_pd(x0), vt0 = _mm256_set1_pd(t0), vs = _mm256_set1_pd(slope);
     __m256d four = _mm256_set1_pd(4.0);
     __m128i carry = _mm_set1_epi8((char)qmax);
+    int rising = slope >= 0.0;
     for (int32_t xs = a; xs < b; xs += 16) {
         __m256d x = centres4(xs);
         __m128i p[4];
         for (int k = 0; k < 4; k++, x = _mm256_add_pd(x, four))
             p[k] = quantise4(_mm256_add_pd(vt0, _mm256_mul_pd(_mm256_sub_pd(x, vx0), vs)));
         __m128i by = _mm_packus_epi16(_mm_packs_epi32(p[0], p[1]), _mm_packs_epi32(p[2], p[3]));
-        carry = store_running16(q + (xs - a), by, carry);
+        carry = store_running16(q + (xs - a), by, carry, rising);
     }
     return b > a ? q[b - 1 - a] : qmax;
 }
@@ -275,35 +357,74 @@ TARGET_AVX2 static inline __m256d side4(const circle4 *c, __m256d x)
     return _mm256_xor_pd(_mm256_sub_pd(c->r, d), c->neg);
 }
 
+typedef struct {
+    circle4 o, o2, i;
+    int has2;
+} sides4;
+
+TARGET_AVX2 static inline sides4 sides4_of(const blend_band_circle *o,
+                                           const blend_band_circle *o2,
+                                           const blend_band_circle *i)
+{
+    return (sides4){circle4_of(o), circle4_of(o2 ? o2 : o), circle4_of(i), o2 != NULL};
+}
+
+TARGET_AVX2 static inline __m256d ratio4(const sides4 *c, __m256d x, int *fin)
+{
+    __m256d zero = _mm256_setzero_pd(), so = side4(&c->o, x);
+    if (c->has2) {
+        __m256d s2 = side4(&c->o2, x), nan2 = _mm256_cmp_pd(s2, s2, _CMP_UNORD_Q);
+        so = _mm256_blendv_pd(_mm256_min_pd(so, s2), so, nan2);
+    }
+    __m256d si = side4(&c->i, x);
+    __m256d dO = _mm256_max_pd(so, zero);
+    __m256d dI = _mm256_max_pd(_mm256_xor_pd(si, _mm256_set1_pd(-0.0)), zero);
+    __m256d v = _mm256_div_pd(dO, _mm256_add_pd(dO, dI));
+    *fin = _mm256_movemask_pd(_mm256_cmp_pd(_mm256_sub_pd(v, v), zero, _CMP_EQ_OQ));
+    return v;
+}
+
 TARGET_AVX2 static size_t normal_avx2(const blend_band_circle *o, const blend_band_circle *o2,
                                       const blend_band_circle *i, int32_t a, int32_t b,
                                       double *t)
 {
-    circle4 co = circle4_of(o), ci = circle4_of(i), co2 = circle4_of(o2 ? o2 : o);
-    __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
+    sides4 c = sides4_of(o, o2, i);
     size_t bad = 0;
     for (int32_t xs = a; xs < b; xs += 4) {
-        __m256d x = centres4(xs), so = side4(&co, x);
-        if (o2) {
-            __m256d s2 = side4(&co2, x), nan2 = _mm256_cmp_pd(s2, s2, _CMP_UNORD_Q);
-            so = _mm256_blendv_pd(_mm256_min_pd(so, s2), so, nan2);
-        }
-        __m256d si = side4(&ci, x);
-        __m256d dO = _mm256_max_pd(so, zero);
-        __m256d dI = _mm256_max_pd(_mm256_xor_pd(si, sign), zero);
-        __m256d v = _mm256_div_pd(dO, _mm256_add_pd(dO, dI));
-        int fin = _mm256_movemask_pd(_mm256_cmp_pd(_mm256_sub_pd(v, v), zero, _CMP_EQ_OQ));
-        int32_t n = b - xs < 4 ? b - xs : 4;
-        for (int k = 0; k < n; k++)
-            bad += !(fin >> k & 1);
-        if (n == 4) {
+        int fin;
+        __m256d v = ratio4(&c, centres4(xs), &fin);
+        bad += count_bad((unsigned)fin, valid_lanes(b - xs, 4));
+        if (b - xs >= 4) {
             _mm256_storeu_pd(t + (xs - a), v);
         } else {
             double tmp[4];
             _mm256_storeu_pd(tmp, v);
-            memcpy(t + (xs - a), tmp, (size_t)n * sizeof *t);
+            memcpy(t + (xs - a), tmp, (size_t)(b - xs) * sizeof *t);
         }
     }
+    return bad;
+}
+
+TARGET_AVX2 static size_t normal_q_avx2(const blend_band_circle *o,
+                                        const blend_band_circle *o2,
+                                        const blend_band_circle *i, int32_t a, int32_t b,
+                                        uint8_t *q, uint8_t *qmax)
+{
+    sides4 c = sides4_of(o, o2, i);
+    __m128i carry = _mm_set1_epi8((char)*qmax);
+    size_t bad = 0;
+    for (int32_t xs = a; xs < b; xs += 16) {
+        __m128i p[4];
+        for (int k = 0; k < 4; k++) {
+            int fin;
+            p[k] = quantise4(ratio4(&c, centres4(xs + 4 * k), &fin));
+            bad += count_bad((unsigned)fin, valid_lanes(b - xs - 4 * k, 4));
+        }
+        __m128i by = _mm_packus_epi16(_mm_packs_epi32(p[0], p[1]), _mm_packs_epi32(p[2], p[3]));
+        carry = store_running16(q + (xs - a), by, carry, 0);
+    }
+    if (b > a)
+        *qmax = q[b - 1 - a];
     return bad;
 }
 
@@ -320,10 +441,10 @@ TARGET_AVX512 static inline __m256i quantise8(__m512d t)
     return _mm512_cvttpd_epi32(t);
 }
 
-/* The lanes of an n-pixel tail (n <= 8). */
+/* The lanes of an n-pixel tail (n <= 8; none for n <= 0). */
 static inline __mmask8 lanes8(int32_t n)
 {
-    return (__mmask8)(n >= 8 ? 0xFFu : (1u << n) - 1u);
+    return (__mmask8)(n >= 8 ? 0xFFu : n <= 0 ? 0u : (1u << n) - 1u);
 }
 
 TARGET_AVX512 static uint8_t linear_avx512(double x0, double t0, double slope, int32_t a,
@@ -331,13 +452,14 @@ TARGET_AVX512 static uint8_t linear_avx512(double x0, double t0, double slope, i
 {
     __m512d vx0 = _mm512_set1_pd(x0), vt0 = _mm512_set1_pd(t0), vs = _mm512_set1_pd(slope);
     __m128i carry = _mm_set1_epi8((char)qmax);
+    int rising = slope >= 0.0;
     for (int32_t xs = a; xs < b; xs += 16) {
         __m512d x = centres8(xs), y = _mm512_add_pd(x, _mm512_set1_pd(8.0));
         __m256i lo = quantise8(_mm512_add_pd(vt0, _mm512_mul_pd(_mm512_sub_pd(x, vx0), vs)));
         __m256i hi = quantise8(_mm512_add_pd(vt0, _mm512_mul_pd(_mm512_sub_pd(y, vx0), vs)));
         /* each lane 0..255: truncating to a byte keeps it */
         __m128i by = _mm512_cvtepi32_epi8(_mm512_inserti64x4(_mm512_castsi256_si512(lo), hi, 1));
-        carry = store_running16(q + (xs - a), by, carry);
+        carry = store_running16(q + (xs - a), by, carry, rising);
     }
     return b > a ? q[b - 1 - a] : qmax;
 }
@@ -350,36 +472,81 @@ TARGET_AVX512 static inline __m512d side8(__m512d x, __m512d xc, __m512d r, __m5
     return _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(_mm512_sub_pd(r, d)), neg));
 }
 
-#define SIDE8(c) _mm512_set1_pd((c)->xc), _mm512_set1_pd((c)->r), _mm512_set1_pd((c)->ey2), \
-                 _mm512_set1_epi64((c)->neg ? INT64_MIN : 0)
+typedef struct {
+    __m512d xc[3], r[3], ey2[3];
+    __m512i neg[3];
+    int has2;
+} sides8;
+
+TARGET_AVX512 static inline sides8 sides8_of(const blend_band_circle *o,
+                                             const blend_band_circle *o2,
+                                             const blend_band_circle *i)
+{
+    const blend_band_circle *c[3] = {o, o2 ? o2 : o, i};
+    sides8 s;
+    for (int k = 0; k < 3; k++) {
+        s.xc[k] = _mm512_set1_pd(c[k]->xc);
+        s.r[k] = _mm512_set1_pd(c[k]->r);
+        s.ey2[k] = _mm512_set1_pd(c[k]->ey2);
+        s.neg[k] = _mm512_set1_epi64(c[k]->neg ? INT64_MIN : 0);
+    }
+    s.has2 = o2 != NULL;
+    return s;
+}
+
+TARGET_AVX512 static inline __m512d ratio8(const sides8 *c, __m512d x, __mmask8 *fin)
+{
+    __m512d zero = _mm512_setzero_pd();
+    __m512d so = side8(x, c->xc[0], c->r[0], c->ey2[0], c->neg[0]);
+    if (c->has2) {
+        __m512d s2 = side8(x, c->xc[1], c->r[1], c->ey2[1], c->neg[1]);
+        __mmask8 nan2 = _mm512_cmp_pd_mask(s2, s2, _CMP_UNORD_Q);
+        so = _mm512_mask_blend_pd(nan2, _mm512_min_pd(so, s2), so);
+    }
+    __m512d si = side8(x, c->xc[2], c->r[2], c->ey2[2], c->neg[2]);
+    __m512d dO = _mm512_max_pd(so, zero);
+    __m512d dI = _mm512_max_pd(
+        _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(si),
+                                             _mm512_set1_epi64(INT64_MIN))), zero);
+    __m512d v = _mm512_div_pd(dO, _mm512_add_pd(dO, dI));
+    *fin = _mm512_cmp_pd_mask(_mm512_sub_pd(v, v), zero, _CMP_EQ_OQ);
+    return v;
+}
 
 TARGET_AVX512 static size_t normal_avx512(const blend_band_circle *o,
                                           const blend_band_circle *o2,
                                           const blend_band_circle *i, int32_t a, int32_t b,
                                           double *t)
 {
-    const blend_band_circle *p2 = o2 ? o2 : o;
-    __m512d zero = _mm512_setzero_pd();
-    __m512i sign = _mm512_set1_epi64(INT64_MIN);
+    sides8 c = sides8_of(o, o2, i);
     size_t bad = 0;
     for (int32_t xs = a; xs < b; xs += 8) {
-        __m512d x = centres8(xs), so = side8(x, SIDE8(o));
-        if (o2) {
-            __m512d s2 = side8(x, SIDE8(p2));
-            __mmask8 nan2 = _mm512_cmp_pd_mask(s2, s2, _CMP_UNORD_Q);
-            so = _mm512_mask_blend_pd(nan2, _mm512_min_pd(so, s2), so);
-        }
-        __m512d si = side8(x, SIDE8(i));
-        __m512d dO = _mm512_max_pd(so, zero);
-        __m512d dI = _mm512_max_pd(
-            _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(si), sign)), zero);
-        __m512d v = _mm512_div_pd(dO, _mm512_add_pd(dO, dI));
-        __mmask8 m = lanes8(b - xs);
-        __mmask8 fin = _mm512_cmp_pd_mask(_mm512_sub_pd(v, v), zero, _CMP_EQ_OQ);
-        for (unsigned nf = (unsigned)(m & ~fin); nf; nf &= nf - 1)
-            bad++;
+        __mmask8 fin, m = lanes8(b - xs);
+        __m512d v = ratio8(&c, centres8(xs), &fin);
+        bad += count_bad(fin, m);
         _mm512_mask_storeu_pd(t + (xs - a), m, v);
     }
+    return bad;
+}
+
+TARGET_AVX512 static size_t normal_q_avx512(const blend_band_circle *o,
+                                            const blend_band_circle *o2,
+                                            const blend_band_circle *i, int32_t a, int32_t b,
+                                            uint8_t *q, uint8_t *qmax)
+{
+    sides8 c = sides8_of(o, o2, i);
+    __m128i carry = _mm_set1_epi8((char)*qmax);
+    size_t bad = 0;
+    for (int32_t xs = a; xs < b; xs += 16) {
+        __mmask8 f0, f1;
+        __m256i lo = quantise8(ratio8(&c, centres8(xs), &f0));
+        __m256i hi = quantise8(ratio8(&c, centres8(xs + 8), &f1));
+        bad += count_bad(f0, lanes8(b - xs)) + count_bad(f1, lanes8(b - xs - 8));
+        __m128i by = _mm512_cvtepi32_epi8(_mm512_inserti64x4(_mm512_castsi256_si512(lo), hi, 1));
+        carry = store_running16(q + (xs - a), by, carry, 0);
+    }
+    if (b > a)
+        *qmax = q[b - 1 - a];
     return bad;
 }
 
@@ -389,21 +556,23 @@ TARGET_AVX512 static size_t normal_avx512(const blend_band_circle *o,
 
 blend_band_kernels blend_band_pick(int max_width)
 {
-    blend_band_kernels k = {1, linear_c, normal_c, quantise_c};
+    blend_band_kernels k = {1, linear_c, normal_c, normal_q_c, quantise_c};
 #if BAND_SSE2
     if (max_width >= 2)
-        k = (blend_band_kernels){2, linear_sse2, normal_sse2, quantise_sse2};
+        k = (blend_band_kernels){2, linear_sse2, normal_sse2, normal_q_sse2, quantise_sse2};
 #endif
 #if BAND_WIDE
     if (max_width >= 4 && __builtin_cpu_supports("avx2")) {
         k.width = 4;
         k.linear = linear_avx2;
         k.normal = normal_avx2;
+        k.normal_q = normal_q_avx2;
     }
     if (max_width >= 8 && __builtin_cpu_supports("avx512f")) {
         k.width = 8;
         k.linear = linear_avx512;
         k.normal = normal_avx512;
+        k.normal_q = normal_q_avx512;
     }
 #endif
     return k;

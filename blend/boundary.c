@@ -31,10 +31,12 @@ void blend_sweep_init(blend_sweep *s, const blend_pt *p, int n,
     s->act = abuf;
     s->ne = s->next = s->nact = 0;
     for (int k = 0; k < n; k++) {
-        double ya = p[k].y, yb = p[(k + 1) % n].y;
+        int k1 = blend_next(k, n);
+        double ya = p[k].y, yb = p[k1].y;
         if (ya == yb)
             continue;   /* horizontal (or duplicate): never crossed */
-        s->e[s->ne++] = (blend_edge){fmin(ya, yb), fmax(ya, yb), k};
+        s->e[s->ne++] = (blend_edge){fmin(ya, yb), fmax(ya, yb), k, ya > yb ? k1 : k,
+                                     ya > yb ? k : k1};
     }
     qsort(s->e, (size_t)s->ne, sizeof *s->e, edge_by_ylo);
 }
@@ -43,8 +45,7 @@ void blend_sweep_init(blend_sweep *s, const blend_pt *p, int n,
  * the same edge gives the same bits whichever way the loop runs. */
 static double edge_x(const blend_sweep *s, const blend_edge *e, double yj)
 {
-    blend_pt a = s->p[e->k], b = s->p[(e->k + 1) % s->n];
-    if (a.y > b.y) { blend_pt t = a; a = b; b = t; }
+    blend_pt a = s->p[e->lo], b = s->p[e->hi];
     return a.x + (yj - a.y) * (b.x - a.x) / (b.y - a.y);
 }
 
@@ -142,7 +143,7 @@ static double root_side_hint(const blend_pt *p, int n, int k,
 {
     if (orient == 0.0 || c->is_line)
         return hint;
-    blend_pt a = p[k], b = p[(k + 1) % n];
+    blend_pt a = p[k], b = p[blend_next(k, n)];
     double nx = -(b.y - a.y) * orient, ny = (b.x - a.x) * orient;
     double along = axis ? ny : nx;
     if (along == 0.0)
@@ -154,7 +155,7 @@ static double root_side_hint(const blend_pt *p, int n, int k,
 double blend_arc_cross(const blend_pt *p, int n, int k, const blend_circle *c,
                        int axis, double v, double hint, double orient)
 {
-    blend_pt a = p[k], b = p[(k + 1) % n];
+    blend_pt a = p[k], b = p[blend_next(k, n)];
     double out;
     blend_circle_cross(c, axis, v, root_side_hint(p, n, k, c, axis, orient, hint), &out);
     /* The arc between two points lies within one chord length of the

@@ -30,7 +30,15 @@ double blend_circle_side(const blend_circle *c, blend_pt p, blend_pt at,
 typedef struct {
     double ylo, yhi;        /* the edge spans y in [ylo, yhi) */
     int k;                  /* from p[k] to p[k+1 mod n] */
+    int lo, hi;             /* its lower and upper end (k and k+1 mod n) */
 } blend_edge;
+
+/* The index after k (0 <= k < n) on a closed loop of n points: k + 1 mod n
+ * without the division (the planner asks it a few times per line). */
+static inline int blend_next(int k, int n)
+{
+    return k + 1 < n ? k + 1 : 0;
+}
 
 /* Scanline sweep over one loop: lines visited with non-decreasing y. */
 typedef struct {
@@ -133,6 +141,12 @@ typedef struct {
     size_t (*normal)(const blend_band_circle *o, const blend_band_circle *o2,
                      const blend_band_circle *i, int32_t a, int32_t b,
                      double *t);
+    /* the same ratio quantised into q (the running maximum from *qmax on,
+     * left in *qmax), in one pass; where the count returned is not 0, q
+     * is not the answer (the caller goes through normal and quantise) */
+    size_t (*normal_q)(const blend_band_circle *o, const blend_band_circle *o2,
+                       const blend_band_circle *i, int32_t a, int32_t b,
+                       uint8_t *q, uint8_t *qmax);
     /* q[k] = round(255 t[k]), t clamped to [0, 1] (NaN to 0) */
     uint8_t (*quantise)(const double *t, size_t n, uint8_t *q, uint8_t qmax);
 } blend_band_kernels;

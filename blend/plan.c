@@ -363,7 +363,7 @@ static int region_missed(const region_ctx *r)
 static void set_bound(bound *b, const blend_circle *c, const blend_pt *p,
                       int n, int k, double orient)
 {
-    blend_pt a = p[k], e = p[(k + 1) % n];
+    blend_pt a = p[k], e = p[blend_next(k, n)];
     b->ok = 1;
     b->c = *c;
     b->at = a;
@@ -376,7 +376,7 @@ static void set_bound(bound *b, const blend_circle *c, const blend_pt *p,
 static void line_knots(const region_ctx *r, int ko, int ki, double yj,
                        line_eval *le)
 {
-    int n = r->n, df = ((ki - ko) % n + n) % n, first, cnt;
+    int n = r->n, df = ki - ko < 0 ? ki - ko + n : ki - ko, first, cnt;
     if (df == 0)
         return;             /* case 1: one blending element */
     if (df <= n - df) { first = ko + 1; cnt = df; }
@@ -385,7 +385,7 @@ static void line_knots(const region_ctx *r, int ko, int ki, double yj,
         cnt = MAX_SEGS;
     double span = le->xi - le->xo;
     for (int c = 0; c < cnt && le->nk < MAX_KNOTS; c++) {
-        int m = (first + c) % n;
+        int m = first + c < n ? first + c : first + c - n;  /* < 2n */
         double xm;
         if (!blend_xmid(r->out[m], r->in[m], yj, &xm))
             continue;
@@ -472,7 +472,7 @@ static int line_inner_circle(const region_ctx *r, double yj, double *xi)
     if (!r->has_dip || !(c->yc > yj) || blend_circle_left_x(c, yj, &x) != 0 ||
         !(x <= r->reach))
         return 0;
-    blend_pt a = r->in[r->dip_k], b = r->in[(r->dip_k + 1) % r->n];
+    blend_pt a = r->in[r->dip_k], b = r->in[blend_next(r->dip_k, r->n)];
     if (!(x >= fmin(a.x, b.x)))
         return 0;
     *xi = x;
@@ -634,6 +634,16 @@ static int has_normal_bounds(const line_eval *le)
     return le->bo.ok && (le->bi.ok || le->region);
 }
 
+/* The band circles of the bounds bo (bo2 if not NULL) and bi on the line
+ * yj: 1, or 0 when one of them is a line. */
+static int band_circles(const bound *bo, const bound *bo2, const bound *bi, double yj,
+                        blend_band_circle c[3])
+{
+    return blend_band_circle_of(&bo->c, bo->at, bo->nrm, yj, &c[0]) == 0 &&
+           (!bo2 || blend_band_circle_of(&bo2->c, bo2->at, bo2->nrm, yj, &c[1]) == 0) &&
+           blend_band_circle_of(&bi->c, bi->at, bi->nrm, yj, &c[2]) == 0;
+}
+
 /* BLEND_NORMAL between the bounds bo (and bo2, if not NULL) and bi: the
  * distance ratio of t_normal at the pixels a..b-1 into t[], the band loop
  * when the three are circles, else pixel by pixel. Returns how many are not
@@ -642,11 +652,9 @@ static size_t positions_between(const blend_band_kernels *k, const bound *bo,
                                 const bound *bo2, const bound *bi, double yj, int32_t a,
                                 int32_t b, double *t)
 {
-    blend_band_circle o, o2, i;
-    if (blend_band_circle_of(&bo->c, bo->at, bo->nrm, yj, &o) == 0 &&
-        (!bo2 || blend_band_circle_of(&bo2->c, bo2->at, bo2->nrm, yj, &o2) == 0) &&
-        blend_band_circle_of(&bi->c, bi->at, bi->nrm, yj, &i) == 0)
-        return k->normal(&o, bo2 ? &o2 : NULL, &i, a, b, t);
+    blend_band_circle c[3];
+    if (band_circles(bo, bo2, bi, yj, c))
+        return k->normal(&c[0], bo2 ? &c[1] : NULL, &c[2], a, b, t);
     size_t bad = 0;
     for (int32_t xs = a; xs < b; xs++) {
         double v = t_normal(bo, bo2, bi, (blend_pt){xs + 0.5, yj}, NAN);
@@ -654,6 +662,33 @@ static size_t positions_between(const blend_band_kernels *k, const bound *bo,
         t[xs - a] = v;
     }
     return bad;
+}
+
+/* BLEND_NORMAL's levels of the band pixels a..b-1 straight into q[] (the
+ * quantised positions of line_positions_normal, with the running maximum)
+ * in one pass per run of columns: 1; 0 where that cannot give them (a
+ * bound that is a line, a ratio that is not finite), q[] then void. */
+static int line_levels_normal(const blend_band_kernels *k, const line_eval *le, double yj,
+                              int32_t a, int32_t b, uint8_t *q)
+{
+    const region_ctx *r = le->region;
+    blend_band_circle c[3];
+    uint8_t qmax = 0;
+    if (!r)
+        return band_circles(&le->bo, NULL, &le->bi, yj, c) &&
+               k->normal_q(&c[0], NULL, &c[2], a, b, q, &qmax) == 0;
+    int kco = -1, kci = -1;
+    bound co, ci;
+    for (int32_t xs = a, e; xs < b; xs = e) {
+        column_bound(&co, &kco, r->out, r->n, r->ko_prof[xs], r->orient_o);
+        column_bound(&ci, &kci, r->in, r->n, r->ki_prof[xs], r->orient_i);
+        for (e = xs + 1; e < b && r->ko_prof[e] == kco && r->ki_prof[e] == kci; e++)
+            ;
+        if (!band_circles(&le->bo, &co, &ci, yj, c) ||
+            k->normal_q(&c[0], &c[1], &c[2], xs, e, q + (xs - a), &qmax) != 0)
+            return 0;
+    }
+    return 1;
 }
 
 /* BLEND_NORMAL: positions t of the band pixels a..b-1 into t[], the
@@ -707,8 +742,10 @@ static int line_emit(blend_plan *p, const blend_channel *ch,
             return -1;
         uint8_t *v = p->vals + p->nvals;
         if (ch->method == BLEND_NORMAL && has_normal_bounds(le)) {
-            line_positions_normal(&lt->k, le, yj, a, b, tbuf);
-            lt->k.quantise(tbuf, len, v, 0);
+            if (!line_levels_normal(&lt->k, le, yj, a, b, v)) {
+                line_positions_normal(&lt->k, le, yj, a, b, tbuf);
+                lt->k.quantise(tbuf, len, v, 0);
+            }
         } else {
             line_ramp_q(&lt->k, le, a, b, v);
         }

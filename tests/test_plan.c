@@ -821,6 +821,16 @@ static void test_band_loops_give_the_plain_c_values(void **state)
             size_t bb = k.normal(&o, po2, &i, a, a + n, tb);
             assert_int_equal(ba, bb);
             assert_memory_equal(ta, tb, sizeof ta);
+            /* and quantised in the same pass: the levels where all are finite */
+            uint8_t ma = q0, mb = q0;
+            assert_int_equal(ref.normal_q(&o, po2, &i, a, a + n, qa, &ma), ba);
+            assert_int_equal(k.normal_q(&o, po2, &i, a, a + n, qb, &mb), ba);
+            if (ba == 0) {
+                assert_int_equal(ma, mb);
+                assert_int_equal(ma, n ? ref.quantise(ta, (size_t)n, qa, q0) : q0);
+                if (n)
+                    assert_memory_equal(qa, qb, (size_t)n);
+            }
             /* quantise: those distance ratios, or any doubles */
             if (trial % 2)
                 for (int32_t j = 0; j < n; j++)
