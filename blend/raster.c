@@ -16,8 +16,38 @@
 #define FILL_SSE2 0
 #endif
 
+/* 64-byte stores through GCC's and clang's target attribute, where the
+ * processor has them (as in blend/band.c). */
+#if FILL_SSE2 && defined(__x86_64__) && \
+    ((defined(__GNUC__) && __GNUC__ >= 8) || defined(__clang__))
+#include <immintrin.h>
+#define FILL_WIDE 1
+#else
+#define FILL_WIDE 0
+#endif
+
+/* Stretches of FILL_WIDE_MIN up to FILL_WIDE_MAX bytes go through 64-byte
+ * stores where the processor has them: glibc's memset turns to `rep stosb`
+ * from 2 KiB on, which wrote the fill's stretches of a few KiB about 1.35x
+ * slower than 64-byte stores on the bench machine (docs/results.md,
+ * "Speed"). Shorter and longer stretches stay memset. */
+#define FILL_WIDE_MIN 256
+#define FILL_WIDE_MAX (64 * 1024)
+
+#if FILL_WIDE
+__attribute__((target("avx512f"))) static void set_wide(uint8_t *p, uint8_t v, size_t n)
+{
+    __m512i x = _mm512_set1_epi8((char)v);
+    uint8_t *e = p + n, *a = (uint8_t *)(((uintptr_t)p + 64) & ~(uintptr_t)63);
+    _mm512_storeu_si512(p, x);      /* n >= 64: the head, then aligned */
+    for (; a + 64 <= e; a += 64)
+        _mm512_store_si512(a, x);
+    _mm512_storeu_si512(e - 64, x);
+}
+#endif
+
 /* A constant stretch not yet written, so that adjacent stretches of one
- * value become one memset: the display spans of the left and right
+ * value become one store: the display spans of the left and right
  * quadrants meet at the centre column, and wholly masked rows follow each
  * other in memory. Few long stores instead of many short ones (short
  * memsets go through the cache line by line, long ones stream). */
@@ -25,12 +55,26 @@ typedef struct {
     uint8_t *at;
     size_t len;
     uint8_t value;
+    int wide;               /* 64-byte stores for the middle sizes */
 } pending_fill;
+
+static void set_bytes(const pending_fill *f, uint8_t *at, uint8_t v, size_t n)
+{
+#if FILL_WIDE
+    if (f->wide && n >= FILL_WIDE_MIN && n < FILL_WIDE_MAX) {
+        set_wide(at, v, n);
+        return;
+    }
+#else
+    (void)f;
+#endif
+    memset(at, v, n);
+}
 
 static void pending_flush(pending_fill *f)
 {
     if (f->len)
-        memset(f->at, f->value, f->len);
+        set_bytes(f, f->at, f->value, f->len);
     f->len = 0;
 }
 
@@ -41,7 +85,9 @@ static void pending_add(pending_fill *f, uint8_t *at, size_t len, uint8_t value)
         return;
     }
     pending_flush(f);
-    *f = (pending_fill){at, len, value};
+    f->at = at;
+    f->len = len;
+    f->value = value;
 }
 
 static inline uint64_t bswap64(uint64_t v)
@@ -328,7 +374,10 @@ void blend_plan_rasterize(const blend_plan *p, uint8_t *vmem)
         rows[at] = k;
     }
     /* Raster row by raster row, each line's runs left to right. */
-    pending_fill f = {NULL, 0, 0};
+    pending_fill f = {NULL, 0, 0, 0};
+#if FILL_WIDE
+    f.wide = __builtin_cpu_supports("avx512f") != 0;
+#endif
     for (int32_t j = 0; j < p->h; j++)
         for (int q = 0; q < n; q++) {
             const blend_region *g = &p->region[rows[q]];
