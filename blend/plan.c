@@ -483,6 +483,7 @@ static void line_evaluate(region_ctx *r, blend_method m, double yj,
                           line_eval *le)
 {
     int ko, ki, ino, ini, n = r->n;
+    int normal = m == BLEND_NORMAL;     /* the bounds serve its distances only */
     double xlo, xli;
     int fo = blend_sweep_line(&r->so, yj, r->reach, r->xr, &ko, &xlo, &ino);
     int fi = blend_sweep_line(&r->si, yj, r->reach, r->xr, &ki, &xli, &ini);
@@ -494,7 +495,8 @@ static void line_evaluate(region_ctx *r, blend_method m, double yj,
     if (fo) {
         /* X_O on the average circle of the crossed arc (Figures 16, 17). */
         le->xo = arc_cross(r->out, n, ko, yj, xlo, r->orient_o, &r->ko_last, &r->co_last);
-        set_bound(&le->bo, &r->co_last, r->out, n, ko, r->orient_o);
+        if (normal)
+            set_bound(&le->bo, &r->co_last, r->out, n, ko, r->orient_o);
     } else if (r->col.has_o && yj > r->ycirc && yj < r->ylow &&
                blend_circle_left_x(&r->col.co, yj, &le->xo) == 0) {
         /* Between the circle's bottom and the lowest chord: the circle
@@ -503,7 +505,8 @@ static void line_evaluate(region_ctx *r, blend_method m, double yj,
          * root nearest the last column would be the exit whenever the
          * circle's bottom lies left of that column (an origin off the
          * loop's centre), masking a line that is in the band. */
-        set_bound(&le->bo, &r->col.co, r->out, n, r->col.ko, r->orient_o);
+        if (normal)
+            set_bound(&le->bo, &r->col.co, r->out, n, r->col.ko, r->orient_o);
     } else if (ino) {
         le->xo = -1.0;      /* line starts inside the outer loop */
     } else {
@@ -512,13 +515,15 @@ static void line_evaluate(region_ctx *r, blend_method m, double yj,
     }
     if (fi) {
         le->xi = arc_cross(r->in, n, ki, yj, xli, r->orient_i, &r->ki_last, &r->ci_last);
-        set_bound(&le->bi, &r->ci_last, r->in, n, ki, r->orient_i);
+        if (normal)
+            set_bound(&le->bi, &r->ci_last, r->in, n, ki, r->orient_i);
     } else if (ini) {
         le->xi = le->xo;
         return;
     } else if (line_inner_circle(r, yj, &le->xi)) {
         ki = r->dip_k;
-        set_bound(&le->bi, &r->dip_c, r->in, n, ki, r->orient_i);
+        if (normal)
+            set_bound(&le->bi, &r->dip_c, r->in, n, ki, r->orient_i);
         line_by_columns(r, m, le);
     } else {
         line_virtual_inner(r, yj, m, le);
