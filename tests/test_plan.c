@@ -8,7 +8,11 @@
 #include <cmocka.h>
 #include <stdio.h>
 
+#include "blend/internal.h"
+#include "blend/scene.h"
 #include "tests/blend_test.h"
+#include "tests/dome_test.h"
+#include "tests/plan_golden.h"
 
 #define N 36
 #define W 512
@@ -534,6 +538,37 @@ static void test_any_ramp_equals_linear_plan_through_ramp_palette(void **state)
     }
 }
 
+/* The direct fill of p equals the plan walked pixel by pixel (the oracle
+ * the fast memset / copy / tile paths must reproduce), and writes every
+ * pixel whatever the buffer held. */
+static void check_rasterize(const blend_plan *p)
+{
+    size_t npx = (size_t)p->w * (size_t)p->h;
+    uint8_t *a = malloc(npx), *b = malloc(npx);
+    assert_non_null(a);
+    assert_non_null(b);
+    memset(a, 0x5a, npx);
+    memset(b, 0xa5, npx);
+    blend_plan_rasterize(p, a);
+    blend_plan_rasterize(p, b);
+    assert_memory_equal(a, b, npx);
+    for (int k = 0; k < p->nregions; k++) {
+        const blend_region *g = &p->region[k];
+        for (int32_t ys = 0; ys < g->nlines; ys++)
+            for (size_t q = p->line_start[g->line0 + ys]; q < p->line_start[g->line0 + ys + 1]; q++)
+                for (int32_t xs = p->runs[q].x0; xs <= p->runs[q].x1; xs++) {
+                    const blend_run *r = &p->runs[q];
+                    int32_t i, j;
+                    blend_region_to_raster(g, xs, ys, &i, &j);
+                    b[(size_t)j * (size_t)p->w + (size_t)i] = r->kind == BLEND_RUN_CONST
+                        ? r->value : p->vals[r->vals + (size_t)(xs - r->x0)];
+                }
+    }
+    assert_memory_equal(a, b, npx);
+    free(a);
+    free(b);
+}
+
 static void test_rasterize_writes_every_pixel_as_the_runs_say(void **state)
 {
     (void)state;
@@ -543,30 +578,272 @@ static void test_rasterize_writes_every_pixel_as_the_runs_say(void **state)
         blend_plan p;
         blend_plan_init(&p);
         assert_int_equal(blend_plan_build(&c.ch, &p, NULL), 0);
-        uint8_t *a = malloc(W * W), *b = malloc(W * W);
-        memset(a, 0x5a, W * W);
-        memset(b, 0xa5, W * W);
-        blend_plan_rasterize(&p, a);
-        blend_plan_rasterize(&p, b);
-        assert_memory_equal(a, b, W * W);
-        /* and equals the plan walked pixel by pixel (the oracle the fast
-         * memset / copy / column-block paths must reproduce) */
-        for (int k = 0; k < p.nregions; k++) {
-            const blend_region *g = &p.region[k];
-            for (int32_t ys = 0; ys < g->nlines; ys++)
-                for (size_t q = p.line_start[g->line0 + ys]; q < p.line_start[g->line0 + ys + 1]; q++)
-                    for (int32_t xs = p.runs[q].x0; xs <= p.runs[q].x1; xs++) {
-                        int32_t i, j;
-                        blend_region_to_raster(g, xs, ys, &i, &j);
-                        b[j * W + i] = p.runs[q].kind == BLEND_RUN_CONST
-                            ? p.runs[q].value : p.vals[p.runs[q].vals + (size_t)(xs - p.runs[q].x0)];
-                    }
-        }
-        assert_memory_equal(a, b, W * W);
-        free(a);
-        free(b);
+        check_rasterize(&p);
         blend_plan_free(&p);
     }
+    /* the report's domes, at sizes that cut the fill's 64 x 64 tiles and
+     * 16 x 16 transposes anywhere, every method, both channels */
+    static const int sizes[] = {100, 255, 256, 517, 1000, 1024};
+    blend_plan p;
+    blend_plan_init(&p);
+    for (size_t si = 0; si < sizeof sizes / sizeof sizes[0]; si++)
+        for (int gi = 0; gi < DT_NGEOM; gi++) {
+            scene s;
+            dome_optics op;
+            assert_int_equal(dt_gen_scene(&dt_geometries[gi], sizes[si], &s, &op), 0);
+            blend_pt *pts = malloc(2 * (size_t)s.ch[0].nrows * sizeof *pts);
+            assert_non_null(pts);
+            for (int ch = 0; ch < s.nch; ch++)
+                for (int m = 0; m < 3; m++) {
+                    blend_channel bc;
+                    scene_channel_input(&s, ch, pts, &bc);
+                    bc.method = (blend_method)m;
+                    assert_int_equal(blend_plan_build(&bc, &p, NULL), DB_OK);
+                    check_rasterize(&p);
+                }
+            free(pts);
+            scene_free(&s);
+        }
+    blend_plan_free(&p);
+}
+
+/* ---- the plans of the report's domes, against checksums recorded from the
+ * planner before its band loops were vectorised and its fill rewritten
+ * (docs/results.md, "Speed"): every run, every level, every figure must stay
+ * what it was. */
+
+static uint64_t fnv_u64(uint64_t h, uint64_t v)
+{
+    for (int b = 0; b < 8; b++) {
+        h ^= (v >> (8 * b)) & 0xFF;
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+/* A checksum of what a plan says: its regions, every line's runs and their
+ * levels in standard order, its figures. Independent of how the plan lays
+ * out its buffers. */
+static uint64_t plan_checksum(const blend_plan *p)
+{
+    uint64_t h = 0xcbf29ce484222325ULL;
+    h = fnv_u64(h, (uint64_t)p->nregions);
+    for (int k = 0; k < p->nregions; k++) {
+        const blend_region *g = &p->region[k];
+        h = fnv_u64(h, (uint64_t)(g->sx + 2) | (uint64_t)(g->sy + 2) << 8 |
+                           (uint64_t)g->transposed << 16 | (uint64_t)g->quadrant << 24);
+        h = fnv_u64(h, (uint64_t)(uint32_t)g->ox | (uint64_t)(uint32_t)g->oy << 32);
+        h = fnv_u64(h, (uint64_t)(uint32_t)g->nlines | (uint64_t)(uint32_t)g->width << 32);
+    }
+    h = fnv_u64(h, p->nlines);
+    for (size_t L = 0; L < p->nlines; L++) {
+        h = fnv_u64(h, p->line_start[L + 1] - p->line_start[L]);
+        for (size_t q = p->line_start[L]; q < p->line_start[L + 1]; q++) {
+            const blend_run *r = &p->runs[q];
+            h = fnv_u64(h, (uint64_t)(uint32_t)r->x0 | (uint64_t)(uint32_t)r->x1 << 32);
+            h = fnv_u64(h, (uint64_t)r->kind | (uint64_t)r->value << 8);
+            if (r->kind == BLEND_RUN_RAMP)
+                for (int32_t xs = r->x0; xs <= r->x1; xs++)
+                    h = fnv_u64(h, p->vals[r->vals + (size_t)(xs - r->x0)]);
+        }
+    }
+    const blend_stats *st = &p->stats;
+    uint64_t figs[] = {st->eval_px, st->runs, st->lines, st->lines_masked, st->lines_display,
+                       st->xmid_lines, st->missed_regions, st->loops_swapped, st->origin_moved};
+    for (size_t k = 0; k < sizeof figs / sizeof figs[0]; k++)
+        h = fnv_u64(h, figs[k]);
+    return h;
+}
+
+/* One case of the golden table: the loops in the order they run. */
+typedef struct {
+    int raster, geom, channel, method, ramp, kmax;
+} golden_case;
+
+static const int golden_rasters[] = {256, 512, 1024, 2048, 4096};
+#define GOLDEN_ALL_RAMPS 1024   /* the raster planned with every ramp and kmax 200 too */
+
+static blend_ramp golden_ramp(int kind)
+{
+    blend_ramp r = BLEND_RAMP_DEFAULT;
+    r.kind = (blend_ramp_kind)kind;
+    if (kind == BLEND_RAMP_POWER) { r.p = 2; r.gamma = 2.2; }
+    if (kind == BLEND_RAMP_SMOOTH) r.gamma = 2.2;
+    return r;
+}
+
+/* The golden table with the band loops at most `width` pixels wide. */
+static void check_report_plans(int width)
+{
+    size_t at = 0, bad = 0;
+    blend_plan p;
+    blend_plan_init(&p);
+    for (size_t ri = 0; ri < sizeof golden_rasters / sizeof golden_rasters[0]; ri++) {
+        int n = golden_rasters[ri];
+        /* ramp kinds 0..3 at kmax 255, then the linear ramp at kmax 200 */
+        int nvar = n == GOLDEN_ALL_RAMPS ? 5 : 1;
+        for (int gi = 0; gi < DT_NGEOM; gi++) {
+            scene s;
+            dome_optics op;
+            assert_int_equal(dt_gen_scene(&dt_geometries[gi], n, &s, &op), 0);
+            blend_pt *pts = malloc(2 * (size_t)s.ch[0].nrows * sizeof *pts);
+            assert_non_null(pts);
+            for (int c = 0; c < s.nch; c++)
+                for (int m = 0; m < 3; m++)
+                    for (int v = 0; v < nvar; v++) {
+                        blend_channel ch;
+                        scene_channel_input(&s, c, pts, &ch);
+                        ch.method = (blend_method)m;
+                        ch.ramp = golden_ramp(v < 4 ? v : BLEND_RAMP_LINEAR);
+                        ch.kmax = v < 4 ? 255 : 200;
+                        assert_int_equal(blend_plan_build_with(&ch, &p, NULL, width), DB_OK);
+                        uint64_t h = plan_checksum(&p);
+                        if (at >= PLAN_GOLDEN_N || plan_golden[at] != h) {
+                            bad++;
+                            fprintf(stderr, "    0x%016llxULL, /* [%zu] %s %d ch %d %s ramp %d "
+                                    "kmax %d, width %d */\n", (unsigned long long)h, at,
+                                    dt_geometries[gi].name, n, c, scene_method_name(ch.method),
+                                    (int)ch.ramp.kind, ch.kmax, width);
+                        }
+                        at++;
+                    }
+            free(pts);
+            scene_free(&s);
+        }
+    }
+    blend_plan_free(&p);
+    assert_int_equal(at, PLAN_GOLDEN_N);
+    assert_int_equal(bad, 0);
+}
+
+/* Every form of the band loops this machine runs (plain C, SSE2, AVX2,
+ * AVX-512F) gives the recorded plans. */
+static void test_plans_of_the_report_domes_are_unchanged(void **state)
+{
+    (void)state;
+    for (int w = 1, last = 0; w <= BLEND_BAND_WIDEST; w *= 2) {
+        int got = blend_band_pick(w).width;
+        if (got == last)
+            continue;       /* not built or not run here */
+        last = got;
+        check_report_plans(got);
+    }
+}
+
+/* ---- the band loops' forms against the plain C one, value for value */
+
+static uint64_t kernel_rng = 0x9e3779b97f4a7c15ULL;
+
+static double kernel_unit(void)
+{
+    kernel_rng = kernel_rng * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(kernel_rng >> 11) / 9007199254740992.0;
+}
+
+/* A double near the interesting values: exact steps of 1/255 (rounding
+ * ties), signed zeros, the clamp ends, NaN and infinities, or any. */
+static double kernel_pick(double scale)
+{
+    static const double special[] = {0.0, -0.0, 1.0, -1.0, 0.5, INFINITY, -INFINITY, NAN};
+    double u = kernel_unit();
+    if (u < 0.1)
+        return special[(int)(kernel_unit() * 8) % 8];
+    if (u < 0.3)
+        return (floor(kernel_unit() * 256.0) + 0.5) / 255.0 - 1e-17;
+    return (2.0 * kernel_unit() - 1.0) * scale;
+}
+
+/* A circle about the line: anywhere, or one that pixels a.. meet exactly
+ * (a 3-4-5 triangle or on the line: a side of +-0), or not a number. */
+static void kernel_circle(blend_band_circle *c, int32_t a)
+{
+    double u = kernel_unit();
+    c->neg = kernel_unit() < 0.5;
+    if (u < 0.3) {
+        c->xc = a + 0.5 + floor(kernel_unit() * 30.0);
+        c->ey2 = u < 0.15 ? 9.0 : 0.0;
+        c->r = u < 0.15 ? 5.0 : floor(kernel_unit() * 20.0);
+        return;
+    }
+    if (u < 0.33) {
+        c->xc = a;
+        c->r = kernel_unit() < 0.5 ? NAN : INFINITY;
+        c->ey2 = 1.0;
+        return;
+    }
+    c->xc = (2.0 * kernel_unit() - 1.0) * 3000.0;
+    c->r = kernel_unit() * 4000.0;
+    double ey = (2.0 * kernel_unit() - 1.0) * 3000.0;
+    c->ey2 = ey * ey;
+}
+
+static void test_band_loops_give_the_plain_c_values(void **state)
+{
+    (void)state;
+    blend_band_kernels ref = blend_band_pick(1);
+    assert_int_equal(ref.width, 1);
+    enum { LEN = 300 };
+    uint8_t qa[LEN + BLEND_BAND_SLACK], qb[LEN + BLEND_BAND_SLACK];
+    double ta[LEN], tb[LEN];
+    int forms = 0;
+    for (int w = 2, last = 1; w <= BLEND_BAND_WIDEST; w *= 2) {
+        blend_band_kernels k = blend_band_pick(w);
+        if (k.width == last)
+            continue;
+        last = k.width;
+        forms++;
+        for (int trial = 0; trial < 20000; trial++) {
+            int32_t a = (int32_t)(kernel_unit() * 5000.0) - 1000;
+            int32_t n = (int32_t)(kernel_unit() * (trial % 4 ? 40 : LEN));
+            uint8_t q0 = kernel_unit() < 0.7 ? 0 : (uint8_t)(kernel_unit() * 256.0);
+            /* linear: the ramp from x0 with slope about one band */
+            double x0 = a + kernel_pick(60.0), t0 = kernel_pick(1.0);
+            double slope = kernel_unit() < 0.9 ? kernel_pick(1.0) / (1.0 + kernel_unit() * 80.0)
+                                               : kernel_pick(1e300);
+            memset(qa, 0xA5, sizeof qa);
+            memset(qb, 0x5A, sizeof qb);
+            uint8_t ra = ref.linear(x0, t0, slope, a, a + n, qa, q0);
+            uint8_t rb = k.linear(x0, t0, slope, a, a + n, qb, q0);
+            assert_int_equal(ra, rb);
+            if (n)
+                assert_memory_equal(qa, qb, (size_t)n);
+            /* normal: three circles about the line, one of them optional */
+            blend_band_circle o, o2, i;
+            kernel_circle(&o, a);
+            kernel_circle(&o2, a);
+            kernel_circle(&i, a);
+            if (trial % 7 == 0)
+                i = o;      /* dO + dI = 0 on both sides: not finite */
+            const blend_band_circle *po2 = trial % 3 ? NULL : &o2;
+            memset(ta, 0, sizeof ta);
+            memset(tb, 0, sizeof tb);
+            size_t ba = ref.normal(&o, po2, &i, a, a + n, ta);
+            size_t bb = k.normal(&o, po2, &i, a, a + n, tb);
+            assert_int_equal(ba, bb);
+            assert_memory_equal(ta, tb, sizeof ta);
+            /* and quantised in the same pass: the levels where all are finite */
+            uint8_t ma = q0, mb = q0;
+            assert_int_equal(ref.normal_q(&o, po2, &i, a, a + n, qa, &ma), ba);
+            assert_int_equal(k.normal_q(&o, po2, &i, a, a + n, qb, &mb), ba);
+            if (ba == 0) {
+                assert_int_equal(ma, mb);
+                assert_int_equal(ma, n ? ref.quantise(ta, (size_t)n, qa, q0) : q0);
+                if (n)
+                    assert_memory_equal(qa, qb, (size_t)n);
+            }
+            /* quantise: those distance ratios, or any doubles */
+            if (trial % 2)
+                for (int32_t j = 0; j < n; j++)
+                    ta[j] = tb[j] = kernel_pick(2.0);
+            ra = ref.quantise(ta, (size_t)n, qa, q0);
+            rb = k.quantise(tb, (size_t)n, qb, q0);
+            assert_int_equal(ra, rb);
+            if (n)
+                assert_memory_equal(qa, qb, (size_t)n);
+        }
+    }
+    if (!forms)
+        fprintf(stderr, "    (only the plain C band loops are built here)\n");
 }
 
 int main(void)
@@ -588,6 +865,8 @@ int main(void)
         cmocka_unit_test(test_nonlinear_ramp_levels_follow_the_ramp),
         cmocka_unit_test(test_any_ramp_equals_linear_plan_through_ramp_palette),
         cmocka_unit_test(test_rasterize_writes_every_pixel_as_the_runs_say),
+        cmocka_unit_test(test_plans_of_the_report_domes_are_unchanged),
+        cmocka_unit_test(test_band_loops_give_the_plain_c_values),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

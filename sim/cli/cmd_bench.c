@@ -38,10 +38,11 @@ const opts_spec cmd_bench_spec = OPTS_SPEC(
     "Blends channel A of a generated 2E6 dome at N x N (default 4096) and prints key=value\n"
     "lines: memset_us plan_us fill_direct_us fill_bus_us (span path) bus_writes_span\n"
     "bus_writes_auto bus_writes_pixel isa_ms_span isa_ms_auto isa_ms_pixel (the apply\n"
-    "alone) setup_accesses setup_isa_ms (ID, reset, palette) reference_us; times are\n"
-    "the median of R runs (default 7). With --board (a board server or port file with\n"
-    "channel A at 0x300, N x N) also remote_writes_per_s remote_reads_per_s\n"
-    "apply_remote_us: the same apply through that board.\n");
+    "alone) setup_accesses setup_isa_ms (ID, reset, palette) reference_us,\n"
+    "memset_warm_us and the ratios; times are the median of R runs (default 7). With\n"
+    "--board (a board server or port file with channel A at 0x300, N x N) also\n"
+    "remote_writes_per_s remote_reads_per_s apply_remote_us: the same apply through\n"
+    "that board.\n");
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -211,6 +212,14 @@ int cmd_bench(int argc, char **argv)
         goto out;
     }
     size_t npx = (size_t)s.w * (size_t)s.h;
+    /* The warm floor: the best of memsets back to back, right before. */
+    double warm = 0.0;
+    for (int i = 0; i < (n < 9 ? 9 : n); i++) {
+        double t0 = render_now_us();
+        memset(r.direct, i & 0xFF, npx);
+        double t = render_now_us() - t0;
+        warm = i == 0 || t < warm ? t : warm;
+    }
     for (int i = 0; i < n && rc == CLI_EXIT_OK; i++) {
         double t0 = render_now_us();
         memset(r.direct, i & 0xFF, npx);
@@ -258,6 +267,11 @@ int cmd_bench(int argc, char **argv)
         fig_real(&row, FIG_SETUP_ISA_MS, span.setup.isa_us / 1000.0);
         fig_real(&row, FIG_REFERENCE_US, median(t_ref, nref));
         fig_real(&row, FIG_DIRECT_OVER_MEMSET, (plan + fill) / (ms > 0 ? ms : 1));
+        fig_real(&row, FIG_MEMSET_WARM_US, warm);
+        fig_real(&row, FIG_DIRECT_OVER_MEMSET_WARM, (plan + fill) / (warm > 0 ? warm : 1));
+        fig_real(&row, FIG_FILL_OVER_MEMSET, fill / (ms > 0 ? ms : 1));
+        fig_real(&row, FIG_FILL_OVER_MEMSET_WARM, fill / (warm > 0 ? warm : 1));
+        fig_real(&row, FIG_REFERENCE_OVER_PLAN, median(t_ref, nref) / (plan > 0 ? plan : 1));
         if (bench_outside(&a))
             rc = bench_remote(&a, &one, n, &row);
         if (rc == CLI_EXIT_OK)

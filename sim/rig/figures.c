@@ -47,6 +47,11 @@ static const fig_def FIG_DEFS[FIG_COUNT] = {
     [FIG_REMOTE_WRITES_PER_S] = {"remote_writes_per_s", FIG_COUNTER, 0},
     [FIG_REMOTE_READS_PER_S] = {"remote_reads_per_s", FIG_COUNTER, 0},
     [FIG_APPLY_REMOTE_US] = {"apply_remote_us", FIG_REAL, 3},
+    [FIG_MEMSET_WARM_US] = {"memset_warm_us", FIG_REAL, 3},
+    [FIG_DIRECT_OVER_MEMSET_WARM] = {"direct_over_memset_warm", FIG_REAL, 3},
+    [FIG_FILL_OVER_MEMSET] = {"fill_over_memset", FIG_REAL, 3},
+    [FIG_FILL_OVER_MEMSET_WARM] = {"fill_over_memset_warm", FIG_REAL, 3},
+    [FIG_REFERENCE_OVER_PLAN] = {"reference_over_plan", FIG_REAL, 3},
 };
 
 const fig_def *fig_def_of(fig_key k)

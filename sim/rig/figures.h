@@ -30,6 +30,9 @@ typedef enum {
     /* boards outside the process (docs/remote.md, "Commands") */
     FIG_VERIFY_MISMATCH_PX, FIG_VERIFY_MISMATCH_PAL,
     FIG_REMOTE_WRITES_PER_S, FIG_REMOTE_READS_PER_S, FIG_APPLY_REMOTE_US,
+    /* the floors of bench (docs/results.md, "Speed") */
+    FIG_MEMSET_WARM_US, FIG_DIRECT_OVER_MEMSET_WARM, FIG_FILL_OVER_MEMSET,
+    FIG_FILL_OVER_MEMSET_WARM, FIG_REFERENCE_OVER_PLAN,
     FIG_COUNT
 } fig_key;
 
