@@ -195,8 +195,9 @@ static void test_quadrant_method_stays_within_its_bound_wherever_the_points_lie(
             assert_non_null(vm);
             assert_int_equal(bt_plan_check(&p), 0);
             double worst = radial_worst(vm, xc, yc);
-            print_message("points from %g deg, circles about (%g, %g): max radial error %.2f levels\n",
-                          phase[f], xc, yc, worst);
+            print_message(
+                "points from %g deg, circles about (%g, %g): max radial error %.2f levels\n",
+                phase[f], xc, yc, worst);
             assert_true(worst <= QUADRANT_BOUND);
             free(vm);
             blend_plan_free(&p);

@@ -200,7 +200,8 @@ int cmd_bench(int argc, char **argv)
         return cli_fail("bench", &err);
     }
     int n = (int)a.repeat, rc = CLI_EXIT_OK;
-    double *t_memset = calloc((size_t)n, sizeof(double)), *t_plan = calloc((size_t)n, sizeof(double));
+    double *t_memset = calloc((size_t)n, sizeof(double)),
+           *t_plan = calloc((size_t)n, sizeof(double));
     double *t_fill = calloc((size_t)n, sizeof(double)), *t_bus = calloc((size_t)n, sizeof(double));
     double *t_ref = calloc((size_t)n, sizeof(double));
     float *kref = malloc((size_t)s.w * (size_t)s.h * sizeof *kref);
