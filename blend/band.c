@@ -557,6 +557,7 @@ TARGET_AVX512 static size_t normal_q_avx512(const blend_band_circle *o,
 blend_band_kernels blend_band_pick(int max_width)
 {
     blend_band_kernels k = {1, linear_c, normal_c, normal_q_c, quantise_c};
+    (void)max_width;        /* without vector forms: plain C whatever is asked */
 #if BAND_SSE2
     if (max_width >= 2)
         k = (blend_band_kernels){2, linear_sse2, normal_sse2, normal_q_sse2, quantise_sse2};
