@@ -68,6 +68,17 @@ int cli_fail(const char *prefix, const db_error *err)
     return cli_exit(err->status != DB_OK ? err->status : DB_ERR_IO);
 }
 
+void cli_scene_boards(const scene *s, wire_board *b)
+{
+    for (int c = 0; c < s->nch; c++) {
+        memset(&b[c], 0, sizeof b[c]);
+        snprintf(b[c].name, sizeof b[c].name, "%s", s->ch[c].name);
+        b[c].base = (uint16_t)scene_channel_port(s, c);
+        b[c].w = s->w;
+        b[c].h = s->h;
+    }
+}
+
 int cli_load_scene(const char *path, scene *s, dome_optics *o)
 {
     char *text;

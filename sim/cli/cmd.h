@@ -60,6 +60,10 @@ int cli_fail(const char *prefix, const db_error *err);
  * (CLI_EXIT_IO when the file cannot be read). */
 int cli_load_scene(const char *path, scene *s, dome_optics *o);
 
+/* The boards of s's channels (name, base port, raster) into b[0..s->nch):
+ * a trace head's, a board server's, the boards to dump. */
+void cli_scene_boards(const scene *s, wire_board *b);
+
 /* The value parsers of every option (sim/cli/opts.c): 0 on success, else
  * "domeblend: CMD: OPT: ..." printed and -1 (a scalar *out untouched, a
  * list perhaps in part).

@@ -93,13 +93,7 @@ static int board_decls(const board_args *a, wire_board *decl, int *n)
         int rc = cli_load_scene(a->scene, &s, &op);
         if (rc != CLI_EXIT_OK)
             return rc;
-        for (int c = 0; c < s.nch; c++) {
-            memset(&decl[c], 0, sizeof decl[c]);
-            snprintf(decl[c].name, sizeof decl[c].name, "%s", s.ch[c].name);
-            decl[c].base = (uint16_t)scene_channel_port(&s, c);
-            decl[c].w = s.w;
-            decl[c].h = s.h;
-        }
+        cli_scene_boards(&s, decl);
         *n = s.nch;
         scene_free(&s);
         return CLI_EXIT_OK;

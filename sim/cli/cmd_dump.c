@@ -64,13 +64,7 @@ static int dump_wanted(const dump_args *a, wire_board *want, int *n)
         int rc = cli_load_scene(a->scene, &s, &op);
         if (rc != CLI_EXIT_OK)
             return rc;
-        for (int c = 0; c < s.nch; c++) {
-            memset(&want[c], 0, sizeof want[c]);
-            snprintf(want[c].name, sizeof want[c].name, "%s", s.ch[c].name);
-            want[c].base = (uint16_t)scene_channel_port(&s, c);
-            want[c].w = s.w;
-            want[c].h = s.h;
-        }
+        cli_scene_boards(&s, want);
         *n = s.nch;
         scene_free(&s);
         return CLI_EXIT_OK;

@@ -321,13 +321,7 @@ static void print_figures(const render_args *a, const scene *s, const render_rig
 static int write_trace_head(const render_args *a, const scene *s, FILE *f)
 {
     trace_board_decl decl[SCENE_MAX_CHANNELS];
-    for (int c = 0; c < s->nch; c++) {
-        memset(&decl[c], 0, sizeof decl[c]);
-        snprintf(decl[c].name, sizeof decl[c].name, "%s", s->ch[c].name);
-        decl[c].base = (uint16_t)scene_channel_port(s, c);
-        decl[c].w = s->w;
-        decl[c].h = s->h;
-    }
+    cli_scene_boards(s, decl);
     db_error e;
     if (trace_write_head(f, decl, s->nch, &e) != DB_OK) {
         cli_error("%s: %s", a->trace, e.msg);
