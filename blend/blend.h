@@ -14,6 +14,7 @@
 
 #define BLEND_MAX_DIM    16384
 #define BLEND_MAX_REGIONS 8
+#define BLEND_MAX_BANDS   4     /* bands of one channel (blend_plan_bands) */
 
 typedef struct { double x, y; } blend_pt;
 
@@ -49,7 +50,11 @@ typedef enum {
     BLEND_NORMAL            /* D from distances to the local circles */
 } blend_method;
 
-/* One channel, ready to plan. */
+/* One channel, ready to plan; or one band of a channel (blend_plan_bands).
+ * inner is the display side, outer the masked side: with outside = 0 the
+ * display lies inside the loops (the thesis' channel), with outside = 1
+ * outside them (a hole: the band round an inset, docs/algorithm.md
+ * section 10). */
 typedef struct {
     int w, h;               /* raster, 2..BLEND_MAX_DIM */
     double cx, cy;          /* quadrant origin (raster coordinates) */
@@ -59,6 +64,10 @@ typedef struct {
     int kmax;               /* 1..255 */
     blend_ramp ramp;
     blend_method method;
+    int outside;            /* 1: display outside the loops */
+    int center_auto;        /* 1: the origin is the centroid of the loop on
+                             * the masked side of a hole, or of the inner
+                             * loop (cx, cy unused) */
 } blend_channel;
 
 /* ---- geometry helpers, exposed for tests (thesis Figures 8, 14, 17) */
@@ -170,6 +179,7 @@ typedef struct {
     uint64_t loops_swapped; /* 1: inner and outer were given swapped */
     uint64_t origin_moved;  /* 1: (cx, cy) lay outside the inner loop; the
                              * quadrants are about its centroid instead */
+    uint64_t bands;         /* bands planned (blend_plan_bands) */
 } blend_stats;
 
 /* A plan: per line of each region, its runs. The runs of global line L are
@@ -200,6 +210,19 @@ void blend_plan_init(blend_plan *p);
  * with err (may be NULL), p then empty but freeable. */
 db_status blend_plan_build(const blend_channel *ch, blend_plan *p, db_error *err);
 void blend_plan_free(blend_plan *p);
+
+/* Plans a channel of nb (1..BLEND_MAX_BANDS) bands, which share w, h, kmax,
+ * ramp and method: each band gives a position t_b and a gain g_b =
+ * ramp(t_b) / kmax (1 where its display side is, 0 on its masked side), and
+ * a pixel's level is round(kmax * prod_b g_b) (docs/algorithm.md section
+ * 10). One band that is not a hole plans exactly as blend_plan_build. The
+ * plan of several bands has one region, the raster itself (identity
+ * transform), its rows the bands' rows combined: a stretch where every
+ * band is constant is one constant run. The stats add up the bands'
+ * (loops_swapped, origin_moved: how many bands). Errors as
+ * blend_plan_build; for a hole or a channel of several bands with an empty
+ * err->field and the message "band N: FIELD: ..." (N from 1). */
+db_status blend_plan_bands(const blend_channel *band, int nb, blend_plan *p, db_error *err);
 
 /* Writes the plan into vmem (w*h bytes, row-major): the direct fill path,
  * and the oracle the driver's paths are compared with. */

@@ -41,7 +41,7 @@
 
 enum {
     ST_HEADER, ST_RASTER, ST_KMAX, ST_RAMP, ST_METHOD,
-    ST_CHANNEL, ST_CENTER, ST_INDICATOR, ST_BOUNDARY,
+    ST_CHANNEL, ST_CENTER, ST_BAND, ST_INDICATOR, ST_BOUNDARY,
     ST_COUNT
 };
 
@@ -58,7 +58,7 @@ struct scene_stmt {
     int nf;
     int seen[ST_COUNT];             /* line of a scene-wide singleton, 0: not yet */
     int ch_seen[SCENE_MAX_CHANNELS][ST_COUNT]; /* same, per channel */
-    size_t cap[SCENE_MAX_CHANNELS]; /* allocated rows per channel */
+    size_t cap[SCENE_MAX_CHANNELS][SCENE_MAX_BANDS]; /* allocated rows per band */
 };
 typedef struct scene_stmt parser;
 
@@ -383,16 +383,35 @@ static int get_port(parser *p, int i, int *out)
     return 0;
 }
 
-/* Channel c has ended: it must hold enough rows to fit circles through
- * neighbouring triples on both sides of every arc (thesis Figure 16). */
+/* Channel c has ended: each band must hold enough rows to fit circles
+ * through neighbouring triples on both sides of every arc (thesis Figure
+ * 16), and the center statement must have rows to be the centre of. */
 static int close_channel(parser *p, int c)
 {
-    const scene_channel *ch = &p->s->ch[c];
-    if (ch->nrows >= MIN_ROWS)
-        return 0;
-    p->line = ch->line;
-    return fail(p, "channel", NULL, "'%s' needs at least %d rows, got %d",
-                ch->name, MIN_ROWS, ch->nrows);
+    scene_channel *ch = &p->s->ch[c];
+    if (ch->nbands == 0) {
+        p->line = ch->line;
+        return fail(p, "channel", NULL, "'%s' needs at least %d rows, got 0", ch->name, MIN_ROWS);
+    }
+    for (int b = 0; b < ch->nbands; b++) {
+        const scene_band *bd = &ch->band[b];
+        if (bd->nrows >= MIN_ROWS)
+            continue;
+        p->line = bd->line;
+        if (bd->implicit)
+            return fail(p, "channel", NULL, "'%s' needs at least %d rows, got %d",
+                        ch->name, MIN_ROWS, bd->nrows);
+        return fail(p, "band", NULL, "'%s' of channel '%s' needs at least %d rows, got %d",
+                    bd->name, ch->name, MIN_ROWS, bd->nrows);
+    }
+    if (ch->has_center && !ch->band[0].implicit) {
+        p->line = p->ch_seen[c][ST_CENTER];
+        return fail(p, "center", NULL,
+                    "is the centre of the rows before the first band, and channel '%s' has "
+                    "none: give a band's centre on its band line (band NAME center X Y)",
+                    ch->name);
+    }
+    return 0;
 }
 
 static int st_channel(parser *p)
@@ -450,6 +469,10 @@ static scene_channel *current(parser *p)
 static int st_center(parser *p)
 {
     scene_channel *ch = current(p);
+    if (ch->nbands > 0 && !ch->band[ch->nbands - 1].implicit)
+        return fail(p, "center", NULL,
+                    "must come before the channel's first band statement (a band's centre "
+                    "is given on its band line: band NAME center X Y)");
     blend_pt c;
     if (get_point(p, 1, "X", "Y", &c) != 0 || no_more(p, 3) != 0)
         return -1;
@@ -459,31 +482,111 @@ static int st_center(parser *p)
     return 0;
 }
 
-/* Appends a row, growing the array by doubling up to SCENE_MAX_ROWS. The
- * limit is checked first, so no allocation follows a rejected row. */
+/* Opens band b of the current channel. */
+static scene_band *open_band(parser *p, const char *name, int implicit, int line)
+{
+    scene_channel *ch = current(p);
+    scene_band *bd = &ch->band[ch->nbands++];
+    memset(bd, 0, sizeof *bd);
+    memcpy(bd->name, name, strlen(name) + 1);
+    bd->implicit = implicit;
+    bd->line = line;
+    return bd;
+}
+
+/* Appends a row to the channel's last band (the implicit first band when
+ * no band statement came yet), growing the array by doubling up to
+ * SCENE_MAX_ROWS. The limit is checked first, so no allocation follows a
+ * rejected row. */
 static int add_row(parser *p, double az, blend_pt inner, blend_pt outer)
 {
     int c = p->s->nch - 1;
     scene_channel *ch = &p->s->ch[c];
-    if (ch->nrows > 0 && !(az > ch->rows[ch->nrows - 1].az))
+    if (ch->nbands == 0)
+        open_band(p, SCENE_FIRST_BAND, 1, ch->line);
+    int b = ch->nbands - 1;
+    scene_band *bd = &ch->band[b];
+    if (bd->nrows > 0 && !(az > bd->rows[bd->nrows - 1].az))
         return fail(p, p->f[0], "AZ", "must increase: %g is not above %g (line %d)",
-                    az, ch->rows[ch->nrows - 1].az, ch->rows[ch->nrows - 1].line);
-    if (ch->nrows >= SCENE_MAX_ROWS)
-        return fail(p, p->f[0], NULL, "more than %d rows in channel '%s'",
-                    SCENE_MAX_ROWS, ch->name);
-    if ((size_t)ch->nrows == p->cap[c]) {
-        size_t ncap = p->cap[c] ? p->cap[c] * 2 : ROWS_INITIAL;
+                    az, bd->rows[bd->nrows - 1].az, bd->rows[bd->nrows - 1].line);
+    if (bd->nrows >= SCENE_MAX_ROWS) {
+        if (bd->implicit)
+            return fail(p, p->f[0], NULL, "more than %d rows in channel '%s'",
+                        SCENE_MAX_ROWS, ch->name);
+        return fail(p, p->f[0], NULL, "more than %d rows in band '%s' of channel '%s'",
+                    SCENE_MAX_ROWS, bd->name, ch->name);
+    }
+    if ((size_t)bd->nrows == p->cap[c][b]) {
+        size_t ncap = p->cap[c][b] ? p->cap[c][b] * 2 : ROWS_INITIAL;
         if (ncap > SCENE_MAX_ROWS)
             ncap = SCENE_MAX_ROWS;
-        if (ncap > SIZE_MAX / sizeof *ch->rows)
+        if (ncap > SIZE_MAX / sizeof *bd->rows)
             return fail_oom(p);
-        scene_row *r = realloc(ch->rows, ncap * sizeof *r);
+        scene_row *r = realloc(bd->rows, ncap * sizeof *r);
         if (!r)
             return fail_oom(p);
-        ch->rows = r;
-        p->cap[c] = ncap;
+        bd->rows = r;
+        p->cap[c][b] = ncap;
     }
-    ch->rows[ch->nrows++] = (scene_row){az, inner, outer, p->line};
+    bd->rows[bd->nrows++] = (scene_row){az, inner, outer, p->line};
+    return 0;
+}
+
+/* band NAME [display inside|outside] [center X Y]: the rows after it, to
+ * the next band or channel, are its loop (docs/scene-format.md, "band"). */
+static int st_band(parser *p)
+{
+    scene_channel *ch = current(p);
+    const char *name = field(p, 1, "NAME");
+    if (!name)
+        return -1;
+    char q[QUOTE_MAX + 8];
+    quote_token(name, q, sizeof q);
+    size_t len = strlen(name);
+    if (len > SCENE_NAME_MAX - 1)
+        return fail(p, "band", "NAME", "must be 1..%d characters, got %zu",
+                    SCENE_NAME_MAX - 1, len);
+    for (size_t i = 0; i < len; i++)
+        if (!name_char_ok(name[i]))
+            return fail(p, "band", "NAME", "'%s' may hold only A-Z a-z 0-9 _ -", q);
+    for (int b = 0; b < ch->nbands; b++)
+        if (db_names_fold_equal(name, ch->band[b].name))
+            return fail(p, "band", "NAME",
+                        ch->band[b].implicit
+                            ? "'%s' names the rows before the first band of channel '%s'"
+                            : "'%s' is already a band of channel '%s' (line %d)",
+                        q, ch->name, ch->band[b].line);
+    if (ch->nbands == SCENE_MAX_BANDS)
+        return fail(p, "band", NULL, "more than %d bands in channel '%s'", SCENE_MAX_BANDS,
+                    ch->name);
+    int outside = 0, has_center = 0, seen_display = 0;
+    blend_pt c = {0.0, 0.0};
+    for (int i = 2; i < p->nf;) {
+        if (strcmp(p->f[i], "display") == 0 && !seen_display) {
+            const char *side = field(p, i + 1, "display");
+            if (!side)
+                return -1;
+            outside = strcmp(side, "outside") == 0;
+            if (!outside && strcmp(side, "inside") != 0) {
+                quote_token(side, q, sizeof q);
+                return fail(p, "band", "display", "must be inside or outside, got '%s'", q);
+            }
+            seen_display = 1;
+            i += 2;
+        } else if (strcmp(p->f[i], "center") == 0 && !has_center) {
+            if (get_point(p, i + 1, "X", "Y", &c) != 0)
+                return -1;
+            has_center = 1;
+            i += 3;
+        } else {
+            return no_more(p, i);
+        }
+    }
+    scene_band *bd = open_band(p, name, 0, p->line);
+    bd->outside = outside;
+    bd->has_center = has_center;
+    bd->cx = c.x;
+    bd->cy = c.y;
     return 0;
 }
 
@@ -541,6 +644,7 @@ static const struct {
     [ST_METHOD] = {"method", st_method, IN_SCENE, ONCE},
     [ST_CHANNEL] = {"channel", st_channel, IN_SCENE, MANY},
     [ST_CENTER] = {"center", st_center, IN_CHANNEL, ONCE},
+    [ST_BAND] = {"band", st_band, IN_CHANNEL, MANY},
     [ST_INDICATOR] = {"indicator", st_indicator, IN_CHANNEL, MANY},
     [ST_BOUNDARY] = {"boundary", st_boundary, IN_CHANNEL, MANY},
 };
@@ -750,9 +854,12 @@ void scene_free(scene *s)
     if (!s)
         return;
     for (int c = 0; c < SCENE_MAX_CHANNELS; c++) {
-        free(s->ch[c].rows);
-        s->ch[c].rows = NULL;
-        s->ch[c].nrows = 0;
+        for (int b = 0; b < SCENE_MAX_BANDS; b++) {
+            free(s->ch[c].band[b].rows);
+            s->ch[c].band[b].rows = NULL;
+            s->ch[c].band[b].nrows = 0;
+        }
+        s->ch[c].nbands = 0;
     }
     s->nch = 0;
 }
@@ -762,20 +869,37 @@ int scene_channel_port(const scene *s, int c)
     return s->ch[c].port >= 0 ? s->ch[c].port : PORT_DEFAULT + PORT_STEP * c;
 }
 
-void scene_channel_input(const scene *s, int c, blend_pt *pts, blend_channel *ch)
+int scene_channel_rows(const scene *s, int c)
+{
+    int n = 0;
+    for (int b = 0; b < s->ch[c].nbands; b++)
+        n += s->ch[c].band[b].nrows;
+    return n;
+}
+
+void scene_band_input(const scene *s, int c, int b, blend_pt *pts, blend_channel *ch)
 {
     const scene_channel *sc = &s->ch[c];
-    int n = sc->nrows;
+    const scene_band *bd = &sc->band[b];
+    int n = bd->nrows;
     for (int i = 0; i < n; i++) {
-        pts[i] = sc->rows[i].inner;
-        pts[n + i] = sc->rows[i].outer;
+        pts[i] = bd->rows[i].inner;
+        pts[n + i] = bd->rows[i].outer;
+    }
+    double cx = s->w / 2.0, cy = s->h / 2.0;
+    if (bd->has_center) {
+        cx = bd->cx;
+        cy = bd->cy;
+    } else if (bd->implicit && sc->has_center) {
+        cx = sc->cx;
+        cy = sc->cy;
     }
     *ch = (blend_channel){
-        .w = s->w, .h = s->h,
-        .cx = sc->has_center ? sc->cx : s->w / 2.0,
-        .cy = sc->has_center ? sc->cy : s->h / 2.0,
+        .w = s->w, .h = s->h, .cx = cx, .cy = cy,
         .n = n, .inner = pts, .outer = pts + n,
         .kmax = s->kmax, .ramp = s->ramp, .method = s->method,
+        .outside = bd->outside,
+        .center_auto = !bd->has_center && !bd->implicit,
     };
 }
 

@@ -12,7 +12,8 @@
 
 #define SCENE_MAX_CHANNELS 4
 #define SCENE_NAME_MAX     16   /* incl. NUL; names are [A-Za-z0-9_-]+ */
-#define SCENE_MAX_ROWS     4096 /* boundary rows per channel */
+#define SCENE_MAX_ROWS     4096 /* boundary rows per band */
+#define SCENE_MAX_BANDS    BLEND_MAX_BANDS /* bands per channel */
 #define SCENE_MAX_EXT      8    /* statements of other layers per parse */
 #define SCENE_STMT_MAX_FIELDS 32 /* fields of one statement, keyword included */
 #define SCENE_QUOTE_MAX    32   /* bytes of a bad token quoted in a message */
@@ -24,13 +25,32 @@ typedef struct {
     int line;               /* source line */
 } scene_row;
 
+/* One band of a channel (docs/scene-format.md, "band"): a loop of rows
+ * with its display side inside (the default) or outside. */
+typedef struct {
+    char name[SCENE_NAME_MAX];
+    int outside;            /* 1: display outside the loop (a hole) */
+    int has_center;         /* the band's own centre; else: the channel's
+                             * center (first, implicit band) or the inner
+                             * loop's centroid (planner) */
+    double cx, cy;
+    int implicit;           /* 1: the rows before any band statement */
+    int nrows;
+    scene_row *rows;
+    int line;               /* the band statement's line (the channel's
+                             * for the implicit band) */
+} scene_band;
+
+/* The name of the band the rows before any band statement form. */
+#define SCENE_FIRST_BAND "main"
+
 typedef struct {
     char name[SCENE_NAME_MAX];
     int port;               /* base port; -1: default 0x300 + 0x10 * index */
-    int has_center;
+    int has_center;         /* the center statement: the implicit band's */
     double cx, cy;
-    int nrows;
-    scene_row *rows;
+    int nbands;             /* 1..SCENE_MAX_BANDS once parsed */
+    scene_band band[SCENE_MAX_BANDS];
     int line;               /* line of the channel statement */
 } scene_channel;
 
@@ -103,9 +123,15 @@ void scene_free(scene *s);
 /* Base port of channel c (its own, or the default). */
 int scene_channel_port(const scene *s, int c);
 
-/* Fills ch for channel c of s; pts must hold 2 * nrows points (inner then
- * outer), which ch then points into. */
-void scene_channel_input(const scene *s, int c, blend_pt *pts, blend_channel *ch);
+/* Boundary rows of channel c over all its bands. */
+int scene_channel_rows(const scene *s, int c);
+
+/* Fills ch for band b of channel c of s; pts must hold 2 * nrows points of
+ * the band (inner then outer), which ch then points into. The centre: the
+ * band's own; for the implicit band the channel's center, else the
+ * raster's; for another band without one, center_auto (the planner takes
+ * its loop's centroid). */
+void scene_band_input(const scene *s, int c, int b, blend_pt *pts, blend_channel *ch);
 
 /* The keywords of the methods and ramps (docs/scene-format.md), indexed by
  * value, NULL after the last: the one table of these names that scene

@@ -576,7 +576,7 @@ static void gen_scene_has_two_channels_of_36_rows(void **state)
     assert_int_equal(scene_channel_port(&s, 1), 0x310);
     for (int c = 0; c < 2; c++) {
         const scene_channel *ch = &s.ch[c];
-        assert_int_equal(ch->nrows, 36);
+        assert_int_equal(ch->band[0].nrows, 36);
         const dome_lens *lens = &s_o.lens[c];
         assert_true(lens->present);
         assert_int_equal(lens->side, c ? -1 : 1);
@@ -584,7 +584,7 @@ static void gen_scene_has_two_channels_of_36_rows(void **state)
         assert_true(lens->band_deg == 3.0);
         assert_true(ch->has_center && ch->cx == 512.0 && ch->cy == 512.0);
         for (int k = 0; k < 36; k++)
-            assert_true(ch->rows[k].az == 10.0 * k);
+            assert_true(ch->band[0].rows[k].az == 10.0 * k);
     }
     scene_free(&s);
 }
@@ -609,9 +609,9 @@ static void gen_indicators_lie_on_the_band_edges(void **state)
         dome_projector p;
         assert_int_equal(dome_projector_init(&p, &s_o.lens[c]), 0);
         int side = s_o.lens[c].side;
-        for (int k = 0; k < s.ch[c].nrows; k++) {
-            const scene_row *r = &s.ch[c].rows[k];
-            double lat_a = (k % 2 ? -1.5 : 1.5), az = s.ch[c].rows[k].az;
+        for (int k = 0; k < s.ch[c].band[0].nrows; k++) {
+            const scene_row *r = &s.ch[c].band[0].rows[k];
+            double lat_a = (k % 2 ? -1.5 : 1.5), az = s.ch[c].band[0].rows[k].az;
             int a_inner = side * lat_a > 0;
             blend_pt pa = a_inner ? r->inner : r->outer, pi = a_inner ? r->outer : r->inner;
             for (int e = 0; e < 2; e++) {
@@ -648,13 +648,13 @@ static void stale_indicators_ignore_the_drift(void **state)
     assert_true(stale_o.lens[0].drift[0] == 5 && drifted_o.lens[0].drift[2] == 0.5);
     assert_true(stale_o.lens[1].drift[0] == 0);
     for (int k = 0; k < 36; k++) {
-        const scene_row *a = &plain.ch[0].rows[k], *d = &drifted.ch[0].rows[k],
-                        *st = &stale.ch[0].rows[k];
+        const scene_row *a = &plain.ch[0].band[0].rows[k], *d = &drifted.ch[0].band[0].rows[k],
+                        *st = &stale.ch[0].band[0].rows[k];
         assert_true(fabs(st->inner.x - a->inner.x) < 1e-12
                     && fabs(st->outer.y - a->outer.y) < 1e-12);
         assert_true(hypot(d->inner.x - a->inner.x, d->inner.y - a->inner.y) > 1.0);
         /* Channel B has no drift: identical in all three. */
-        assert_true(drifted.ch[1].rows[k].inner.x == plain.ch[1].rows[k].inner.x);
+        assert_true(drifted.ch[1].band[0].rows[k].inner.x == plain.ch[1].band[0].rows[k].inner.x);
     }
     assert_true(drifted.ch[0].cx == 517.0 && drifted.ch[0].cy == 509.0);
     scene_free(&plain);
@@ -694,7 +694,7 @@ static void gen_command_parses_options_and_writes_atomically(void **state)
     dome_optics s_o;
     assert_int_equal(cli_load_scene(path, &s, &s_o), CLI_EXIT_OK);
     assert_int_equal(s.w, 256);
-    assert_int_equal(s.ch[0].nrows, 12);
+    assert_int_equal(s.ch[0].band[0].nrows, 12);
     assert_true(s_o.lens[0].pos[0] == 0.01 && s_o.lens[1].pos[0] == -0.01);
     assert_true(s_o.lens[0].drift[1] == 2.0);
     scene_free(&s);

@@ -138,7 +138,7 @@ static void test_paths_identical_on_default_fixture(void **state)
 static void nudge_rows(scene *s, const int *rows, int n, double dx, double dy)
 {
     for (int i = 0; i < n; i++) {
-        scene_row *r = &s->ch[0].rows[rows[i]];
+        scene_row *r = &s->ch[0].band[0].rows[rows[i]];
         r->inner.x += dx;
         r->inner.y += dy;
         r->outer.x += dx;

@@ -592,12 +592,12 @@ static void test_rasterize_writes_every_pixel_as_the_runs_say(void **state)
             scene s;
             dome_optics op;
             assert_int_equal(dt_gen_scene(&dt_geometries[gi], sizes[si], &s, &op), 0);
-            blend_pt *pts = malloc(2 * (size_t)s.ch[0].nrows * sizeof *pts);
+            blend_pt *pts = malloc(2 * (size_t)s.ch[0].band[0].nrows * sizeof *pts);
             assert_non_null(pts);
             for (int ch = 0; ch < s.nch; ch++)
                 for (int m = 0; m < 3; m++) {
                     blend_channel bc;
-                    scene_channel_input(&s, ch, pts, &bc);
+                    scene_band_input(&s, ch, 0, pts, &bc);
                     bc.method = (blend_method)m;
                     assert_int_equal(blend_plan_build(&bc, &p, NULL), DB_OK);
                     check_rasterize(&p);
@@ -687,13 +687,13 @@ static void check_report_plans(int width)
             scene s;
             dome_optics op;
             assert_int_equal(dt_gen_scene(&dt_geometries[gi], n, &s, &op), 0);
-            blend_pt *pts = malloc(2 * (size_t)s.ch[0].nrows * sizeof *pts);
+            blend_pt *pts = malloc(2 * (size_t)s.ch[0].band[0].nrows * sizeof *pts);
             assert_non_null(pts);
             for (int c = 0; c < s.nch; c++)
                 for (int m = 0; m < 3; m++)
                     for (int v = 0; v < nvar; v++) {
                         blend_channel ch;
-                        scene_channel_input(&s, c, pts, &ch);
+                        scene_band_input(&s, c, 0, pts, &ch);
                         ch.method = (blend_method)m;
                         ch.ramp = golden_ramp(v < 4 ? v : BLEND_RAMP_LINEAR);
                         ch.kmax = v < 4 ? 255 : 200;

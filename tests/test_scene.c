@@ -60,7 +60,7 @@ static void assert_failed_empty(int rc, const scene *s)
     assert_int_equal(rc, -1);
     assert_int_equal(s->nch, 0);
     for (int c = 0; c < SCENE_MAX_CHANNELS; c++)
-        assert_null(s->ch[c].rows);
+        assert_null(s->ch[c].band[0].rows);
 }
 
 static const char FULL[] =
@@ -112,21 +112,21 @@ static void test_full_scene_parses_every_statement(void **state)
     assert_int_equal(a->has_center, 1);
     assert_near(a->cx, 300.5);
     assert_near(a->cy, 240.25);
-    assert_int_equal(a->nrows, 4);
+    assert_int_equal(a->band[0].nrows, 4);
     /* inner indicator: A is the inner point, outer = 2C - A */
-    assert_near(a->rows[0].az, 0);
-    assert_pt(a->rows[0].inner, 90, 240);
-    assert_pt(a->rows[0].outer, 110, 240);
-    assert_int_equal(a->rows[0].line, 10);
+    assert_near(a->band[0].rows[0].az, 0);
+    assert_pt(a->band[0].rows[0].inner, 90, 240);
+    assert_pt(a->band[0].rows[0].outer, 110, 240);
+    assert_int_equal(a->band[0].rows[0].line, 10);
     /* outer indicator: A is the outer point, inner = 2C - A */
-    assert_near(a->rows[1].az, 90);
-    assert_pt(a->rows[1].outer, 320, 80);
-    assert_pt(a->rows[1].inner, 320, 120);
-    assert_pt(a->rows[2].inner, 500, 240);
-    assert_pt(a->rows[2].outer, 520, 240);
-    assert_pt(a->rows[3].inner, 320, 380);
-    assert_pt(a->rows[3].outer, 320, 400);
-    assert_int_equal(a->rows[3].line, 13);
+    assert_near(a->band[0].rows[1].az, 90);
+    assert_pt(a->band[0].rows[1].outer, 320, 80);
+    assert_pt(a->band[0].rows[1].inner, 320, 120);
+    assert_pt(a->band[0].rows[2].inner, 500, 240);
+    assert_pt(a->band[0].rows[2].outer, 520, 240);
+    assert_pt(a->band[0].rows[3].inner, 320, 380);
+    assert_pt(a->band[0].rows[3].outer, 320, 400);
+    assert_int_equal(a->band[0].rows[3].line, 13);
     const dome_lens *pa = &optics.lens[0];
     assert_int_equal(pa->present, 1);
     assert_near(pa->fov_deg, 180);
@@ -151,13 +151,13 @@ static void test_full_scene_parses_every_statement(void **state)
     assert_int_equal(b->port, -1);
     assert_int_equal(scene_channel_port(&s, 1), 0x310);
     assert_int_equal(b->has_center, 0);
-    assert_int_equal(b->nrows, 4);
+    assert_int_equal(b->band[0].nrows, 4);
     /* azimuths restart per channel; every decimal spelling is read */
-    assert_near(b->rows[0].az, -10);
-    assert_near(b->rows[2].az, 10);
-    assert_pt(b->rows[2].inner, -9, -0.1);
-    assert_pt(b->rows[2].outer, 11, 12);
-    assert_pt(b->rows[3].inner, 0.5, 14);
+    assert_near(b->band[0].rows[0].az, -10);
+    assert_near(b->band[0].rows[2].az, 10);
+    assert_pt(b->band[0].rows[2].inner, -9, -0.1);
+    assert_pt(b->band[0].rows[2].outer, 11, 12);
+    assert_pt(b->band[0].rows[3].inner, 0.5, 14);
     /* projector defaults: raster centre, pos 0, aim 0 90, roll 0, drift 0 */
     const dome_lens *pb = &optics.lens[1];
     assert_int_equal(pb->present, 1);
@@ -274,9 +274,9 @@ static void test_comments_crlf_and_blank_lines_are_ignored(void **state)
     assert_int_equal(s.w, 64);
     assert_int_equal(s.h, 48);
     assert_int_equal(s.ch[0].line, 6);
-    assert_int_equal(s.ch[0].nrows, 4);
-    assert_int_equal(s.ch[0].rows[1].line, 9);
-    assert_pt(s.ch[0].rows[3].outer, 5, 25);
+    assert_int_equal(s.ch[0].band[0].nrows, 4);
+    assert_int_equal(s.ch[0].band[0].rows[1].line, 9);
+    assert_pt(s.ch[0].band[0].rows[3].outer, 5, 25);
     scene_free(&s);
 }
 
@@ -288,7 +288,7 @@ static void test_text_is_read_only_to_len(void **state)
     scene s;
     db_error err;
     assert_int_equal(parse(text, strlen(HDR CH), &s, &err), 0);
-    assert_int_equal(s.ch[0].nrows, 4);
+    assert_int_equal(s.ch[0].band[0].nrows, 4);
     scene_free(&s);
 }
 
@@ -509,11 +509,11 @@ static void test_rows_grow_to_the_limit_and_no_further(void **state)
     scene s;
     db_error err;
     assert_int_equal(parse(t, len, &s, &err), 0);
-    assert_int_equal(s.ch[0].nrows, SCENE_MAX_ROWS);
-    assert_pt(s.ch[0].rows[SCENE_MAX_ROWS - 1].inner, SCENE_MAX_ROWS - 1, 1);
-    assert_int_equal(s.ch[0].rows[SCENE_MAX_ROWS - 1].line, 3 + SCENE_MAX_ROWS);
+    assert_int_equal(s.ch[0].band[0].nrows, SCENE_MAX_ROWS);
+    assert_pt(s.ch[0].band[0].rows[SCENE_MAX_ROWS - 1].inner, SCENE_MAX_ROWS - 1, 1);
+    assert_int_equal(s.ch[0].band[0].rows[SCENE_MAX_ROWS - 1].line, 3 + SCENE_MAX_ROWS);
     scene_free(&s);
-    assert_null(s.ch[0].rows);
+    assert_null(s.ch[0].band[0].rows);
     scene_free(&s);     /* twice is harmless */
     free(t);
 
@@ -575,7 +575,7 @@ static void test_channel_input_copies_rows_and_scene_settings(void **state)
     assert_int_equal(parse(FULL, sizeof FULL - 1, &s, &err), 0);
     blend_pt pts[8];
     blend_channel ch;
-    scene_channel_input(&s, 0, pts, &ch);
+    scene_band_input(&s, 0, 0, pts, &ch);
     assert_int_equal(ch.w, 640);
     assert_int_equal(ch.h, 480);
     assert_int_equal(ch.kmax, 200);
@@ -588,13 +588,13 @@ static void test_channel_input_copies_rows_and_scene_settings(void **state)
     assert_ptr_equal(ch.inner, pts);
     assert_ptr_equal(ch.outer, pts + 4);
     for (int i = 0; i < 4; i++) {
-        assert_pt(ch.inner[i], s.ch[0].rows[i].inner.x, s.ch[0].rows[i].inner.y);
-        assert_pt(ch.outer[i], s.ch[0].rows[i].outer.x, s.ch[0].rows[i].outer.y);
+        assert_pt(ch.inner[i], s.ch[0].band[0].rows[i].inner.x, s.ch[0].band[0].rows[i].inner.y);
+        assert_pt(ch.outer[i], s.ch[0].band[0].rows[i].outer.x, s.ch[0].band[0].rows[i].outer.y);
     }
     assert_pt(ch.outer[0], 110, 240);   /* the imaginary point */
     assert_pt(ch.inner[1], 320, 120);
 
-    scene_channel_input(&s, 1, pts, &ch);
+    scene_band_input(&s, 1, 0, pts, &ch);
     assert_near(ch.cx, 320);        /* no center: the raster's centre */
     assert_near(ch.cy, 240);
     assert_pt(ch.inner[0], 1, 2);
@@ -610,7 +610,7 @@ static void test_odd_raster_default_centre_is_exact_half(void **state)
     assert_int_equal(parse_str("domeblend-scene 1\nraster 65 3\n" CH, &s, &err), 0);
     blend_pt pts[8];
     blend_channel ch;
-    scene_channel_input(&s, 0, pts, &ch);
+    scene_band_input(&s, 0, 0, pts, &ch);
     assert_near(ch.cx, 32.5);
     assert_near(ch.cy, 1.5);
     scene_free(&s);
@@ -639,9 +639,9 @@ static void test_doc_example_parses(void **state)
         fail_msg("example: %ld: %s: %s", err.line, err.field, err.msg);
     assert_int_equal(s.nch, 2);
     assert_int_equal(s.ramp.kind, BLEND_RAMP_OFFSET);
-    assert_int_equal(s.ch[0].nrows, 8);
+    assert_int_equal(s.ch[0].band[0].nrows, 8);
     /* the 0-degree inner indicator mirrors to the outer boundary radius */
-    assert_pt(s.ch[0].rows[0].outer, 533.5, 240);
+    assert_pt(s.ch[0].band[0].rows[0].outer, 533.5, 240);
     assert_int_equal(scene_channel_port(&s, 1), 0x310);
     assert_int_equal(optics.lens[1].side, -1);
     scene_free(&s);

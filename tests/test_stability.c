@@ -208,10 +208,10 @@ static void stab_check_plan(const blend_plan *p, const blend_channel *ch, const 
 static uint8_t *stab_plan_channel(const scene *s, int c, blend_method m, const char *what,
                                   blend_stats *st)
 {
-    blend_pt *pts = malloc(2 * (size_t)s->ch[c].nrows * sizeof *pts);
+    blend_pt *pts = malloc(2 * (size_t)s->ch[c].band[0].nrows * sizeof *pts);
     assert_non_null(pts);
     blend_channel ch;
-    scene_channel_input(s, c, pts, &ch);
+    scene_band_input(s, c, 0, pts, &ch);
     ch.method = m;
     blend_plan p;
     db_error err;

@@ -115,20 +115,27 @@ void render_rig_close(render_rig *r)
     r->direct = NULL;
 }
 
-/* The channel as the planner sees it under these options. */
+/* The bands of channel c as the planner sees them under these options
+ * (nb of them, their points in *pts). */
 static int channel_input(const scene *s, int c, const render_opts *o, blend_pt **pts,
-                         blend_channel *ch)
+                         blend_channel *band, int *nb)
 {
-    *pts = malloc(2 * (size_t)s->ch[c].nrows * sizeof **pts);
+    *pts = malloc(2 * (size_t)scene_channel_rows(s, c) * sizeof **pts);
     if (!*pts)
         return -1;
-    scene_channel_input(s, c, *pts, ch);
-    if (o->override_method)
-        ch->method = o->method;
-    if (o->gain == GAIN_IN_PALETTE) {
-        /* Memory holds the position across the band: round(255 t). */
-        ch->ramp = BLEND_RAMP_DEFAULT;
-        ch->kmax = 255;
+    *nb = s->ch[c].nbands;
+    blend_pt *at = *pts;
+    for (int b = 0; b < *nb; b++) {
+        blend_channel *ch = &band[b];
+        scene_band_input(s, c, b, at, ch);
+        at += 2 * ch->n;
+        if (o->override_method)
+            ch->method = o->method;
+        if (o->gain == GAIN_IN_PALETTE) {
+            /* Memory holds the position across the band: round(255 t). */
+            ch->ramp = BLEND_RAMP_DEFAULT;
+            ch->kmax = 255;
+        }
     }
     return 0;
 }
@@ -155,36 +162,46 @@ static uint64_t plan_band_px(const blend_plan *p, const scene *s, const render_o
     return band;
 }
 
-/* How many of the 2n boundary points lie outside [0, W] x [0, H], and how
- * far the farthest of them is from the raster. */
-static void points_off_raster(const blend_channel *ch, render_figures *f)
+/* How many of the boundary points of the nb bands lie outside
+ * [0, W] x [0, H], and how far the farthest of them is from the raster. */
+static void points_off_raster(const blend_channel *band, int nb, render_figures *f)
 {
-    f->points = (uint32_t)(2 * ch->n);
+    f->points = 0;
     f->points_off = 0;
     f->off_px = 0;
-    for (int k = 0; k < 2 * ch->n; k++) {
-        blend_pt q = k < ch->n ? ch->inner[k] : ch->outer[k - ch->n];
-        double dx = q.x < 0 ? -q.x : q.x > ch->w ? q.x - ch->w : 0;
-        double dy = q.y < 0 ? -q.y : q.y > ch->h ? q.y - ch->h : 0;
-        if (dx == 0 && dy == 0)
-            continue;
-        f->points_off++;
-        double d = sqrt(dx * dx + dy * dy);
-        f->off_px = d > f->off_px ? d : f->off_px;
+    for (int b = 0; b < nb; b++) {
+        const blend_channel *ch = &band[b];
+        f->points += (uint32_t)(2 * ch->n);
+        for (int k = 0; k < 2 * ch->n; k++) {
+            blend_pt q = k < ch->n ? ch->inner[k] : ch->outer[k - ch->n];
+            double dx = q.x < 0 ? -q.x : q.x > ch->w ? q.x - ch->w : 0;
+            double dy = q.y < 0 ? -q.y : q.y > ch->h ? q.y - ch->h : 0;
+            if (dx == 0 && dy == 0)
+                continue;
+            f->points_off++;
+            double d = sqrt(dx * dx + dy * dy);
+            f->off_px = d > f->off_px ? d : f->off_px;
+        }
     }
 }
 
 db_status render_plan_channel(const scene *s, int c, const render_opts *o, blend_plan *p,
                               render_figures *f, db_error *err)
 {
-    blend_channel ch;
+    blend_channel band[SCENE_MAX_BANDS];
     blend_pt *pts;
-    if (channel_input(s, c, o, &pts, &ch) != 0)
+    int nb;
+    if (o->gain == GAIN_IN_PALETTE && s->ch[c].nbands > 1)
+        return db_fail(err, DB_ERR_INPUT, 0, NULL,
+                       "channel %s: --gain palette cannot hold the product of its %d bands "
+                       "(memory would hold one band's position); use --gain memory",
+                       s->ch[c].name, s->ch[c].nbands);
+    if (channel_input(s, c, o, &pts, band, &nb) != 0)
         return db_fail(err, DB_ERR_NOMEM, 0, NULL, "channel %s: out of memory", s->ch[c].name);
-    points_off_raster(&ch, f);
+    points_off_raster(band, nb, f);
     db_error be;
     double t0 = render_now_us();
-    db_status st = blend_plan_build(&ch, p, &be);
+    db_status st = blend_plan_bands(band, nb, p, &be);
     f->plan_us = render_now_us() - t0;
     free(pts);
     if (st != DB_OK)

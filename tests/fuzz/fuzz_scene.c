@@ -22,11 +22,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         blend_plan_init(&p);
         uint8_t *mem = malloc((size_t)s.w * (size_t)s.h);
         for (int c = 0; c < s.nch && mem; c++) {
-            blend_pt *pts = malloc(2 * (size_t)s.ch[c].nrows * sizeof *pts);
+            blend_pt *pts = malloc(2 * (size_t)s.ch[c].band[0].nrows * sizeof *pts);
             if (!pts)
                 break;
             blend_channel ch;
-            scene_channel_input(&s, c, pts, &ch);
+            scene_band_input(&s, c, 0, pts, &ch);
             for (int m = BLEND_QUADRANT; m <= BLEND_NORMAL; m++) {
                 ch.method = (blend_method)m;
                 if (blend_plan_build(&ch, &p, &err) == 0) {
