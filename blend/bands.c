@@ -1,6 +1,6 @@
 /*
  * blend/bands.c — channels of several bands, and bands whose display side is
- * outside their loops (docs/algorithm.md section 10). Each band is planned
+ * outside their loops (docs/algorithm.md section 11). Each band is planned
  * on its own, in the standard space about its own centre, as a position
  * plan (q = round(255 t), the linear ramp at kmax 255); a hole is planned
  * with its two loops in each other's place, so that its standard lines run
@@ -63,37 +63,6 @@ static uint8_t level_of(const level_map *m, const uint8_t *q, int nb)
     return (uint8_t)(k < 0.0 ? 0.0 : k > m->kmax ? m->kmax : k);
 }
 
-static int grow(void **buf, size_t *cap, size_t need, size_t elem)
-{
-    if (need <= *cap)
-        return 0;
-    size_t nc = *cap ? *cap : 64;
-    while (nc < need)
-        nc *= 2;
-    void *nb = realloc(*buf, nc * elem);
-    if (!nb)
-        return -1;
-    *buf = nb;
-    *cap = nc;
-    return 0;
-}
-
-/* The area centroid of a closed loop (relative to its first point). */
-static blend_pt centroid(const blend_pt *p, int n)
-{
-    double a = 0.0, gx = 0.0, gy = 0.0;
-    for (int k = 0; k < n; k++) {
-        double ux = p[k].x - p[0].x, uy = p[k].y - p[0].y;
-        double vx = p[blend_next(k, n)].x - p[0].x, vy = p[blend_next(k, n)].y - p[0].y;
-        double cr = ux * vy - vx * uy;
-        a += cr;
-        gx += (ux + vx) * cr;
-        gy += (uy + vy) * cr;
-    }
-    if (a == 0.0)
-        return p[0];
-    return (blend_pt){p[0].x + gx / (3.0 * a), p[0].y + gy / (3.0 * a)};
-}
 
 /* The band as blend_plan_build takes it: a hole's loops exchanged (the
  * masked loop then is the planner's inner one, round the origin), the
@@ -108,7 +77,7 @@ static blend_channel band_as_channel(const blend_channel *b, int positions)
     if (b->center_auto && b->n >= 3 && b->inner && b->outer) {
         double ai = fabs(blend_loop_area2(b->inner, b->n));
         double ao = fabs(blend_loop_area2(b->outer, b->n));
-        blend_pt g = centroid(ai <= ao ? b->inner : b->outer, b->n);
+        blend_pt g = blend_loop_centroid(ai <= ao ? b->inner : b->outer, b->n);
         c.cx = g.x;
         c.cy = g.y;
     }
@@ -139,6 +108,52 @@ static void reverse_positions(blend_plan *p)
     plan_map(p, rev);
 }
 
+/* Is the loop star-shaped about o, as its standard lines need (each line
+ * from the raster edge toward o crosses it once)? Its points' angles about
+ * o must turn one way, by less than a half turn each, once round in all.
+ * 0 when they do; else the first row k whose edge k..k+1 turns back. */
+static int star_fault(const blend_pt *p, int n, blend_pt o, int *row)
+{
+    double total = 0.0, sense = 0.0;
+    for (int k = 0; k < n; k++) {
+        blend_pt a = p[k], b = p[blend_next(k, n)];
+        double d = atan2((a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x),
+                         (a.x - o.x) * (b.x - o.x) + (a.y - o.y) * (b.y - o.y));
+        if (d == 0.0)
+            continue;
+        if (sense == 0.0)
+            sense = d > 0.0 ? 1.0 : -1.0;
+        if (d * sense < 0.0) {
+            *row = k;
+            return 1;
+        }
+        total += d;
+    }
+    *row = n - 1;
+    return fabs(fabs(total) - 2.0 * 3.14159265358979323846) > 1e-6;
+}
+
+/* Both loops of c star-shaped about the origin plan p used (a band of the
+ * new kinds; the thesis' single band keeps its own rules): DB_OK, or
+ * DB_ERR_INPUT with be, p then emptied. */
+static db_status star_check(const blend_channel *c, blend_plan *p, db_error *be)
+{
+    blend_pt o = {p->cx, p->cy};
+    const blend_pt *loop[2] = {c->inner, c->outer};
+    for (int l = 0; l < 2; l++) {
+        int row;
+        if (!star_fault(loop[l], c->n, o, &row))
+            continue;
+        blend_plan_free(p);
+        return db_fail(be, DB_ERR_INPUT, 0, "boundary",
+                       "the loop is not star-shaped about the band's centre (%.1f, %.1f): "
+                       "a line from the centre crosses it more than once (rows %d and %d); "
+                       "split it into bands that are",
+                       o.x, o.y, row + 1, blend_next(row, c->n) + 1);
+    }
+    return DB_OK;
+}
+
 static db_status band_fail(db_error *err, int b, const db_error *be)
 {
     return db_fail(err, be->status, 0, "", "band %d: %s%s%s", b + 1, be->field,
@@ -151,7 +166,7 @@ static int seg_push(band_rows *r, row_seg s)
 {
     if (s.i1 < s.i0)
         return 0;
-    if (grow((void **)&r->seg, &r->cap_seg, r->nseg + 1, sizeof *r->seg) < 0)
+    if (blend_grow((void **)&r->seg, &r->cap_seg, r->nseg + 1, sizeof *r->seg) < 0)
         return -1;
     r->seg[r->nseg++] = s;
     return 0;
@@ -232,7 +247,7 @@ static int push_run(blend_plan *p, size_t row_first, blend_run u)
         l->x1 = u.x1;
         return 0;
     }
-    if (grow((void **)&p->runs, &p->cap_runs, p->nruns + 1, sizeof *p->runs) < 0)
+    if (blend_grow((void **)&p->runs, &p->cap_runs, p->nruns + 1, sizeof *p->runs) < 0)
         return -1;
     p->runs[p->nruns++] = u;
     return 0;
@@ -264,7 +279,7 @@ static int combine_row(blend_plan *p, band_rows *br, int nb, const level_map *m,
                 return -1;
         } else {
             size_t len = (size_t)(e - x);
-            if (grow((void **)&p->vals, &p->cap_vals, p->nvals + len, 1) < 0)
+            if (blend_grow((void **)&p->vals, &p->cap_vals, p->nvals + len, 1) < 0)
                 return -1;
             for (int32_t i = x; i < e; i++) {
                 for (int b = 0; b < nb; b++) {
@@ -329,7 +344,7 @@ static db_status combine(const blend_channel *band, int nb, band_rows *br, blend
                                   .line0 = 0};
     p->nlines = (size_t)c0->h;
     memset(&p->stats, 0, sizeof p->stats);
-    if (grow((void **)&p->line_start, &p->cap_lines, p->nlines + 1, sizeof(size_t)) < 0)
+    if (blend_grow((void **)&p->line_start, &p->cap_lines, p->nlines + 1, sizeof(size_t)) < 0)
         return db_fail(err, DB_ERR_NOMEM, 0, "plan", "out of memory");
     for (int b = 0; b < nb; b++) {
         stats_add(&p->stats, &br[b].plan.stats);
@@ -381,6 +396,8 @@ db_status blend_plan_bands(const blend_channel *band, int nb, blend_plan *p, db_
          * positions reversed and then through the ramp. */
         blend_channel c = band_as_channel(&band[0], band[0].outside);
         st = blend_plan_build(&c, p, &be);
+        if (st == DB_OK && (band[0].outside || band[0].center_auto))
+            st = star_check(&c, p, &be);
         if (st != DB_OK)
             return band[0].outside || band[0].center_auto ? band_fail(err, 0, &be)
                                                           : db_fail(err, st, 0, be.field,
@@ -400,6 +417,8 @@ db_status blend_plan_bands(const blend_channel *band, int nb, blend_plan *p, db_
         blend_channel c = band_as_channel(&band[b], 1);
         blend_plan_init(&br[b].plan);
         st = blend_plan_build(&c, &br[b].plan, &be);
+        if (st == DB_OK)
+            st = star_check(&c, &br[b].plan, &be);
         if (st != DB_OK) {
             bands_free(br, nb);
             blend_plan_free(p);

@@ -54,7 +54,7 @@ typedef enum {
  * inner is the display side, outer the masked side: with outside = 0 the
  * display lies inside the loops (the thesis' channel), with outside = 1
  * outside them (a hole: the band round an inset, docs/algorithm.md
- * section 10). */
+ * section 11). */
 typedef struct {
     int w, h;               /* raster, 2..BLEND_MAX_DIM */
     double cx, cy;          /* quadrant origin (raster coordinates) */
@@ -215,7 +215,7 @@ void blend_plan_free(blend_plan *p);
  * ramp and method: each band gives a position t_b and a gain g_b =
  * ramp(t_b) / kmax (1 where its display side is, 0 on its masked side), and
  * a pixel's level is round(kmax * prod_b g_b) (docs/algorithm.md section
- * 10). One band that is not a hole plans exactly as blend_plan_build. The
+ * 11). One band that is not a hole plans exactly as blend_plan_build. The
  * plan of several bands has one region, the raster itself (identity
  * transform), its rows the bands' rows combined: a stretch where every
  * band is constant is one constant run. The stats add up the bands'

@@ -10,6 +10,14 @@
 /* Sets err (line 0) and returns -1. */
 int blend_fail(db_error *err, const char *field, const char *msg);
 
+/* Grows *buf (of *cap elements of elem bytes) by doubling to hold need:
+ * 0, or -1 (then *buf and *cap are as they were). */
+int blend_grow(void **buf, size_t *cap, size_t need, size_t elem);
+
+/* The area centroid of a closed loop (relative to its first point, for
+ * precision); its first point if the loop has no area. */
+blend_pt blend_loop_centroid(const blend_pt *p, int n);
+
 /* Checks the ramp parameters against kmax: 0, or -1 with err. */
 int blend_ramp_check(const blend_ramp *r, int kmax, db_error *err);
 

@@ -122,7 +122,7 @@ static int channel_check(const blend_channel *ch, db_error *err)
 
 /* ---- buffers */
 
-static int grow(void **buf, size_t *cap, size_t need, size_t elem)
+int blend_grow(void **buf, size_t *cap, size_t need, size_t elem)
 {
     if (need <= *cap)
         return 0;
@@ -743,7 +743,7 @@ static int line_emit(blend_plan *p, const blend_channel *ch,
             b = !(c > a) ? a : c >= e ? e : (int32_t)c;
         }
         size_t len = (size_t)(b - a);
-        if (grow((void **)&p->vals, &p->cap_vals, p->nvals + len + BLEND_BAND_SLACK, 1) < 0)
+        if (blend_grow((void **)&p->vals, &p->cap_vals, p->nvals + len + BLEND_BAND_SLACK, 1) < 0)
             return -1;
         uint8_t *v = p->vals + p->nvals;
         if (ch->method == BLEND_NORMAL && has_normal_bounds(le)) {
@@ -807,7 +807,7 @@ static int region_plan(blend_plan *p, const blend_channel *ch, region_ctx *r,
 
 /* The area centroid of a closed loop (relative to its first point, for
  * precision); its first point if the loop has no area. */
-static blend_pt loop_centroid(const blend_pt *p, int n)
+blend_pt blend_loop_centroid(const blend_pt *p, int n)
 {
     double a = 0.0, gx = 0.0, gy = 0.0;
     for (int k = 0; k < n; k++) {
@@ -885,7 +885,7 @@ db_status blend_plan_build_with(const blend_channel *ch, blend_plan *p, db_error
      * when even that lies outside (a loop bent round it). */
     int moved = !point_inside(c.inner, c.n, (blend_pt){c.cx, c.cy});
     if (moved) {
-        blend_pt g = loop_centroid(c.inner, c.n);
+        blend_pt g = blend_loop_centroid(c.inner, c.n);
         if (!point_inside(c.inner, c.n, g))
             return db_fail(err, DB_ERR_INPUT, 0, "center",
                            "the quadrant origin (center) must lie inside the inner boundary loop");
@@ -901,8 +901,8 @@ db_status blend_plan_build_with(const blend_channel *ch, blend_plan *p, db_error
     void *scratch = malloc(n * (2 * sizeof(blend_pt) + 2 * sizeof(blend_edge) + 2 * sizeof(int)) +
                            longest * (2 * sizeof(double) + 2 * sizeof(int)));
     if (!scratch ||
-        grow((void **)&p->line_start, &p->cap_lines, p->nlines + 1, sizeof(size_t)) < 0 ||
-        grow((void **)&p->runs, &p->cap_runs, 3 * p->nlines + 1, sizeof(blend_run)) < 0) {
+        blend_grow((void **)&p->line_start, &p->cap_lines, p->nlines + 1, sizeof(size_t)) < 0 ||
+        blend_grow((void **)&p->runs, &p->cap_runs, 3 * p->nlines + 1, sizeof(blend_run)) < 0) {
         free(scratch);
         return plan_out_of_memory(p, err);
     }

@@ -613,6 +613,8 @@ typedef struct {
 #define ROWS4 "boundary 0 10 10 5 5\nboundary 90 20 10 25 5\nboundary 180 20 20 25 25\n" \
               "boundary 270 10 20 5 25\n"
 #define HEAD "domeblend-scene 1\nraster 64 64\n"
+#define HOLE4 "band h display outside center 15 15\nboundary 0 12 12 14 14\n" \
+              "boundary 90 18 12 16 14\nboundary 180 18 18 16 16\nboundary 270 12 18 14 16\n"
 #define RENDER {"render", "FILE", "-o", "OUT"}
 #define T_HEAD "domeblend-trace 1\nboard A 0x300 64 64\n"
 #define REPLAY {"replay", "FILE", "-o", "OUT"}
@@ -665,6 +667,14 @@ static const error_case error_cases[] = {
      "domeblend: FILE:3: channel NAME: 'Dome' is reserved (render writes dome.png)"},
     {"scene", HEAD "channel A\nboundary 0 10 10 5 5\n", MK_TEXT, 0, 0, RENDER, 2,
      "domeblend: FILE:3: channel: 'A' needs at least 4 rows, got 1"},
+    {"scene", HEAD "channel A\n" ROWS4 "band h display sideways\n", MK_TEXT, 0, 0, RENDER, 2,
+     "domeblend: FILE:8: band display: must be inside or outside, got 'sideways'"},
+    {"scene", HEAD "channel A\n" ROWS4 "band h\nboundary 0 12 12 14 14\n", MK_TEXT, 0, 0, RENDER,
+     2, "domeblend: FILE:8: band: 'h' of channel 'A' needs at least 4 rows, got 1"},
+    {"scene", HEAD "channel A\n" ROWS4 HOLE4, MK_TEXT, 0, 0,
+     {"render", "FILE", "-o", "OUT", "--gain", "palette"}, 2,
+     "domeblend: FILE: channel A: --gain palette cannot hold the product of its 2 bands "
+     "(memory would hold one band's position); use --gain memory"},
     {"scene", HEAD "channel A\nboundary 90 10 10 5 5\nboundary 90 20 10 25 5\n", MK_TEXT, 0, 0,
      RENDER, 2, "domeblend: FILE:5: boundary AZ: must increase: 90 is not above 90 (line 4)"},
     {"scene", HEAD "channel A\nboundary 0 10 nan 5 5\n", MK_TEXT, 0, 0, RENDER, 2,

@@ -42,12 +42,17 @@ static const blend_method stab_methods[STAB_NMETHODS] = {BLEND_QUADRANT, BLEND_O
                                                          BLEND_NORMAL};
 
 /* An analytic reference a fixture names: concentric circles, the gain
- * ramp(t) with t = (ro - d) / (ro - ri) at distance d from the centre. */
+ * ramp(t) with t = (ro - d) / (ro - ri) at distance d from the centre; with
+ * "outside" (a hole: display outside) t = (d - ri) / (ro - ri). Several
+ * lines for one channel are its bands: the reference is the product. */
 typedef struct {
     char name[SCENE_NAME_MAX];
     double cx, cy, ri, ro;
     int no_crossing;        /* "no-crossing": no standard line meets the inner circle */
+    int outside;            /* "outside": a hole band */
 } stab_circles;
+
+#define STAB_MAX_REFS (2 * SCENE_MAX_CHANNELS)
 
 /* What a fixture says of itself. */
 typedef struct {
@@ -55,7 +60,7 @@ typedef struct {
     int either;                 /* 1: "# expect: plan-or-refused" (any message) */
     char msg[STAB_MSG];         /* MSG: render_blend's exact message */
     int nref;
-    stab_circles ref[SCENE_MAX_CHANNELS];
+    stab_circles ref[STAB_MAX_REFS];
 } stab_expect;
 
 /* One method's blend of a scene. */
@@ -110,14 +115,17 @@ static void stab_read_expect(const char *path, stab_expect *ex)
                 fail_msg("%s: '# expect:' must say plan, plan-or-refused or refused MSG", path);
             }
         } else if (strncmp(line, "# reference ", 12) == 0) {
-            stab_circles *r = &ex->ref[ex->nref];
+            stab_circles spare, *r = ex->nref < STAB_MAX_REFS ? &ex->ref[ex->nref] : &spare;
             char flag[16] = "";
-            int got = ex->nref == SCENE_MAX_CHANNELS ? 0 :
+            int got = ex->nref == STAB_MAX_REFS ? 0 :
                       sscanf(line + 12, "%15s circles %lf %lf %lf %lf %15s", r->name, &r->cx,
                              &r->cy, &r->ri, &r->ro, flag);
-            if (got < 5 || (got == 6 && strcmp(flag, "no-crossing") != 0))
-                fail_msg("%s: bad '# reference NAME circles CX CY RI RO [no-crossing]' line", path);
-            r->no_crossing = got == 6;
+            if (got < 5 || (got == 6 && strcmp(flag, "no-crossing") != 0 &&
+                            strcmp(flag, "outside") != 0))
+                fail_msg("%s: bad '# reference NAME circles CX CY RI RO "
+                         "[no-crossing|outside]' line", path);
+            r->no_crossing = got == 6 && strcmp(flag, "no-crossing") == 0;
+            r->outside = got == 6 && strcmp(flag, "outside") == 0;
             ex->nref++;
         }
         line = eol ? eol + 1 : NULL;
@@ -143,8 +151,8 @@ static int stab_run_level(const blend_plan *p, const blend_run *r, int32_t xs)
  * written at least once). W*H writes covering W*H pixels: each exactly once.
  * Also: levels in [0, kmax], non-decreasing along each standard line. The
  * direct fill is left in *fill (caller frees). */
-static void stab_check_plan(const blend_plan *p, const blend_channel *ch, const char *what,
-                            uint8_t **fill)
+static void stab_check_plan(const blend_plan *p, const blend_channel *ch, int dir,
+                            const char *what, uint8_t **fill)
 {
     uint64_t total = 0;
     for (int k = 0; k < p->nregions; k++) {
@@ -152,9 +160,12 @@ static void stab_check_plan(const blend_plan *p, const blend_channel *ch, const 
         for (int32_t ys = 0; ys < g->nlines; ys++) {
             size_t L = g->line0 + (size_t)ys;
             /* The origin the planner used (it may have moved it). */
-            int32_t next = 0, end = blend_region_line_end(g, ch->method, ch->w, ch->h, p->cx,
-                                                          p->cy, ys);
-            int last = 0;
+            int32_t next = 0, end = p->nregions == 1 && p->region[0].nlines == p->h &&
+                                            p->region[0].width == p->w
+                                        ? p->w
+                                        : blend_region_line_end(g, ch->method, ch->w, ch->h,
+                                                                p->cx, p->cy, ys);
+            int last = dir < 0 ? p->kmax : 0;
             for (size_t q = p->line_start[L]; q < p->line_start[L + 1]; q++) {
                 const blend_run *r = &p->runs[q];
                 int32_t i0, j0, i1, j1;
@@ -172,7 +183,7 @@ static void stab_check_plan(const blend_plan *p, const blend_channel *ch, const 
                     if (v > p->kmax)
                         fail_msg("%s: region %d line %d xs %d: level %d > kmax %d", what, k, ys,
                                  xs, v, p->kmax);
-                    if (v < last)
+                    if ((dir > 0 && v < last) || (dir < 0 && v > last))
                         fail_msg("%s: region %d line %d xs %d: level %d after %d (not monotone)",
                                  what, k, ys, xs, v, last);
                     last = v;
@@ -204,23 +215,41 @@ static void stab_check_plan(const blend_plan *p, const blend_channel *ch, const 
 }
 
 /* Plans channel c of s with method m, as render_blend does (gain in
- * memory), and checks the plan; returns its direct fill (caller frees). */
+ * memory), and checks the plan; returns its direct fill (caller frees).
+ * The levels of one band rise from its masked side to its display side:
+ * along its standard lines, or (a hole) against them. A channel of several
+ * bands is one region of raster rows, not monotone: each band is then
+ * also planned alone and checked so. */
 static uint8_t *stab_plan_channel(const scene *s, int c, blend_method m, const char *what,
                                   blend_stats *st)
 {
-    blend_pt *pts = malloc(2 * (size_t)s->ch[c].band[0].nrows * sizeof *pts);
+    blend_pt *pts = malloc(2 * (size_t)scene_channel_rows(s, c) * sizeof *pts);
     assert_non_null(pts);
-    blend_channel ch;
-    scene_band_input(s, c, 0, pts, &ch);
-    ch.method = m;
+    blend_channel band[SCENE_MAX_BANDS];
+    int nb = s->ch[c].nbands;
+    blend_pt *at = pts;
+    for (int b = 0; b < nb; b++) {
+        scene_band_input(s, c, b, at, &band[b]);
+        band[b].method = m;
+        at += 2 * band[b].n;
+    }
     blend_plan p;
     db_error err;
     blend_plan_init(&p);
-    if (blend_plan_build(&ch, &p, &err) != 0)
+    if (blend_plan_bands(band, nb, &p, &err) != 0)
         fail_msg("%s: plan refused: %s: %s", what, err.field, err.msg);
     uint8_t *fill;
-    stab_check_plan(&p, &ch, what, &fill);
+    stab_check_plan(&p, &band[0], nb > 1 ? 0 : band[0].outside ? -1 : 1, what, &fill);
     *st = p.stats;
+    for (int b = 0; nb > 1 && b < nb; b++) {
+        char wb[160];
+        uint8_t *one;
+        snprintf(wb, sizeof wb, "%s/band %s", what, s->ch[c].band[b].name);
+        if (blend_plan_bands(&band[b], 1, &p, &err) != 0)
+            fail_msg("%s: plan refused: %s: %s", wb, err.field, err.msg);
+        stab_check_plan(&p, &band[b], band[b].outside ? -1 : 1, wb, &one);
+        free(one);
+    }
     blend_plan_free(&p);
     free(pts);
     return fill;
@@ -252,18 +281,29 @@ static uint8_t *stab_blend(const scene *s, blend_method m, drv_poke_mode poke, c
     return mem;
 }
 
-/* Analytic reference of concentric circles into kref (w*h). */
-static void stab_circle_ref(const scene *s, const stab_circles *rc, float *kref)
+/* The gain (0..1) of the circles rc at pixel (i, j). */
+static double stab_circle_gain(const scene *s, const stab_circles *rc, int i, int j)
+{
+    double d = hypot(i + 0.5 - rc->cx, j + 0.5 - rc->cy), t;
+    if (rc->ro > rc->ri)
+        t = rc->outside ? (d - rc->ri) / (rc->ro - rc->ri) : (rc->ro - d) / (rc->ro - rc->ri);
+    else
+        t = (d < rc->ri) != rc->outside ? 1.0 : 0.0;
+    return blend_ramp_eval(&s->ramp, s->kmax, t) / s->kmax;
+}
+
+/* Analytic reference of channel `name` into kref (w*h): the product of
+ * the gains of its circles among ref[0..nref). */
+static void stab_circle_ref(const scene *s, const stab_circles *ref, int nref, const char *name,
+                            float *kref)
 {
     for (int j = 0; j < s->h; j++)
         for (int i = 0; i < s->w; i++) {
-            double d = hypot(i + 0.5 - rc->cx, j + 0.5 - rc->cy), t;
-            if (rc->ro > rc->ri)
-                t = (rc->ro - d) / (rc->ro - rc->ri);
-            else
-                t = d < rc->ri ? 1.0 : 0.0;
-            kref[(size_t)j * (size_t)s->w + (size_t)i] =
-                (float)blend_ramp_eval(&s->ramp, s->kmax, t);
+            double g = 1.0;
+            for (int r = 0; r < nref; r++)
+                if (strcmp(ref[r].name, name) == 0)
+                    g *= stab_circle_gain(s, &ref[r], i, j);
+            kref[(size_t)j * (size_t)s->w + (size_t)i] = (float)(s->kmax * g);
         }
 }
 
@@ -371,6 +411,10 @@ static void stab_circle_bounds(const scene *s, int c, const stab_circles *rc,
 {
     double ox = s->ch[c].has_center ? s->ch[c].cx : s->w / 2.0;
     double oy = s->ch[c].has_center ? s->ch[c].cy : s->h / 2.0;
+    if (rc->outside) {          /* a hole's quadrants are about its own centre */
+        ox = rc->cx;
+        oy = rc->cy;
+    }
     double q = rc->ri > 0.0 ? (rc->ro - rc->ri) / rc->ri : 0.0;
     double dy = fmax(fabs(rc->cy), fabs(s->h - rc->cy));
     double off = hypot(rc->cx - ox, rc->cy - oy);
@@ -415,12 +459,30 @@ static void stab_run_all(stab_case *k)
     float *kref = malloc(k->npx * sizeof *kref);
     assert_non_null(kref);
     for (int r = 0; r < k->ex.nref; r++) {
+        int first = 1;
+        for (int e = 0; e < r; e++)
+            first &= strcmp(k->ex.ref[e].name, k->ex.ref[r].name) != 0;
+        if (!first)
+            continue;           /* the channel's bands were measured together */
         int c = stab_channel_index(&k->s, k->ex.ref[r].name);
-        stab_circle_ref(&k->s, &k->ex.ref[r], kref);
+        stab_circle_ref(&k->s, k->ex.ref, k->ex.nref, k->ex.ref[r].name, kref);
         for (int m = 0; m < STAB_NMETHODS; m++)
             stab_measure(k, &k->run[m], c, kref, NULL);
-        stab_bound b[STAB_NMETHODS];
-        stab_circle_bounds(&k->s, c, &k->ex.ref[r], b);
+        /* Bands multiply: where two overlap, their errors add. Each band's
+         * bound, summed over the channel's bands. */
+        stab_bound b[STAB_NMETHODS] = {{0, 0}, {0, 0}, {0, 0}};
+        for (int e = r; e < k->ex.nref; e++) {
+            if (strcmp(k->ex.ref[e].name, k->ex.ref[r].name) != 0)
+                continue;
+            stab_bound one[STAB_NMETHODS];
+            stab_circle_bounds(&k->s, c, &k->ex.ref[e], one);
+            for (int m = 0; m < STAB_NMETHODS; m++) {
+                b[m].max_err = b[m].max_err < 0 || one[m].max_err < 0
+                                   ? -1.0 : b[m].max_err + one[m].max_err;
+                b[m].rms_err = b[m].rms_err < 0 || one[m].rms_err < 0
+                                   ? -1.0 : fmax(b[m].rms_err, one[m].rms_err);
+            }
+        }
         for (int m = 0; m < STAB_NMETHODS; m++)
             stab_assert_bound(k, &k->run[m], c, b[m]);
     }
@@ -946,6 +1008,90 @@ static void test_largest_raster_plans_and_fills_directly(void **state)
     scene_free(&s);
 }
 
+/* ---- holes and channels of several bands (docs/stability.md, "Insets") */
+
+/* The level of every method at (i, j) of channel 0 lies in [lo, hi]. */
+static void stab_assert_between(const stab_case *k, int i, int j, int lo, int hi)
+{
+    for (int m = 0; m < STAB_NMETHODS; m++) {
+        int v = stab_level(k, stab_methods[m], 0, i, j);
+        if (v < lo || v > hi)
+            fail_msg("%s/%s: (%d, %d) holds %d, not in [%d, %d]", k->label,
+                     scene_method_name(stab_methods[m]), i, j, v, lo, hi);
+    }
+}
+
+static void test_inset_smaller_than_twice_its_band(void **state)
+{
+    (void)state;
+    stab_case k;
+    stab_fixture("inset-small", &k);
+    stab_assert_level(&k, 0, 150, 110, 0);     /* the hole's centre: masked */
+    stab_assert_level(&k, 0, 150, 130, 255);   /* d = 20.5 > 12: display */
+    stab_assert_between(&k, 157, 110, 100, 200);   /* d = 7.5 of 3..12: mid-band */
+    stab_case_free(&k);
+}
+
+static void test_inset_crossing_a_raster_edge(void **state)
+{
+    (void)state;
+    stab_case k;
+    stab_fixture("inset-edge", &k);
+    stab_assert_level(&k, 0, 128, 0, 0);       /* d = 9.5 < 14 */
+    stab_assert_level(&k, 0, 128, 40, 255);    /* d = 30.5 > 26 */
+    stab_case_free(&k);
+}
+
+static void test_inset_centre_off_the_raster(void **state)
+{
+    (void)state;
+    stab_case k;
+    stab_fixture("inset-centre-off", &k);
+    stab_assert_level(&k, 0, 0, 128, 0);       /* d = 8.5 < 18 */
+    stab_assert_level(&k, 0, 40, 128, 255);    /* d = 48.5 > 34, inside the main loop */
+    stab_case_free(&k);
+}
+
+static void test_inset_tangent_to_the_main_band(void **state)
+{
+    (void)state;
+    stab_case k;
+    stab_fixture("inset-tangent", &k);
+    stab_assert_level(&k, 0, 128, 52, 0);      /* the hole's centre */
+    stab_assert_level(&k, 0, 128, 128, 255);   /* the channel's centre */
+    stab_case_free(&k);
+}
+
+static void test_inset_inside_the_main_band(void **state)
+{
+    (void)state;
+    stab_case k;
+    stab_fixture("inset-in-band", &k);
+    stab_assert_level(&k, 0, 234, 128, 0);     /* the hole's centre */
+    stab_case_free(&k);
+}
+
+static void test_two_insets_three_bands(void **state)
+{
+    (void)state;
+    stab_case k;
+    stab_fixture("inset-two", &k);
+    stab_assert_level(&k, 0, 90, 100, 0);
+    stab_assert_level(&k, 0, 170, 160, 0);
+    stab_assert_level(&k, 0, 128, 128, 255);   /* between them */
+    for (int m = 0; m < STAB_NMETHODS; m++)
+        assert_int_equal(k.run[m].st[0].bands, 3);
+    stab_case_free(&k);
+}
+
+static void test_hole_not_star_shaped_is_refused(void **state)
+{
+    (void)state;
+    stab_case k;
+    stab_fixture("hole-not-star", &k);
+    stab_case_free(&k);
+}
+
 /* Every fixture in the folder has a test above (none silently ignored). */
 static void test_every_fixture_is_exercised(void **state)
 {
@@ -955,7 +1101,8 @@ static void test_every_fixture_is_exercised(void **state)
         "duplicate-collapse", "tangent", "segment-vertical", "segment-horizontal",
         "band-zero", "band-subpixel", "band-wide", "points-outside", "band-misses-quadrant",
         "loop-off-origin", "centre-off-raster", "swapped", "raster-2x2", "raster-3x5",
-        "raster-1023x1025", "raster-16384",
+        "raster-1023x1025", "raster-16384", "inset-small", "inset-edge", "inset-centre-off",
+        "inset-tangent", "inset-in-band", "inset-two", "hole-not-star",
     };
     DIR *d = opendir(STAB_DIR);
     if (!d)
@@ -1007,6 +1154,13 @@ int main(void)
         cmocka_unit_test(test_dome_sub_pixel_band),
         cmocka_unit_test(test_dome_wide_band),
         cmocka_unit_test(test_largest_raster_plans_and_fills_directly),
+        cmocka_unit_test(test_inset_smaller_than_twice_its_band),
+        cmocka_unit_test(test_inset_crossing_a_raster_edge),
+        cmocka_unit_test(test_inset_centre_off_the_raster),
+        cmocka_unit_test(test_inset_tangent_to_the_main_band),
+        cmocka_unit_test(test_inset_inside_the_main_band),
+        cmocka_unit_test(test_two_insets_three_bands),
+        cmocka_unit_test(test_hole_not_star_shaped_is_refused),
         cmocka_unit_test(test_every_fixture_is_exercised),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -204,9 +204,19 @@ db_status render_plan_channel(const scene *s, int c, const render_opts *o, blend
     db_status st = blend_plan_bands(band, nb, p, &be);
     f->plan_us = render_now_us() - t0;
     free(pts);
-    if (st != DB_OK)
+    if (st != DB_OK) {
+        /* The planner numbers a channel's bands ("band 2: ..."); the user
+         * named them. */
+        int b = 0, at = 0;
+        const char *msg = be.msg;
+        if (sscanf(be.msg, "band %d: %n", &b, &at) == 1 && at > 0 && b >= 1 && b <= nb) {
+            msg += at;
+            return db_fail(err, st, 0, NULL, "channel %s: band %s: %s", s->ch[c].name,
+                           s->ch[c].band[b - 1].name, msg);
+        }
         return db_fail(err, st, 0, NULL, "channel %s: %s%s%s", s->ch[c].name, be.field,
-                       be.field[0] ? ": " : "", be.msg);
+                       be.field[0] ? ": " : "", msg);
+    }
     f->plan = p->stats;
     f->cx = p->cx;
     f->cy = p->cy;
