@@ -25,8 +25,11 @@ typedef enum {
     BLEND_RAMP_LINEAR = 0,  /* K = Kmax t (thesis eq. (3)) */
     BLEND_RAMP_OFFSET,      /* thesis Figure 20, K0 at mid-band */
     BLEND_RAMP_POWER,       /* Bourke-style f(t), then ^(1/gamma) */
-    BLEND_RAMP_SMOOTH       /* smoothstep in light, then ^(1/gamma) */
+    BLEND_RAMP_SMOOTH,      /* smoothstep in light, then ^(1/gamma) */
+    BLEND_RAMP_LUT          /* a free curve: lut[k] at t = k / 255, linear between */
 } blend_ramp_kind;
+
+#define BLEND_RAMP_LUT_N 256
 
 typedef struct {
     blend_ramp_kind kind;
@@ -34,10 +37,12 @@ typedef struct {
     double p;       /* POWER: exponent P */
     double gamma;   /* POWER, SMOOTH: gamma G (> 0) */
     double a;       /* POWER: A, default 0.5 */
+    double lut[BLEND_RAMP_LUT_N];   /* LUT: the gain (0..1 of kmax) at t = k / 255,
+                                     * non-decreasing from 0 to 1 */
 } blend_ramp;
 
 /* The linear ramp. */
-#define BLEND_RAMP_DEFAULT ((blend_ramp){BLEND_RAMP_LINEAR, 160.0, 1.0, 1.0, 0.5})
+#define BLEND_RAMP_DEFAULT ((blend_ramp){BLEND_RAMP_LINEAR, 160.0, 1.0, 1.0, 0.5, {0}})
 
 /* Gain for position t (clamped to [0,1]) in [0, kmax], real-valued. */
 double blend_ramp_eval(const blend_ramp *r, int kmax, double t);

@@ -30,6 +30,13 @@ static double ramp_shape(const blend_ramp *r, int kmax, double t)
         double s = t * t * (3.0 - 2.0 * t);
         return pow(s, 1.0 / r->gamma);
     }
+    case BLEND_RAMP_LUT: {
+        double x = t * (BLEND_RAMP_LUT_N - 1), k = floor(x);
+        int i = (int)k;
+        if (i >= BLEND_RAMP_LUT_N - 1)
+            return r->lut[BLEND_RAMP_LUT_N - 1];
+        return r->lut[i] + (x - k) * (r->lut[i + 1] - r->lut[i]);
+    }
     case BLEND_RAMP_LINEAR:
     default:
         return t;       /* thesis eq. (3): K = Kmax * D */
@@ -85,6 +92,13 @@ int blend_ramp_check(const blend_ramp *r, int kmax, db_error *err)
         return ramp_check_gamma(r, err);
     case BLEND_RAMP_SMOOTH:
         return ramp_check_gamma(r, err);
+    case BLEND_RAMP_LUT:
+        if (r->lut[0] != 0.0 || r->lut[BLEND_RAMP_LUT_N - 1] != 1.0)
+            return blend_fail(err, "ramp", "lut must run from 0 to 1");
+        for (int k = 1; k < BLEND_RAMP_LUT_N; k++)
+            if (!(r->lut[k] >= r->lut[k - 1]) || !(r->lut[k] <= 1.0))
+                return blend_fail(err, "ramp", "lut must not decrease");
+        return 0;
     default:
         return blend_fail(err, "ramp", "unknown ramp kind");
     }

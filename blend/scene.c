@@ -40,7 +40,7 @@
 /* ---- parser state */
 
 enum {
-    ST_HEADER, ST_RASTER, ST_KMAX, ST_RAMP, ST_METHOD,
+    ST_HEADER, ST_RASTER, ST_KMAX, ST_RAMP, ST_LUT, ST_METHOD,
     ST_CHANNEL, ST_CENTER, ST_BAND, ST_INDICATOR, ST_BOUNDARY,
     ST_COUNT
 };
@@ -305,10 +305,38 @@ static int st_ramp(parser *p)
             n = 4;
         }
         break;
+    case BLEND_RAMP_LUT:
+        break;      /* the levels follow in lut rows */
     }
     if (no_more(p, n) != 0)
         return -1;
+    if (p->s->lut_n > 0)
+        return fail(p, "ramp", NULL, "must come before its lut rows");
     p->s->ramp = r;
+    return 0;
+}
+
+/* lut V...: the next levels of a `ramp lut`, each the gain at t = k / 255
+ * as a fraction of kmax, non-decreasing (docs/scene-format.md, "lut"). */
+static int st_lut(parser *p)
+{
+    scene *s = p->s;
+    if (!p->seen[ST_RAMP] || s->ramp.kind != BLEND_RAMP_LUT)
+        return fail(p, "lut", NULL, "belongs after 'ramp lut'");
+    if (p->nf < 2)
+        return fail(p, "lut", "V", "missing");
+    static const num_range unit = {0.0, 1.0, 0, 0};
+    for (int i = 1; i < p->nf; i++) {
+        double v;
+        if (s->lut_n == BLEND_RAMP_LUT_N)
+            return fail(p, "lut", NULL, "more than %d levels", BLEND_RAMP_LUT_N);
+        if (get_real(p, i, "V", &unit, &v) != 0)
+            return -1;
+        if (s->lut_n > 0 && v < s->ramp.lut[s->lut_n - 1])
+            return fail(p, "lut", "V", "must not decrease: %g after %g", v,
+                        s->ramp.lut[s->lut_n - 1]);
+        s->ramp.lut[s->lut_n++] = v;
+    }
     return 0;
 }
 
@@ -641,6 +669,7 @@ static const struct {
     [ST_RASTER] = {"raster", st_raster, IN_SCENE, ONCE},
     [ST_KMAX] = {"kmax", st_kmax, IN_SCENE, ONCE},
     [ST_RAMP] = {"ramp", st_ramp, IN_SCENE, ONCE},
+    [ST_LUT] = {"lut", st_lut, IN_SCENE, MANY},
     [ST_METHOD] = {"method", st_method, IN_SCENE, ONCE},
     [ST_CHANNEL] = {"channel", st_channel, IN_SCENE, MANY},
     [ST_CENTER] = {"center", st_center, IN_CHANNEL, ONCE},
@@ -747,6 +776,16 @@ static int finish(parser *p, int eof_line)
         return fail(p, "channel", NULL, "no channel");
     if (close_channel(p, s->nch - 1) != 0)
         return -1;
+    if (s->ramp.kind == BLEND_RAMP_LUT &&
+        (s->lut_n != BLEND_RAMP_LUT_N || s->ramp.lut[0] != 0.0 ||
+         s->ramp.lut[BLEND_RAMP_LUT_N - 1] != 1.0)) {
+        p->line = p->seen[ST_RAMP];
+        if (s->lut_n != BLEND_RAMP_LUT_N)
+            return fail(p, "ramp", "lut", "needs %d levels in the lut rows after it, got %d",
+                        BLEND_RAMP_LUT_N, s->lut_n);
+        return fail(p, "ramp", "lut", "must run from 0 to 1, got %g to %g", s->ramp.lut[0],
+                    s->ramp.lut[BLEND_RAMP_LUT_N - 1]);
+    }
     if (s->ramp.kind == BLEND_RAMP_OFFSET && s->ramp.k0 > s->kmax) {
         p->line = p->seen[ST_RAMP];
         return fail(p, "ramp", "K0", "must be 0..kmax (%d), got %g", s->kmax, s->ramp.k0);
@@ -915,6 +954,7 @@ const char *const scene_ramp_names[] = {
     [BLEND_RAMP_OFFSET] = "offset",
     [BLEND_RAMP_POWER] = "power",
     [BLEND_RAMP_SMOOTH] = "smooth",
+    [BLEND_RAMP_LUT] = "lut",
     NULL,
 };
 

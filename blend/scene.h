@@ -58,6 +58,7 @@ typedef struct {
     int w, h;
     int kmax;               /* default 255 */
     blend_ramp ramp;        /* default linear */
+    int lut_n;              /* ramp lut: levels given so far by lut rows */
     blend_method method;    /* default quadrant */
     int nch;
     scene_channel ch[SCENE_MAX_CHANNELS];

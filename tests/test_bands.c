@@ -87,7 +87,7 @@ static void test_one_band_plans_as_the_thesis_planner(void **state)
     for (int m = 0; m < 3; m++) {
         test_band b;
         band_init(&b, 90, 80, 50, 62, 0, methods[m]);
-        b.ch.ramp = (blend_ramp){BLEND_RAMP_OFFSET, 160.0, 1.0, 1.0, 0.5};
+        b.ch.ramp = (blend_ramp){BLEND_RAMP_OFFSET, 160.0, 1.0, 1.0, 0.5, {0}};
         blend_plan p, q;
         blend_plan_init(&p);
         blend_plan_init(&q);
@@ -153,8 +153,8 @@ static void test_band_off_the_raster_changes_nothing(void **state)
 static void test_levels_are_the_product_of_the_gains(void **state)
 {
     (void)state;
-    blend_ramp ramps[2] = {{BLEND_RAMP_OFFSET, 150.0, 1.0, 1.0, 0.5},
-                           {BLEND_RAMP_SMOOTH, 160.0, 1.0, 2.2, 0.5}};
+    blend_ramp ramps[2] = {{BLEND_RAMP_OFFSET, 150.0, 1.0, 1.0, 0.5, {0}},
+                           {BLEND_RAMP_SMOOTH, 160.0, 1.0, 2.2, 0.5, {0}}};
     for (int m = 0; m < 3; m++)
         for (int r = 0; r < 2; r++) {
             test_band bd[3];

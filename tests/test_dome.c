@@ -423,7 +423,7 @@ static void perfect_smooth_blend_stays_under_half_a_percent(void **state)
     /* The same dome with a smoothstep ramp: no kink at the band edges, so
      * only level rounding (0.2 % per channel) and curvature remain.
      * Measured 0.42 %. */
-    seam_fixture_init_ramp(&f, 1024, (blend_ramp){BLEND_RAMP_SMOOTH, 160.0, 1.0, 1.0, 0.5});
+    seam_fixture_init_ramp(&f, 1024, (blend_ramp){BLEND_RAMP_SMOOTH, 160.0, 1.0, 1.0, 0.5, {0}});
     double dev = -1;
     db_error err = {0};
     assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev, NULL, NULL, &err), 0);

@@ -321,7 +321,7 @@ static void test_a_missing_value_names_what_it_needs(void **state)
     EXPECT_USAGE_ERROR("domeblend: render: --method needs quadrant|octant|normal\n", "render", "s",
                        "--method");
     EXPECT_USAGE_ERROR("domeblend: bench: --raster needs N\n", "bench", "--raster");
-    EXPECT_USAGE_ERROR("domeblend: bench: --ramp needs linear|offset|power|smooth\n", "bench",
+    EXPECT_USAGE_ERROR("domeblend: bench: --ramp needs linear|offset|power|smooth|lut\n", "bench",
                        "--ramp");
     EXPECT_USAGE_ERROR("domeblend: report: -o needs DIR\n", "report", "-o");
     EXPECT_USAGE_ERROR("domeblend: report: --rasters needs N,N,...\n", "report", "--rasters");

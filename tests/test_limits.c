@@ -654,7 +654,7 @@ static const error_case error_cases[] = {
     {"scene", HEAD "kmax 0\n", MK_TEXT, 0, 0, RENDER, 2,
      "domeblend: FILE:3: kmax K: must be 1..255, got 0"},
     {"scene", HEAD "ramp cubic\n", MK_TEXT, 0, 0, RENDER, 2,
-     "domeblend: FILE:3: ramp: unknown ramp 'cubic' (linear, offset, power, smooth)"},
+     "domeblend: FILE:3: ramp: unknown ramp 'cubic' (linear, offset, power, smooth, lut)"},
     {"scene",
      HEAD "channel A\n" ROWS4 "channel B\n" ROWS4 "channel C\n" ROWS4 "channel D\n" ROWS4
           "channel E\n" ROWS4,

@@ -57,13 +57,13 @@ static void test_method_and_ramp_names_round_trip(void **state)
     }
     assert_null(scene_method_names[3]);
     static const blend_ramp_kind ramps[] = {BLEND_RAMP_LINEAR, BLEND_RAMP_OFFSET, BLEND_RAMP_POWER,
-                                            BLEND_RAMP_SMOOTH};
-    for (size_t i = 0; i < 4; i++) {
+                                            BLEND_RAMP_SMOOTH, BLEND_RAMP_LUT};
+    for (size_t i = 0; i < 5; i++) {
         blend_ramp_kind k = BLEND_RAMP_LINEAR;
         assert_int_equal(scene_ramp_from_name(scene_ramp_name(ramps[i]), &k), 0);
         assert_int_equal(k, ramps[i]);
     }
-    assert_null(scene_ramp_names[4]);
+    assert_null(scene_ramp_names[5]);
     blend_method m = BLEND_OCTANT;
     assert_int_equal(scene_method_from_name("hexant", &m), -1);
     assert_int_equal(m, BLEND_OCTANT);  /* untouched */
@@ -111,7 +111,7 @@ static void test_scene_messages_list_the_table(void **state)
     assert_string_equal(err.msg, "unknown method 'hexant' (quadrant, octant, normal)");
     static const char ramp[] = "domeblend-scene 1\nraster 64 64\nramp cubic\n";
     assert_int_not_equal(scene_parse(ramp, strlen(ramp), &s, &err), 0);
-    assert_string_equal(err.msg, "unknown ramp 'cubic' (linear, offset, power, smooth)");
+    assert_string_equal(err.msg, "unknown ramp 'cubic' (linear, offset, power, smooth, lut)");
 }
 
 int main(void)

@@ -21,10 +21,10 @@
 #include "sim/rig/render.h"
 
 static const blend_ramp ramps[] = {
-    {BLEND_RAMP_LINEAR, 160, 1, 1, 0.5},
-    {BLEND_RAMP_OFFSET, 160, 1, 1, 0.5},
-    {BLEND_RAMP_POWER, 160, 2, 2.2, 0.5},
-    {BLEND_RAMP_SMOOTH, 160, 1, 2.2, 0.5},
+    {BLEND_RAMP_LINEAR, 160, 1, 1, 0.5, {0}},
+    {BLEND_RAMP_OFFSET, 160, 1, 1, 0.5, {0}},
+    {BLEND_RAMP_POWER, 160, 2, 2.2, 0.5, {0}},
+    {BLEND_RAMP_SMOOTH, 160, 1, 2.2, 0.5, {0}},
 };
 
 static void gen_scene(int raster, const double drift[3], scene *s)

@@ -468,7 +468,7 @@ static void test_offset_ramp_reaches_k0_mid_band(void **state)
     (void)state;
     circles c;
     make_circles(&c, BLEND_NORMAL);
-    c.ch.ramp = (blend_ramp){BLEND_RAMP_OFFSET, 160, 1, 1, 0.5};
+    c.ch.ramp = (blend_ramp){BLEND_RAMP_OFFSET, 160, 1, 1, 0.5, {0}};
     blend_plan p;
     blend_plan_init(&p);
     uint8_t *vm = bt_render(&c.ch, &p);
@@ -487,9 +487,9 @@ static void test_nonlinear_ramp_levels_follow_the_ramp(void **state)
     /* On the normal method (t = radial position) each pixel must be the
      * ramp of its radial t, once t is quantised to 8 bits (docs: Levels). */
     circles c;
-    blend_ramp rs[] = {{BLEND_RAMP_POWER, 0, 2.0, 2.2, 0.5},
-                       {BLEND_RAMP_SMOOTH, 0, 1, 1.8, 0.5},
-                       {BLEND_RAMP_OFFSET, 160, 1, 1, 0.5}};
+    blend_ramp rs[] = {{BLEND_RAMP_POWER, 0, 2.0, 2.2, 0.5, {0}},
+                       {BLEND_RAMP_SMOOTH, 0, 1, 1.8, 0.5, {0}},
+                       {BLEND_RAMP_OFFSET, 160, 1, 1, 0.5, {0}}};
     for (int k = 0; k < 3; k++) {
         make_circles(&c, BLEND_NORMAL);
         c.ch.ramp = rs[k];
@@ -519,8 +519,8 @@ static void test_any_ramp_equals_linear_plan_through_ramp_palette(void **state)
     (void)state;
     /* memory holds q = round(255 t) with the linear ramp at kmax 255; a
      * plan with ramp R must hold level(R, q / 255) at every pixel */
-    blend_ramp rs[] = {{BLEND_RAMP_POWER, 0, 3.0, 2.2, 0.4},
-                       {BLEND_RAMP_OFFSET, 160, 1, 1, 0.5}};
+    blend_ramp rs[] = {{BLEND_RAMP_POWER, 0, 3.0, 2.2, 0.4, {0}},
+                       {BLEND_RAMP_OFFSET, 160, 1, 1, 0.5, {0}}};
     for (int m = 0; m < 3; m++) {
         circles c;
         blend_plan p;

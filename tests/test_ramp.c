@@ -6,11 +6,16 @@
 #include <cmocka.h>
 #include <math.h>
 
-#include "blend/blend.h"
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "blend/internal.h"
+#include "blend/scene.h"
 
 static blend_ramp ramp(blend_ramp_kind k, double k0, double p, double g, double a)
 {
-    return (blend_ramp){k, k0, p, g, a};
+    return (blend_ramp){k, k0, p, g, a, {0}};
 }
 
 static void test_linear_ramp_is_kmax_times_t(void **state)
@@ -106,10 +111,87 @@ static void test_every_ramp_is_monotone_and_bounded(void **state)
     }
 }
 
+/* A scene with `ramp lut` and its lut rows (16 per row), levels v(k). */
+static char *lut_scene(double (*v)(int), int count)
+{
+    size_t cap = 16384, n = 0;
+    char *t = malloc(cap);
+    assert_non_null(t);
+    n += (size_t)snprintf(t + n, cap - n, "domeblend-scene 1\nraster 64 64\nramp lut\n");
+    for (int k = 0; k < count; k++)
+        n += (size_t)snprintf(t + n, cap - n, "%s%.6f%s", k % 16 ? " " : "lut ", v(k),
+                              k % 16 == 15 || k == count - 1 ? "\n" : "");
+    snprintf(t + n, cap - n, "channel A\nboundary 0 10 10 5 5\nboundary 90 20 10 25 5\n"
+                             "boundary 180 20 20 25 25\nboundary 270 10 20 5 25\n");
+    return t;
+}
+
+static double lut_square(int k)
+{
+    return (k / 255.0) * (k / 255.0);
+}
+
+static double lut_bad_end(int k)
+{
+    return k / 300.0;
+}
+
+static void test_lut_ramp_parses_and_interpolates(void **state)
+{
+    (void)state;
+    char *t = lut_scene(lut_square, 256);
+    scene s;
+    db_error err;
+    assert_int_equal(scene_parse(t, strlen(t), &s, &err), DB_OK);
+    assert_int_equal(s.ramp.kind, BLEND_RAMP_LUT);
+    assert_true(blend_ramp_check(&s.ramp, 255, NULL) == 0);
+    /* At the knots the table; between them linear in t. */
+    assert_true(fabs(blend_ramp_eval(&s.ramp, 255, 100 / 255.0) - 255 * lut_square(100)) < 1e-3);
+    double mid = 0.5 * (lut_square(100) + lut_square(101));
+    assert_true(fabs(blend_ramp_eval(&s.ramp, 255, 100.5 / 255.0) - 255 * mid) < 1e-3);
+    assert_int_equal(blend_ramp_level(&s.ramp, 255, 1.0), 255);
+    assert_int_equal(blend_ramp_level(&s.ramp, 255, 0.0), 0);
+    scene_free(&s);
+    free(t);
+}
+
+static void test_lut_ramp_refusals(void **state)
+{
+    (void)state;
+    scene s;
+    db_error err;
+    char *t = lut_scene(lut_square, 255);
+    assert_int_equal(scene_parse(t, strlen(t), &s, &err), DB_ERR_INPUT);
+    assert_int_equal(err.line, 3);
+    assert_string_equal(err.msg, "needs 256 levels in the lut rows after it, got 255");
+    free(t);
+    t = lut_scene(lut_bad_end, 256);
+    assert_int_equal(scene_parse(t, strlen(t), &s, &err), DB_ERR_INPUT);
+    assert_string_equal(err.msg, "must run from 0 to 1, got 0 to 0.85");
+    free(t);
+    static const char *const bad[][2] = {
+        {"domeblend-scene 1\nraster 64 64\nlut 0 1\n", "belongs after 'ramp lut'"},
+        {"domeblend-scene 1\nraster 64 64\nramp lut\nlut 0 0.5 0.4\n",
+         "must not decrease: 0.4 after 0.5"},
+        {"domeblend-scene 1\nraster 64 64\nramp lut\nlut 0 1.5\n",
+         "must be in [0, 1], got 1.5"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        assert_int_equal(scene_parse(bad[i][0], strlen(bad[i][0]), &s, &err), DB_ERR_INPUT);
+        assert_string_equal(err.msg, bad[i][1]);
+    }
+    blend_ramp r = BLEND_RAMP_DEFAULT;
+    r.kind = BLEND_RAMP_LUT;
+    assert_int_equal(blend_ramp_check(&r, 255, &err), -1);     /* all zero: never 1 */
+    assert_string_equal(err.msg, "lut must run from 0 to 1");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_linear_ramp_is_kmax_times_t),
+        cmocka_unit_test(test_lut_ramp_parses_and_interpolates),
+        cmocka_unit_test(test_lut_ramp_refusals),
         cmocka_unit_test(test_ramp_clamps_t_outside_band_and_nan),
         cmocka_unit_test(test_offset_ramp_passes_k0_at_mid_band),
         cmocka_unit_test(test_power_ramp_halves_add_to_one_with_a_half),

@@ -66,6 +66,10 @@ static void set_ramp(scene *s, blend_ramp_kind k)
     case BLEND_RAMP_OFFSET: r.k0 = 160; break;
     case BLEND_RAMP_POWER: r.p = 2; r.gamma = 2.2; break;
     case BLEND_RAMP_SMOOTH: r.gamma = 2.2; break;
+    case BLEND_RAMP_LUT:
+        for (int q = 0; q < BLEND_RAMP_LUT_N; q++)
+            r.lut[q] = q / (BLEND_RAMP_LUT_N - 1.0);     /* the linear ramp as a table */
+        break;
     }
     s->ramp = r;
 }
