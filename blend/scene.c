@@ -725,11 +725,12 @@ static int statement(parser *p)
         return 0;
     }
     const scene_ext *e = &p->ext[ext];
+    int in_ch = e->in_channel == SCENE_EXT_EITHER ? p->s->nch > 0 : e->in_channel;
     for (int c = 0; c <= SCENE_MAX_CHANNELS; c++)
         slots[c] = p->ext_seen[c][ext];
-    if (place(p, kw, e->in_channel, e->once, &seen, slots) != 0 || e->parse(p->ext_ctx, p) != 0)
+    if (place(p, kw, in_ch, e->once, &seen, slots) != 0 || e->parse(p->ext_ctx, p) != 0)
         return -1;
-    p->ext_seen[e->in_channel ? p->s->nch - 1 : SCENE_MAX_CHANNELS][ext] = p->line;
+    p->ext_seen[in_ch ? p->s->nch - 1 : SCENE_MAX_CHANNELS][ext] = p->line;
     return 0;
 }
 

@@ -15,7 +15,7 @@
 #define SCENE_MAX_ROWS     4096 /* boundary rows per band */
 #define SCENE_MAX_BANDS    BLEND_MAX_BANDS /* bands per channel */
 #define SCENE_MAX_EXT      8    /* statements of other layers per parse */
-#define SCENE_STMT_MAX_FIELDS 32 /* fields of one statement, keyword included */
+#define SCENE_STMT_MAX_FIELDS 72 /* fields of one statement, keyword included */
 #define SCENE_QUOTE_MAX    32   /* bytes of a bad token quoted in a message */
 
 /* One row: both boundary points of one azimuth. */
@@ -81,9 +81,13 @@ db_status scene_parse(const char *text, size_t len, scene *s, db_error *err);
  * ("FILE:LINE: projector fov: must be in [1, 360], got 0.5"). */
 typedef struct scene_stmt scene_stmt;   /* the statement being parsed */
 
+#define SCENE_EXT_EITHER 2
+
 typedef struct {
     const char *kw;         /* the keyword */
-    int in_channel;         /* 1: inside a channel block; 0: scene level */
+    int in_channel;         /* 1: inside a channel block; 0: scene level;
+                             * SCENE_EXT_EITHER: scene level before the
+                             * first channel, the channel's after it */
     int once;               /* 1: at most once in its scope */
     /* Parses the statement: 0, or -1 after scene_stmt_fail (or a helper
      * below that failed). ctx is scene_parse_ext's. */

@@ -447,7 +447,11 @@ static void channel_zeroed_in_band_breaks_the_seam(void **state)
     seam_fixture_free(&f);
 }
 
-static void black_level_raises_the_reference(void **state)
+/* Two black levels add up in the band: against what one channel shows,
+ * response(V), the band is brighter by the other channel's black, B /
+ * (B + (1 - B) V) with gamma 1 whatever the ramp (the gains sum to one):
+ * the floor no multiplier can remove (docs/dome-model.md, "Seam deviation"). */
+static void black_level_is_a_seam_at_every_level(void **state)
 {
     (void)state;
     seam_fixture f;
@@ -455,16 +459,23 @@ static void black_level_raises_the_reference(void **state)
     double dev0, dev1;
     db_error err = {0};
     assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev0, NULL, NULL, &err), 0);
-    /* With black 0.02 the band holds two covering channels: L_ref is 1.02
-     * and the linear ramp still sums to it, deviation stays small. */
-    f.o.resp_black = 0.02;
-    assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev1, NULL, NULL, &err), 0);
-    assert_true(dev1 < dev0 + 0.2);
+    f.o.resp.black = 0.02;
+    static const double levels[] = {1.0, 0.5, 0.25, 0.05};
+    for (size_t k = 0; k < sizeof levels / sizeof levels[0]; k++) {
+        double v = levels[k], floor_pct = 100.0 * 0.02 / (0.02 + 0.98 * v);
+        assert_int_equal(dome_seam_level(&f.s, &f.o, f.in, v, &dev1, NULL, NULL, &err), 0);
+        print_message("level %.2f: seam %.3f %%, floor %.3f %%\n", v, dev1, floor_pct);
+        assert_true(fabs(dev1 - floor_pct) <= dev0 + 0.1);
+    }
     /* A gamma of 2.2 on a linear ramp darkens mid-band: about -50 %. */
-    f.o.resp_black = 0.0;
-    f.o.resp_gamma = 2.2;
+    f.o.resp.black = 0.0;
+    f.o.resp.gamma = 2.2;
     assert_int_equal(dome_seam(&f.s, &f.o, f.in, &dev1, NULL, NULL, &err), 0);
     assert_true(dev1 > 40.0 && dev1 < 60.0);
+    /* No video level, no light: refused. */
+    assert_int_equal(dome_seam_level(&f.s, &f.o, f.in, 0.0, &dev1, NULL, NULL, &err),
+                     DB_ERR_INPUT);
+    assert_string_equal(err.msg, "level 0 is not a video level in (0, 1]");
     seam_fixture_free(&f);
 }
 
@@ -744,7 +755,7 @@ int main(void)
         cmocka_unit_test(perfect_blend_has_small_seam_deviation),
         cmocka_unit_test(perfect_smooth_blend_stays_under_half_a_percent),
         cmocka_unit_test(channel_zeroed_in_band_breaks_the_seam),
-        cmocka_unit_test(black_level_raises_the_reference),
+        cmocka_unit_test(black_level_is_a_seam_at_every_level),
         cmocka_unit_test(seam_needs_two_projector_channels),
         cmocka_unit_test(seam_figures_are_written),
         cmocka_unit_test(pattern_matches_across_the_seam),

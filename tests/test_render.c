@@ -695,7 +695,7 @@ static void test_bench_prints_its_figures(void **state)
     cli_result_free(&r);
     CLI_RUN(&r, "bench", "--ramp", "cubic");
     expect_status(&r, 2);
-    cli_check_contains(r.err, "--ramp: 'cubic' is not linear, offset, power or smooth");
+    cli_check_contains(r.err, "--ramp: 'cubic' is not linear, offset, power, smooth or lut");
     cli_result_free(&r);
 }
 

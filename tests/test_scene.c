@@ -100,8 +100,8 @@ static void test_full_scene_parses_every_statement(void **state)
     assert_near(s.ramp.gamma, 2.2);
     assert_near(s.ramp.a, 0.4);
     assert_int_equal(s.method, BLEND_OCTANT);
-    assert_near(optics.resp_gamma, 2.4);
-    assert_near(optics.resp_black, 0.02);
+    assert_near(optics.resp.gamma, 2.4);
+    assert_near(optics.resp.black, 0.02);
     assert_int_equal(s.nch, 2);
 
     const scene_channel *a = &s.ch[0];
@@ -186,8 +186,8 @@ static void test_optional_statements_default(void **state)
     assert_int_equal(s.kmax, 255);
     assert_int_equal(s.ramp.kind, BLEND_RAMP_LINEAR);
     assert_int_equal(s.method, BLEND_QUADRANT);
-    assert_near(optics.resp_gamma, 1);
-    assert_near(optics.resp_black, 0);
+    assert_near(optics.resp.gamma, 1);
+    assert_near(optics.resp.black, 0);
     assert_int_equal(s.nch, 1);
     assert_int_equal(s.ch[0].port, -1);
     assert_int_equal(scene_channel_port(&s, 0), 0x300);
@@ -442,8 +442,9 @@ static const bad_case BAD_CASES[] = {
     /* lexical */
     BAD("domeblend-scene 1\nraster 64\0 48\n", 2, "", "NUL byte"),
     BAD(HDR CH "# a comment with a NUL \0 in it\n", 8, "", "NUL byte"),
-    BAD(HDR CH "boundary 300 1 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 "
-        "25 26 27 28 29 30\n", 8, "", "more than 32 fields"),
+    BAD(HDR CH "boundary 300 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 "
+        "26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 "
+        "55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71\n", 8, "", "more than 72 fields"),
 };
 
 static void test_bad_scenes_report_line_and_field(void **state)

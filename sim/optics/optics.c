@@ -17,26 +17,80 @@ static const scene_range RANGE_EL = {-90.0, 90.0, 0, 0};
 static const scene_range RANGE_ANGLE = {-360.0, 360.0, 0, 0};
 static const scene_range RANGE_BAND = {0.0, 90.0, 1, 1};
 
-/* response gamma G [black B] */
+/* response table V1 L1 V2 L2 ...: a measured curve, V from 0 strictly up
+ * to 1, L non-decreasing (docs/scene-format.md, "response"). */
+static int response_table(scene_stmt *st, dome_response *r)
+{
+    static const scene_range unit = {0.0, 1.0, 0, 0}, light = {0.0, 1e6, 0, 0};
+    int nf = scene_stmt_nfields(st), nv = nf - 2;
+    if (nv < 4 || nv % 2)
+        return scene_stmt_fail(st, "table", "needs pairs V L, at least 2, got %d value%s", nv,
+                               nv == 1 ? "" : "s");
+    if (nv / 2 > DOME_RESPONSE_MAX)
+        return scene_stmt_fail(st, "table", "more than %d points", DOME_RESPONSE_MAX);
+    r->table = 1;
+    r->n = nv / 2;
+    for (int k = 0; k < r->n; k++) {
+        if (scene_stmt_real(st, 2 + 2 * k, "V", &unit, &r->v[k]) != 0 ||
+            scene_stmt_real(st, 3 + 2 * k, "L", &light, &r->l[k]) != 0)
+            return -1;
+        if (k > 0 && !(r->v[k] > r->v[k - 1]))
+            return scene_stmt_fail(st, "V", "must increase: %g is not above %g", r->v[k],
+                                   r->v[k - 1]);
+        if (k > 0 && r->l[k] < r->l[k - 1])
+            return scene_stmt_fail(st, "L", "must not decrease: %g after %g", r->l[k],
+                                   r->l[k - 1]);
+    }
+    if (r->v[0] != 0.0 || r->v[r->n - 1] != 1.0)
+        return scene_stmt_fail(st, "V", "must run from 0 to 1, got %g to %g", r->v[0],
+                               r->v[r->n - 1]);
+    if (!(r->l[r->n - 1] > 0.0))
+        return scene_stmt_fail(st, "L", "full video must give some light, got %g",
+                               r->l[r->n - 1]);
+    return 0;
+}
+
+/* response gamma G [black B] | response table V1 L1 ...: the scene's
+ * before the first channel, a channel's own inside its block. */
 static int st_response(void *ctx, scene_stmt *st)
 {
     dome_optics *o = ctx;
+    int c = scene_stmt_channel(st);
+    dome_response r = DOME_RESPONSE_LINEAR;
     const char *g = scene_stmt_field(st, 1, "gamma");
     if (!g)
         return -1;
-    if (strcmp(g, "gamma") != 0)
-        return scene_stmt_fail(st, "gamma", "expected 'gamma G'");
-    if (scene_stmt_real(st, 2, "G", &RANGE_GAMMA, &o->resp_gamma) != 0)
-        return -1;
-    int n = 3;
-    if (scene_stmt_nfields(st) > 3) {
-        if (strcmp(scene_stmt_field(st, 3, "black"), "black") != 0)
-            return scene_stmt_no_more(st, 3);
-        if (scene_stmt_real(st, 4, "B", &RANGE_BLACK, &o->resp_black) != 0)
+    if (strcmp(g, "table") == 0) {
+        if (response_table(st, &r) != 0)
             return -1;
-        n = 5;
+    } else {
+        if (strcmp(g, "gamma") != 0)
+            return scene_stmt_fail(st, "gamma", "expected 'gamma G' or 'table V L ...'");
+        if (scene_stmt_real(st, 2, "G", &RANGE_GAMMA, &r.gamma) != 0)
+            return -1;
+        int n = 3;
+        if (scene_stmt_nfields(st) > 3) {
+            if (strcmp(scene_stmt_field(st, 3, "black"), "black") != 0)
+                return scene_stmt_no_more(st, 3);
+            if (scene_stmt_real(st, 4, "B", &RANGE_BLACK, &r.black) != 0)
+                return -1;
+            n = 5;
+        }
+        if (scene_stmt_no_more(st, n) != 0)
+            return -1;
     }
-    return scene_stmt_no_more(st, n);
+    if (c < 0) {
+        o->resp = r;
+    } else {
+        o->ch_resp[c] = r;
+        o->has_ch_resp[c] = 1;
+    }
+    return 0;
+}
+
+const dome_response *dome_optics_response(const dome_optics *o, int c)
+{
+    return c >= 0 && c < SCENE_MAX_CHANNELS && o->has_ch_resp[c] ? &o->ch_resp[c] : &o->resp;
 }
 
 /* One "projector" key: its name, how many values follow, and where they
@@ -139,7 +193,7 @@ static int st_projector(void *ctx, scene_stmt *st)
 }
 
 static const scene_ext OPTICS_STATEMENTS[] = {
-    {"response", 0, 1, st_response},
+    {"response", SCENE_EXT_EITHER, 1, st_response},
     {"projector", 1, 1, st_projector},
 };
 
@@ -147,8 +201,7 @@ db_status dome_optics_parse(const char *text, size_t len, scene *s, dome_optics 
                             db_error *err)
 {
     memset(o, 0, sizeof *o);
-    o->resp_gamma = 1.0;
-    o->resp_black = 0.0;
+    o->resp = DOME_RESPONSE_LINEAR;
     return scene_parse_ext(text, len, OPTICS_STATEMENTS,
                            (int)(sizeof OPTICS_STATEMENTS / sizeof OPTICS_STATEMENTS[0]), o, s,
                            err);

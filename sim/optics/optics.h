@@ -12,6 +12,7 @@
 
 #include "base/status.h"
 #include "blend/scene.h"
+#include "sim/optics/response.h"
 
 /* One channel's projector model (sim/optics/projector.h gives its meaning). */
 typedef struct {
@@ -27,12 +28,17 @@ typedef struct {
     int side;               /* +1: own display at latitude > 0; -1: < 0 */
 } dome_lens;
 
-/* A scene's optics: per channel (index as in scene.ch), and the response. */
+/* A scene's optics: per channel (index as in scene.ch), and the response:
+ * the scene's, and a channel's own where it gives one. */
 typedef struct {
     dome_lens lens[SCENE_MAX_CHANNELS];
-    double resp_gamma;      /* default 1 */
-    double resp_black;      /* default 0 */
+    dome_response resp;     /* default DOME_RESPONSE_LINEAR */
+    int has_ch_resp[SCENE_MAX_CHANNELS];
+    dome_response ch_resp[SCENE_MAX_CHANNELS];
 } dome_optics;
+
+/* The response of channel c: its own, else the scene's. */
+const dome_response *dome_optics_response(const dome_optics *o, int c);
 
 /* Parses a whole scene file: the scene into s, its optics into o (either
  * statement absent: no lens, gamma 1 black 0). Returns DB_OK, or the status

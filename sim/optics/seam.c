@@ -25,7 +25,8 @@ typedef struct {
     int n;                              /* channels with a projector */
     dome_projector proj[SCENE_MAX_CHANNELS];
     const dome_view_input *in[SCENE_MAX_CHANNELS];
-    double gamma, black;
+    const dome_response *resp[SCENE_MAX_CHANNELS];
+    double level;                       /* the scene's video level V */
 } seam_view;
 
 /* Gain of pixel (i, j): 0 off the raster or where the pixel is dark. */
@@ -42,8 +43,8 @@ static double pixel_gain(const seam_view *sv, int c, int i, int j)
 /* Light of channel c at dome point v: the gain interpolated bilinearly
  * between the four nearest pixel centres (a first model of lens blur: the
  * spot of one pixel spreads over its neighbours, so a one-level staircase is
- * not mistaken for a seam), then the response black + (1-black) g^gamma.
- * Returns 0 when the channel does not cover v. */
+ * not mistaken for a seam), then the channel's response to the video level
+ * it passes, response(V g). Returns 0 when the channel does not cover v. */
 static int channel_light(const seam_view *sv, int c, const double v[3], double *l)
 {
     double x, y;
@@ -58,31 +59,32 @@ static int channel_light(const seam_view *sv, int c, const double v[3], double *
     double g =
         (1.0 - wy) * ((1.0 - wx) * pixel_gain(sv, c, i, j) + wx * pixel_gain(sv, c, i + 1, j))
         + wy * ((1.0 - wx) * pixel_gain(sv, c, i, j + 1) + wx * pixel_gain(sv, c, i + 1, j + 1));
-    double r = sv->gamma == 1.0 ? g : pow(g, sv->gamma);
-    *l = sv->black + (1.0 - sv->black) * r;
+    *l = dome_response_eval(sv->resp[c], sv->level * g);
     return 1;
 }
 
-/* Summed light at (lat, az) degrees and what it should be: away from the
- * band one channel shows full light and every other covering channel its
- * black level, so L_ref = 1 + (covering - 1) * black. */
+/* Summed light at (lat, az) degrees and what it should be: what one
+ * channel shows away from the band at the scene's level, response(V) (the
+ * mean over the covering channels when their responses differ). Where two
+ * channels cover, their black levels add up: a brighter band is a seam. */
 static void light_at(const seam_view *sv, double lat, double az, double *l, double *lref,
                      int *ncover)
 {
     double cl = cos(lat * DOME_DEG);
     double v[3] = {cl * cos(az * DOME_DEG), cl * sin(az * DOME_DEG), sin(lat * DOME_DEG)};
-    double sum = 0.0;
+    double sum = 0.0, ref = 0.0;
     int n = 0;
     for (int c = 0; c < sv->n; c++) {
         double lc;
         if (channel_light(sv, c, v, &lc)) {
             sum += lc;
+            ref += dome_response_eval(sv->resp[c], sv->level);
             n++;
         }
     }
     *l = sum;
     *ncover = n;
-    *lref = 1.0 + (n > 1 ? n - 1 : 0) * sv->black;
+    *lref = n ? ref / n : dome_response_eval(sv->resp[0], sv->level);
 }
 
 /* Relative deviation in percent; a hole (no channel) is -100 %. */
@@ -202,12 +204,16 @@ static db_status write_seam_png(const seam_view *sv, double band, double dev, co
 
 /* Collects the projector channels of s. 0, or -1 with err. */
 static int seam_view_init(seam_view *sv, const scene *s, const dome_optics *o,
-                          const dome_view_input *in, double *band, db_error *err)
+                          const dome_view_input *in, double level, double *band,
+                          db_error *err)
 {
     sv->n = 0;
-    sv->gamma = o->resp_gamma;
-    sv->black = o->resp_black;
+    sv->level = level;
     *band = 0.0;
+    if (!(level > 0.0 && level <= 1.0)) {
+        db_fail(err, DB_ERR_INPUT, 0, NULL, "level %g is not a video level in (0, 1]", level);
+        return -1;
+    }
     for (int c = 0; c < s->nch; c++) {
         if (!o->lens[c].present)
             continue;
@@ -221,6 +227,18 @@ static int seam_view_init(seam_view *sv, const scene *s, const dome_optics *o,
                      s->ch[c].name, s->w, s->h);
             return -1;
         }
+        sv->resp[sv->n] = dome_optics_response(o, c);
+        if (!dome_response_ok(sv->resp[sv->n])) {
+            db_fail(err, DB_ERR_INPUT, 0, NULL, "channel %s: the response is not a light valve",
+                    s->ch[c].name);
+            return -1;
+        }
+        if (!(dome_response_eval(sv->resp[sv->n], level) > 0.0)) {
+            db_fail(err, DB_ERR_INPUT, 0, NULL,
+                    "channel %s: the response gives no light at level %g: no seam to measure",
+                    s->ch[c].name, level);
+            return -1;
+        }
         sv->in[sv->n++] = &in[c];
         if (o->lens[c].band_deg > *band)
             *band = o->lens[c].band_deg;
@@ -230,20 +248,22 @@ static int seam_view_init(seam_view *sv, const scene *s, const dome_optics *o,
                 "the dome view needs two or more channels with a projector (%d)", sv->n);
         return -1;
     }
-    if (!(sv->gamma > 0.0) || !(sv->black >= 0.0 && sv->black < 1.0)) {
-        db_fail(err, DB_ERR_INPUT, 0, NULL, "response gamma %g black %g is not a light valve",
-                sv->gamma, sv->black);
-        return -1;
-    }
     return 0;
 }
 
 db_status dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in,
                     double *seam_dev_pct, const char *dome_png, const char *seam_png, db_error *err)
 {
+    return dome_seam_level(s, o, in, 1.0, seam_dev_pct, dome_png, seam_png, err);
+}
+
+db_status dome_seam_level(const scene *s, const dome_optics *o, const dome_view_input *in,
+                          double level, double *seam_dev_pct, const char *dome_png,
+                          const char *seam_png, db_error *err)
+{
     seam_view sv;
     double band;
-    if (seam_view_init(&sv, s, o, in, &band, err) != 0)
+    if (seam_view_init(&sv, s, o, in, level, &band, err) != 0)
         return DB_ERR_INPUT;
     /* Dense samples: 0.05 degree of azimuth is finer than a pixel at the
      * band of a 1024 raster (about 0.19 degree), so no pixel is skipped. */

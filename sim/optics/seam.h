@@ -20,17 +20,25 @@ typedef struct {
     const gc_rgb *pal;
 } dome_view_input;
 
-/* Seam deviation: max |L - L_ref| / L_ref * 100 over sample
- * points of the band |lat| <= band/2 (azimuth every DOME_SEAM_AZ_STEP deg x
- * DOME_SEAM_NLAT latitudes), L the light of all channels through the scene's
- * response model, L_ref = 1 + (covering channels - 1) * black. in holds one
- * entry per scene channel (channels without a projector are skipped).
- * Writes dome.png and seam.png when the paths are not NULL. DB_OK; or
- * DB_ERR_INPUT (fewer than two projector channels, a bad response or
- * input), DB_ERR_NOMEM, DB_ERR_IO (a PNG that cannot be written) with err. */
 #define DOME_SEAM_AZ_STEP 0.05
 #define DOME_SEAM_NLAT    33
+
+/* Seam deviation at full video: dome_seam_level at level 1. */
 db_status dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in,
                     double *seam_dev_pct, const char *dome_png, const char *seam_png,
                     db_error *err);
+
+/* Seam deviation of a uniform scene at video level V (0 < V <= 1):
+ * max |L - L_ref| / L_ref * 100 over sample points of the band |lat| <=
+ * band/2 (azimuth every DOME_SEAM_AZ_STEP deg x DOME_SEAM_NLAT latitudes),
+ * L the light of all covering channels, each response_c(V g_c), L_ref what
+ * one channel shows away from the band, response(V) (docs/dome-model.md,
+ * "Seam deviation"). in holds one entry per scene channel (channels
+ * without a projector are skipped). Writes dome.png and seam.png when the
+ * paths are not NULL. DB_OK; or DB_ERR_INPUT (fewer than two projector
+ * channels, a response that is no light valve or gives no light at V, bad
+ * input), DB_ERR_NOMEM, DB_ERR_IO (a PNG that cannot be written) with err. */
+db_status dome_seam_level(const scene *s, const dome_optics *o, const dome_view_input *in,
+                          double level, double *seam_dev_pct, const char *dome_png,
+                          const char *seam_png, db_error *err);
 #endif

@@ -1,0 +1,50 @@
+/*
+ * sim/optics/response.c — the light-valve response (sim/optics/response.h,
+ * docs/dome-model.md "Response").
+ */
+#include "sim/optics/response.h"
+
+#include <math.h>
+
+double dome_response_eval(const dome_response *r, double v)
+{
+    if (!(v > 0.0))
+        v = 0.0;
+    if (v > 1.0)
+        v = 1.0;
+    if (!r->table) {
+        double p = r->gamma == 1.0 ? v : pow(v, r->gamma);
+        return r->black + (1.0 - r->black) * p;
+    }
+    /* The segment holding v: v[0] = 0 and v[n-1] = 1 bound every v. */
+    int lo = 0, hi = r->n - 1;
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (r->v[mid] <= v)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double f = (v - r->v[lo]) / (r->v[hi] - r->v[lo]);
+    return r->l[lo] + f * (r->l[hi] - r->l[lo]);
+}
+
+double dome_response_black(const dome_response *r)
+{
+    return r->table ? r->l[0] : r->black;
+}
+
+int dome_response_ok(const dome_response *r)
+{
+    if (!r->table)
+        return r->gamma > 0.0 && r->gamma <= 10.0 && r->black >= 0.0 && r->black < 1.0;
+    if (r->n < 2 || r->n > DOME_RESPONSE_MAX || r->v[0] != 0.0 || r->v[r->n - 1] != 1.0)
+        return 0;
+    for (int k = 0; k < r->n; k++) {
+        if (!isfinite(r->l[k]) || r->l[k] < 0.0)
+            return 0;
+        if (k > 0 && (!(r->v[k] > r->v[k - 1]) || !(r->l[k] >= r->l[k - 1])))
+            return 0;
+    }
+    return r->l[r->n - 1] > 0.0;
+}

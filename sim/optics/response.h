@@ -1,0 +1,34 @@
+/*
+ * sim/optics/response.h — the light-valve response (docs/dome-model.md,
+ * "Response"): video level v in [0, 1] to relative light, as a model
+ * (gamma G, black B: L = B + (1 - B) v^G) or as measured (a photometer
+ * table, piecewise linear). The multiplier's output feeds it: a pixel of
+ * gain g showing video level V gives response(V * g).
+ */
+#ifndef DOMEBLEND_SIM_OPTICS_RESPONSE_H
+#define DOMEBLEND_SIM_OPTICS_RESPONSE_H
+
+#define DOME_RESPONSE_MAX 64    /* points of a measured table */
+
+typedef struct {
+    int table;                  /* 1: the measured table v[], l[]; 0: gamma, black */
+    double gamma, black;
+    int n;                      /* table points, 2..DOME_RESPONSE_MAX */
+    double v[DOME_RESPONSE_MAX], l[DOME_RESPONSE_MAX];
+} dome_response;
+
+/* The linear valve: gamma 1, black 0. */
+#define DOME_RESPONSE_LINEAR ((dome_response){0, 1.0, 0.0, 0, {0}, {0}})
+
+/* Light at video level v (clamped to [0, 1]; NaN is 0). */
+double dome_response_eval(const dome_response *r, double v);
+
+/* Light at v = 0: what the valve shows at gain 0 (its black level). */
+double dome_response_black(const dome_response *r);
+
+/* 1 when r is a light valve: gamma in (0, 10], black in [0, 1) or a table
+ * of 2..DOME_RESPONSE_MAX points, v from 0 strictly up to 1, l finite,
+ * non-decreasing, l(1) > 0; else 0. */
+int dome_response_ok(const dome_response *r);
+
+#endif
