@@ -75,6 +75,20 @@ typedef struct {
 /* Imaginary boundary point: 2C - A (thesis, "Perceived Blending Region"). */
 blend_pt blend_imaginary_point(blend_pt c, blend_pt a);
 
+/* The imaginary boundary point of indicator (C, A) by the neighbours rule
+ * (docs/algorithm.md, "Imaginary points"). edge is the closed loop of the
+ * nm measured points of the edge the point is missing on, in azimuth
+ * order, and mid the centerline points of the same rows; the point falls
+ * on arc k (from edge[k] to edge[k + 1]). On the line from A through C,
+ * C + t (C - A): t_e where it crosses the local circle of the edge's arc
+ * (Figures 16, 17; the crossing nearest the mirror, t = 1), t_c where it
+ * crosses the local circle of mid's arc (nearest C, t = 0; 0 when mid
+ * is NULL); *out is C + (t_e - t_c)(C - A). Returns 0; 1 with *out = 2C - A when either loop
+ * has fewer than 3 distinct points, k is out of range or its arc a single
+ * point, C = A, a circle misses the line, or t_e - t_c is outside 0.5..2. */
+int blend_imaginary_on_arc(blend_pt c, blend_pt a, const blend_pt *edge, const blend_pt *mid,
+                           int nm, int k, blend_pt *out);
+
 /* A circle, or a line when the points are (nearly) collinear. */
 typedef struct {
     int is_line;            /* 1: the points are collinear; use p0 + s*dir */

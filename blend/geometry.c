@@ -30,6 +30,89 @@ static int pt_eq(blend_pt a, blend_pt b)
     return a.x == b.x && a.y == b.y;
 }
 
+/* 1 when the loop holds 3 distinct points, as blend_local_circle needs. */
+static int has_three_points(const blend_pt *m, int nm)
+{
+    int second = -1;
+    for (int i = 1; i < nm; i++) {
+        if (pt_eq(m[i], m[0]))
+            continue;
+        if (second < 0)
+            second = i;
+        else if (!pt_eq(m[i], m[second]))
+            return 1;
+    }
+    return 0;
+}
+
+/* The parameter t of the point C + t d on circle cl nearest t = near: 0
+ * and *t, or 1 when the line misses the circle or runs parallel to a line
+ * circle. */
+static int ray_meets(const blend_circle *cl, blend_pt c, blend_pt d, double near, double *t)
+{
+    if (cl->is_line) {
+        /* C + t d = p0 + s dir: Cramer's rule on the two cross products. */
+        double den = d.x * cl->dir.y - d.y * cl->dir.x;
+        if (!(fabs(den) > COLLINEAR_SIN * hypot(d.x, d.y) * hypot(cl->dir.x, cl->dir.y)))
+            return 1;
+        double ex = cl->p0.x - c.x, ey = cl->p0.y - c.y;
+        *t = (ex * cl->dir.y - ey * cl->dir.x) / den;
+        return 0;
+    }
+    /* |u + t d| = r with u = C - X: a t^2 + 2 b t + q = 0. q as (|u| - r)
+     * (|u| + r) keeps its digits when C lies near the circle, and the
+     * roots as s / a and q / s with s = -(b + sign(b) sqrt(disc)) keep the
+     * small one exact when the circle is much larger than the band. */
+    double ux = c.x - cl->xc, uy = c.y - cl->yc, du = hypot(ux, uy);
+    double a = d.x * d.x + d.y * d.y, b = d.x * ux + d.y * uy;
+    double q = (du - cl->r) * (du + cl->r);
+    double disc = b * b - a * q;
+    if (!(disc >= 0.0))
+        return 1;
+    double s = -(b + copysign(sqrt(disc), b));
+    double t1 = s / a, t2 = s != 0.0 ? q / s : t1;
+    *t = fabs(t1 - near) <= fabs(t2 - near) ? t1 : t2;
+    return 0;
+}
+
+/* Where C + t d crosses the local circle of arc k of loop m, t nearest
+ * near: 0 and *t; 1 when the loop has fewer than 3 distinct points or
+ * the arc is a single point (no local circle), or the line misses it. */
+static int arc_meets(const blend_pt *m, int nm, int k, blend_pt c, blend_pt d, double near,
+                     double *t)
+{
+    if (nm < 3 || pt_eq(m[k], m[(k + 1) % nm]) || !has_three_points(m, nm))
+        return 1;
+    blend_circle cl;
+    blend_local_circle(m, nm, k, &cl);
+    return ray_meets(&cl, c, d, near, t);
+}
+
+int blend_imaginary_on_arc(blend_pt c, blend_pt a, const blend_pt *edge, const blend_pt *mid,
+                           int nm, int k, blend_pt *out)
+{
+    *out = blend_imaginary_point(c, a);
+    if (k < 0 || k >= nm || pt_eq(c, a))
+        return 1;
+    /* The missing point lies on the meridian through A and C, which the
+     * line through them follows across the band (t = 1: the mirror).
+     * Where the line crosses the other edge's local circle (t_e) is what
+     * the lens bends; the circle's own error over the arc is measured on
+     * the centerline, whose local circle through the same rows' C should
+     * pass through C itself (t_c = 0), and taken off (without mid, not). */
+    blend_pt d = {c.x - a.x, c.y - a.y};
+    double te, tc = 0.0;
+    if (arc_meets(edge, nm, k, c, d, 1.0, &te) != 0 ||
+        (mid && arc_meets(mid, nm, k, c, d, 0.0, &tc) != 0))
+        return 1;
+    double t = te - tc;
+    if (!(t >= 0.5 && t <= 2.0))
+        return 1;
+    *out = (blend_pt){c.x + t * d.x, c.y + t * d.y};
+    return 0;
+}
+
+
 int blend_circle3(blend_pt p1, blend_pt p2, blend_pt p3, blend_circle *c)
 {
     if (pt_eq(p1, p2) || pt_eq(p2, p3) || pt_eq(p1, p3))

@@ -40,7 +40,7 @@
 /* ---- parser state */
 
 enum {
-    ST_HEADER, ST_RASTER, ST_KMAX, ST_RAMP, ST_METHOD,
+    ST_HEADER, ST_RASTER, ST_KMAX, ST_RAMP, ST_METHOD, ST_IMAGINARY,
     ST_CHANNEL, ST_CENTER, ST_BAND, ST_INDICATOR, ST_BOUNDARY,
     ST_COUNT
 };
@@ -325,6 +325,24 @@ static int st_method(parser *p)
     return fail(p, "method", NULL, "unknown method '%s' (%s)", q, names);
 }
 
+/* imaginary mirror|neighbours: applied at the end of the file, when every
+ * band is complete (resolve_imaginary). */
+static int st_imaginary(parser *p)
+{
+    const char *m = field(p, 1, "rule");
+    if (!m)
+        return -1;
+    int v = db_name_find(scene_imaginary_names, m);
+    if (v >= 0) {
+        p->s->imaginary = (scene_imaginary)v;
+        return no_more(p, 2);
+    }
+    char q[QUOTE_MAX + 8], names[64];
+    quote_token(m, q, sizeof q);
+    db_names_join(scene_imaginary_names, ", ", " or ", names, sizeof names);
+    return fail(p, "imaginary", NULL, "must be %s, got '%s'", names, q);
+}
+
 /* ---- channels */
 
 static int name_char_ok(char c)
@@ -498,8 +516,9 @@ static scene_band *open_band(parser *p, const char *name, int implicit, int line
  * no band statement came yet), growing the array by doubling up to
  * SCENE_MAX_ROWS. The limit is checked first, so no allocation follows a
  * rejected row. */
-static int add_row(parser *p, double az, blend_pt inner, blend_pt outer)
+static int add_row(parser *p, const scene_row *row)
 {
+    double az = row->az;
     int c = p->s->nch - 1;
     scene_channel *ch = &p->s->ch[c];
     if (ch->nbands == 0)
@@ -528,7 +547,8 @@ static int add_row(parser *p, double az, blend_pt inner, blend_pt outer)
         bd->rows = r;
         p->cap[c][b] = ncap;
     }
-    bd->rows[bd->nrows++] = (scene_row){az, inner, outer, p->line};
+    bd->rows[bd->nrows] = *row;
+    bd->rows[bd->nrows++].line = p->line;
     return 0;
 }
 
@@ -610,9 +630,12 @@ static int st_indicator(parser *p)
     if (no_more(p, 7) != 0)
         return -1;
     /* The boundary point without an indicator mirrors A through the
-     * centerline point (thesis "Perceived Blending Region", Figure 8). */
+     * centerline point (thesis "Perceived Blending Region", Figure 8);
+     * "imaginary neighbours" moves it at the end of the file. */
     blend_pt other = blend_imaginary_point(c, a);
-    return inner ? add_row(p, az, a, other) : add_row(p, az, other, a);
+    scene_row r = {.az = az, .inner = inner ? a : other, .outer = inner ? other : a,
+                   .kind = inner ? SCENE_ROW_INNER : SCENE_ROW_OUTER, .c = c};
+    return add_row(p, &r);
 }
 
 static int st_boundary(parser *p)
@@ -624,7 +647,8 @@ static int st_boundary(parser *p)
         get_point(p, 4, "OX", "OY", &out) != 0 ||
         no_more(p, 6) != 0)
         return -1;
-    return add_row(p, az, in, out);
+    scene_row r = {.az = az, .inner = in, .outer = out, .kind = SCENE_ROW_BOUNDARY};
+    return add_row(p, &r);
 }
 
 /* ---- dispatch */
@@ -642,6 +666,7 @@ static const struct {
     [ST_KMAX] = {"kmax", st_kmax, IN_SCENE, ONCE},
     [ST_RAMP] = {"ramp", st_ramp, IN_SCENE, ONCE},
     [ST_METHOD] = {"method", st_method, IN_SCENE, ONCE},
+    [ST_IMAGINARY] = {"imaginary", st_imaginary, IN_SCENE, ONCE},
     [ST_CHANNEL] = {"channel", st_channel, IN_SCENE, MANY},
     [ST_CENTER] = {"center", st_center, IN_CHANNEL, ONCE},
     [ST_BAND] = {"band", st_band, IN_CHANNEL, MANY},
@@ -733,6 +758,65 @@ static int split_line(parser *p, const char *b, size_t n)
     return 0;
 }
 
+/* The imaginary points of one edge of band bd by the neighbours rule
+ * (docs/algorithm.md, "Imaginary points"): the rows that measured a point
+ * on the edge (boundary rows, and indicator rows whose A is on it) give
+ * the loop of those points and, when all are indicator rows, the loop of
+ * their centerline points C; each row missing its point on the edge takes
+ * it on the arc between the measured rows before and after it, wrapping
+ * round. edge and mid hold nrows points, at nrows indices. */
+static void resolve_edge(scene_band *bd, int inner, blend_pt *edge, blend_pt *mid, int *at)
+{
+    scene_row_kind missing = inner ? SCENE_ROW_OUTER : SCENE_ROW_INNER;
+    int nm = 0, all_c = 1;
+    for (int i = 0; i < bd->nrows; i++) {
+        const scene_row *r = &bd->rows[i];
+        if (r->kind == missing)
+            continue;
+        at[nm] = i;
+        edge[nm] = inner ? r->inner : r->outer;
+        mid[nm++] = r->c;
+        all_c &= r->kind != SCENE_ROW_BOUNDARY;
+    }
+    /* next: the first measured row at or after row i. A row before the
+     * first measured one lies on the closing arc, from the last. */
+    for (int i = 0, next = 0; i < bd->nrows; i++) {
+        scene_row *r = &bd->rows[i];
+        if (next < nm && at[next] == i) {
+            next++;
+            continue;
+        }
+        blend_pt *dst = inner ? &r->inner : &r->outer;
+        (void)blend_imaginary_on_arc(r->c, inner ? r->outer : r->inner, edge,
+                                     all_c ? mid : NULL, nm, next > 0 ? next - 1 : nm - 1, dst);
+    }
+}
+
+/* Completes every indicator row by the scene's imaginary rule, once all
+ * bands are known. The mirror is already in place. 0, or -1 (memory). */
+static int resolve_imaginary(parser *p)
+{
+    scene *s = p->s;
+    if (s->imaginary != SCENE_IMAGINARY_NEIGHBOURS)
+        return 0;
+    for (int c = 0; c < s->nch; c++)
+        for (int b = 0; b < s->ch[c].nbands; b++) {
+            scene_band *bd = &s->ch[c].band[b];
+            blend_pt *pts = malloc(2 * (size_t)bd->nrows * sizeof *pts);
+            int *at = malloc((size_t)bd->nrows * sizeof *at);
+            if (pts && at) {
+                resolve_edge(bd, 1, pts, pts + bd->nrows, at);
+                resolve_edge(bd, 0, pts, pts + bd->nrows, at);
+            }
+            int ok = pts && at;
+            free(pts);
+            free(at);
+            if (!ok)
+                return fail_oom(p);
+        }
+    return 0;
+}
+
 /* Checks that need the whole file, reported at the end of the file (one
  * past the last line) or at the line the problem belongs to. */
 static int finish(parser *p, int eof_line)
@@ -751,7 +835,8 @@ static int finish(parser *p, int eof_line)
         p->line = p->seen[ST_RAMP];
         return fail(p, "ramp", "K0", "must be 0..kmax (%d), got %g", s->kmax, s->ramp.k0);
     }
-    return 0;
+    p->line = eof_line;
+    return resolve_imaginary(p);
 }
 
 static void scene_defaults(scene *s)
@@ -907,6 +992,12 @@ const char *const scene_method_names[] = {
     [BLEND_QUADRANT] = "quadrant",
     [BLEND_OCTANT] = "octant",
     [BLEND_NORMAL] = "normal",
+    NULL,
+};
+
+const char *const scene_imaginary_names[] = {
+    [SCENE_IMAGINARY_MIRROR] = "mirror",
+    [SCENE_IMAGINARY_NEIGHBOURS] = "neighbours",
     NULL,
 };
 

@@ -18,12 +18,29 @@
 #define SCENE_STMT_MAX_FIELDS 32 /* fields of one statement, keyword included */
 #define SCENE_QUOTE_MAX    32   /* bytes of a bad token quoted in a message */
 
+/* What a row measured: both points (a boundary row), or one indicator
+ * pair whose associated point A is on the inner or the outer edge. */
+typedef enum {
+    SCENE_ROW_BOUNDARY,
+    SCENE_ROW_INNER,        /* indicator ... inner: the outer point is imaginary */
+    SCENE_ROW_OUTER         /* indicator ... outer: the inner point is imaginary */
+} scene_row_kind;
+
 /* One row: both boundary points of one azimuth. */
 typedef struct {
     double az;
     blend_pt inner, outer;
     int line;               /* source line */
+    scene_row_kind kind;
+    blend_pt c;             /* an indicator row's centerline point C */
 } scene_row;
+
+/* How the scene completes an indicator row (docs/scene-format.md,
+ * "imaginary"; docs/algorithm.md, "Imaginary points"). */
+typedef enum {
+    SCENE_IMAGINARY_MIRROR,     /* 2C - A, the thesis' Figure 8 (default) */
+    SCENE_IMAGINARY_NEIGHBOURS  /* on the circle of the other edge's measured points */
+} scene_imaginary;
 
 /* One band of a channel (docs/scene-format.md, "band"): a loop of rows
  * with its display side inside (the default) or outside. */
@@ -59,6 +76,7 @@ typedef struct {
     int kmax;               /* default 255 */
     blend_ramp ramp;        /* default linear */
     blend_method method;    /* default quadrant */
+    scene_imaginary imaginary; /* default mirror */
     int nch;
     scene_channel ch[SCENE_MAX_CHANNELS];
 } scene;
@@ -138,6 +156,7 @@ void scene_band_input(const scene *s, int c, int b, blend_pt *pts, blend_channel
  * files, options, messages and JSON output spell them from. */
 extern const char *const scene_method_names[];
 extern const char *const scene_ramp_names[];
+extern const char *const scene_imaginary_names[];
 
 /* The keyword of m or k ("quadrant", "linear"), "unknown" for a value that
  * is none. */

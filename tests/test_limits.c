@@ -677,6 +677,8 @@ static const error_case error_cases[] = {
      "domeblend: FILE:4: boundary: unexpected extra field '6'"},
     {"scene", HEAD "channel A\nindicator 0 10 10 5 5 left\n", MK_TEXT, 0, 0, RENDER, 2,
      "domeblend: FILE:4: indicator side: must be inner or outer, got 'left'"},
+    {"scene", HEAD "imaginary halfway\n", MK_TEXT, 0, 0, RENDER, 2,
+     "domeblend: FILE:3: imaginary: must be mirror or neighbours, got 'halfway'"},
     {"scene", HEAD "center 32 32\n", MK_TEXT, 0, 0, RENDER, 2,
      "domeblend: FILE:3: center: outside a channel: it belongs after a 'channel' statement"},
     {"scene", "domeblend-scene 1\nraster 64 64 \0\n", MK_TEXT, 0, 0, RENDER, 2,
