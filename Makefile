@@ -34,8 +34,11 @@ PNG_CFLAGS    = $(shell pkg-config --cflags libpng 2>/dev/null)
 PNG_LIBS      = $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng)
 NETTLE_CFLAGS = $(shell pkg-config --cflags nettle 2>/dev/null)
 NETTLE_LIBS   = $(shell pkg-config --libs nettle 2>/dev/null || echo -lnettle)
-# What the simulator links beyond libc and libm: libpng, nettle (SHA-256).
-SIM_LIBS      = $(PNG_LIBS) $(NETTLE_LIBS)
+ZIP_CFLAGS    = $(shell pkg-config --cflags libzip 2>/dev/null)
+ZIP_LIBS      = $(shell pkg-config --libs libzip 2>/dev/null || echo -lzip)
+# What the simulator links beyond libc and libm: libpng, nettle (SHA-256),
+# libzip (the MPCDI container of `export`).
+SIM_LIBS      = $(PNG_LIBS) $(NETTLE_LIBS) $(ZIP_LIBS)
 CMOCKA_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 CMOCKA_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
 DB_CFLAGS := -std=c11 -Wall -Wextra -Werror $(OPT) -I. -D_POSIX_C_SOURCE=200809L \
@@ -63,7 +66,7 @@ all: $(BUILD)/domeblend $(CORE_LIB)
 deps:
 	@sh mk/deps.sh
 
-$(BUILD)/obj/sim/%.o: XCFLAGS = $(PNG_CFLAGS) $(NETTLE_CFLAGS)
+$(BUILD)/obj/sim/%.o: XCFLAGS = $(PNG_CFLAGS) $(NETTLE_CFLAGS) $(ZIP_CFLAGS)
 $(BUILD)/obj/tests/%.o: XCFLAGS = $(CMOCKA_CFLAGS) $(PNG_CFLAGS)
 
 $(BUILD)/obj/%.o: %.c

@@ -9,12 +9,17 @@ command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
 command -v pkg-config >/dev/null 2>&1 && ! have_pc libpng && need="$need libpng-dev"
 command -v pkg-config >/dev/null 2>&1 && ! have_pc cmocka && need="$need libcmocka-dev"
 command -v pkg-config >/dev/null 2>&1 && ! have_pc nettle && need="$need nettle-dev"
-if ! command -v pkg-config >/dev/null 2>&1; then need="$need libpng-dev libcmocka-dev nettle-dev"; fi
+command -v pkg-config >/dev/null 2>&1 && ! have_pc libzip && need="$need libzip-dev"
+if ! command -v pkg-config >/dev/null 2>&1; then
+    need="$need libpng-dev libcmocka-dev nettle-dev libzip-dev"
+fi
 for extra in "$@"; do
     case "$extra" in
         gnuplot) command -v gnuplot >/dev/null 2>&1 || need="$need gnuplot-nox" ;;
         clang) command -v clang >/dev/null 2>&1 || need="$need clang" ;;
         valgrind) command -v valgrind >/dev/null 2>&1 || need="$need valgrind" ;;
+        unzip) command -v unzip >/dev/null 2>&1 || need="$need unzip" ;;
+        xmllint) command -v xmllint >/dev/null 2>&1 || need="$need libxml2-utils" ;;
         *) need="$need $extra" ;;
     esac
 done

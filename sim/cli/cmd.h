@@ -30,10 +30,12 @@ int cmd_bench(int argc, char **argv);
 int cmd_board(int argc, char **argv);
 int cmd_conform(int argc, char **argv);
 int cmd_dump(int argc, char **argv);
+int cmd_export(int argc, char **argv);
 
 /* Their command lines (sim/cli/opts.h), for the top-level usage. */
 extern const opts_spec cmd_render_spec, cmd_gen_spec, cmd_replay_spec, cmd_diff_spec,
-    cmd_report_spec, cmd_bench_spec, cmd_board_spec, cmd_conform_spec, cmd_dump_spec;
+    cmd_report_spec, cmd_bench_spec, cmd_board_spec, cmd_conform_spec, cmd_dump_spec,
+    cmd_export_spec;
 
 /* Prints "domeblend: " + message + newline to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));

@@ -71,6 +71,7 @@ typedef struct {
     const uint8_t *data;
     const gc_rgb *pal;      /* 256 entries for PALETTE */
     const pngio_meta *meta; /* tEXt chunks, or NULL */
+    int depth;              /* bits per sample: 8, or 16 (grey only) */
 } png_wjob;
 
 /* libpng's default writer reports any failure as "Write Error"; a full disk
@@ -108,7 +109,8 @@ static db_status png_encode(FILE *f, const png_wjob *job, png_errctx *ec)
         return ec->err && ec->err->status != DB_OK ? ec->err->status : DB_ERR_IO;
     }
     png_set_write_fn(png, f, png_write_fn, png_flush_fn);
-    png_set_IHDR(png, info, (png_uint_32)job->w, (png_uint_32)job->h, 8, job->color_type,
+    int depth = job->depth;
+    png_set_IHDR(png, info, (png_uint_32)job->w, (png_uint_32)job->h, depth, job->color_type,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     if (job->color_type == PNG_COLOR_TYPE_PALETTE) {
         png_color plte[256];
@@ -134,6 +136,11 @@ static db_status png_encode(FILE *f, const png_wjob *job, png_errctx *ec)
     if (ntext)
         png_set_text(png, info, text, ntext);
     png_write_info(png, info);
+    /* PNG stores 16-bit samples big-endian (PNG spec 7.1); ours are the
+     * host's uint16_t. */
+    const uint16_t one = 1;
+    if (depth == 16 && *(const uint8_t *)&one == 1)
+        png_set_swap(png);
     size_t stride = (size_t)job->w * (size_t)job->bpp;
     for (int y = 0; y < job->h; y++)
         png_write_row(png, job->data + (size_t)y * stride);
@@ -168,15 +175,28 @@ static db_status png_write_job(const char *path, const png_wjob *job, db_error *
 db_status pngio_write_indexed(const char *path, int w, int h, const uint8_t *idx,
                               const gc_rgb pal[256], const pngio_meta *meta, db_error *err)
 {
-    png_wjob job = {w, h, PNG_COLOR_TYPE_PALETTE, 1, idx, pal, meta};
+    png_wjob job = {w, h, PNG_COLOR_TYPE_PALETTE, 1, idx, pal, meta, 8};
     return png_write_job(path, &job, err);
 }
 
 db_status pngio_write_rgb(const char *path, int w, int h, const uint8_t *rgb,
                           const pngio_meta *meta, db_error *err)
 {
-    png_wjob job = {w, h, PNG_COLOR_TYPE_RGB, 3, rgb, NULL, meta};
+    png_wjob job = {w, h, PNG_COLOR_TYPE_RGB, 3, rgb, NULL, meta, 8};
     return png_write_job(path, &job, err);
+}
+
+db_status pngio_encode_grey(FILE *f, const char *name, int w, int h, int depth,
+                            const void *px, db_error *err)
+{
+    if (w < 1 || h < 1 || w > PNG_DIM_MAX || h > PNG_DIM_MAX || (depth != 8 && depth != 16))
+        return db_fail(err, DB_ERR_INPUT, 0, NULL, "%s: %dx%d at %d bits is not a grey PNG",
+                       name, w, h, depth);
+    png_wjob job = {w, h, PNG_COLOR_TYPE_GRAY, depth / 8, px, NULL, NULL, depth};
+    db_error local;
+    png_errctx ec = {err ? err : &local, name};
+    db_error_clear(ec.err);
+    return png_encode(f, &job, &ec);
 }
 
 /* ---- reading ---------------------------------------------------------- */

@@ -11,6 +11,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "base/status.h"
 #include "hw/gc.h"
@@ -32,6 +33,13 @@ db_status pngio_write_indexed(const char *path, int w, int h, const uint8_t *idx
 /* Writes an RGB PNG from w*h*3 bytes. Same contract. */
 db_status pngio_write_rgb(const char *path, int w, int h, const uint8_t *rgb,
                           const pngio_meta *meta, db_error *err);
+
+/* Encodes a grey PNG of w x h samples of depth bits (8: px is uint8_t,
+ * 16: uint16_t, host order), row 0 at the top, into the open stream f (a
+ * memory stream, a file the caller commits). name is the file's name in
+ * messages. DB_OK, or the status with err ("NAME: ..."). */
+db_status pngio_encode_grey(FILE *f, const char *name, int w, int h, int depth,
+                            const void *px, db_error *err);
 
 /* An image read back. For an indexed file: idx (w*h), pal (npal entries)
  * and alpha (tRNS, 255 where absent); rgb NULL. For any other colour type:
