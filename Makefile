@@ -104,10 +104,14 @@ CHECK_BIN := $(if $(filter 1,$(VALGRIND)),$(E2E_TESTS),$(TEST_BIN))
 # Shell tests (the installed library): not under valgrind, which has nothing
 # of its own to check there.
 CHECK_SH  := $(if $(filter 1,$(VALGRIND)),,$(wildcard tests/test_*.sh))
-# gnuplot is optional: the report's plot tests skip without it.
+# gnuplot is optional: the report's plot tests skip without it; so are
+# unzip and xmllint, the readers tests/test_export.c checks export's files with.
 check: deps
 	@sh mk/deps.sh gnuplot >/dev/null 2>&1 || \
 	    echo "domeblend: gnuplot not installed (as root: sh mk/deps.sh gnuplot); its tests skip"
+	@sh mk/deps.sh unzip xmllint >/dev/null 2>&1 || \
+	    echo "domeblend: unzip or xmllint not installed (as root: sh mk/deps.sh unzip xmllint);" \
+	         "the export tests skip"
 	@$(MAKE) --no-print-directory check-run
 check-run: $(TEST_BIN) $(BUILD)/domeblend
 	@if [ "$(VALGRIND)" = 1 ]; then sh mk/deps.sh valgrind || exit 1; fi; \

@@ -24,8 +24,8 @@
 #define MAX_NAMES 32
 #define NAME_LEN 32
 
-static const char *const commands[] = {"render", "gen",   "replay",  "diff",
-                                       "report", "bench", "conform", "dump", "board"};
+static const char *const commands[] = {"render", "gen",   "replay", "diff",   "report",
+                                       "bench",  "conform", "dump", "export", "board"};
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
 typedef struct {

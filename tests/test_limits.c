@@ -374,9 +374,9 @@ static void rerender_older(const char *s, const char *out, int with_input)
  * outputs as they were. Returns the number of distinct messages seen. */
 static int sweep_below_least_limit(const char *s, const char *out, int with_input)
 {
-    /* lo: the program loads (its shared libraries need about 5 MiB) but
-     * cannot allocate; hi succeeds. */
-    size_t lo = 8 * MIB, hi = 1024 * MIB;
+    /* lo: the program loads (its shared libraries need about 11 MiB, 6 of
+     * them libzip's libcrypto) but cannot allocate; hi succeeds. */
+    size_t lo = 16 * MIB, hi = 1024 * MIB;
     cli_result r;
     render_limited(s, out, lo, with_input, &r);
     expect_run(&r, 3, "out of memory");
@@ -619,6 +619,7 @@ typedef struct {
 #define DIFF {"diff", "OTHER", "FILE"}
 #define DIFF_RAW64 {"diff", "OTHER", "FILE", "--raw", "64x64"}
 #define ON_SOCK {"render", "FILE", "-o", "OUT", "--board", "unix:SOCK", "--timeout", "0.5"}
+#define EXPORT_SCENE HEAD "channel A\ncenter 15 15\n" ROWS4
 #define SQUARE_AB HEAD "channel A\n" SQUARE_ROWS_TEXT "channel B\n" SQUARE_ROWS_TEXT
 
 static const error_case error_cases[] = {
@@ -1226,6 +1227,22 @@ static const error_case error_cases[] = {
      {"board", "--listen", "unix:FILE"},
      3,
      "domeblend: board: FILE exists and is not a socket: not replaced"},
+    /* export (docs/export.md) */
+    {"export", EXPORT_SCENE, MK_TEXT, 0, 0, {"export", "FILE", "-o", "OUT.mpcdi", "--profile", "a3"},
+     2, "domeblend: FILE: --profile a3: channel A has no projector model (a3 needs one per "
+     "channel; --profile 2d needs none)"},
+    {"export", EXPORT_SCENE, MK_TEXT, 0, 0,
+     {"export", "FILE", "-o", "OUT.mpcdi", "--bit-depth", "24"}, 2,
+     "domeblend: export: --bit-depth: an MPCDI alpha map has 8 or 16 bits, not 24"},
+    {"export", EXPORT_SCENE, MK_TEXT, 0, 0, {"export", "FILE", "-o", "OUT.mpcdi", "--grid", "1x5"},
+     2, "domeblend: export: --grid: MPCDI needs at least 2 x 2 warp samples, not 1x5"},
+    {"export", EXPORT_SCENE, MK_TEXT, 0, 0, {"export", "FILE", "-o", "OUT.mpcdi", "--grid", "66x5"},
+     2, "domeblend: export: --grid: 66x5 is more samples than the 64x64 raster has pixel corners "
+     "(at most 65x65)"},
+    {"export", EXPORT_SCENE, MK_TEXT, 0, 0, {"export", "FILE", "-o", "OUT/none/x.mpcdi"}, 3,
+     "domeblend: OUT/none/x.mpcdi: No such file or directory"},
+    {"export", EXPORT_SCENE, MK_TEXT, MK_DIR, 0, {"export", "FILE", "-o", "OTHER"}, 3,
+     "domeblend: OTHER: not a regular file"},
 };
 #define N_CASES (sizeof error_cases / sizeof error_cases[0])
 
@@ -1474,6 +1491,7 @@ CLASS_TEST(test_trace_errors, "trace")
 CLASS_TEST(test_png_errors, "png")
 CLASS_TEST(test_command_line_errors, "cli")
 CLASS_TEST(test_board_errors, "board")
+CLASS_TEST(test_export_errors, "export")
 
 /* The test that checks a case, as docs/errors.md names it. */
 static const char *case_test(const error_case *c)
@@ -1484,6 +1502,7 @@ static const char *case_test(const error_case *c)
            : !strcmp(cls, "trace") ? "test_trace_errors"
            : !strcmp(cls, "png")   ? "test_png_errors"
            : !strcmp(cls, "board") ? "test_board_errors"
+           : !strcmp(cls, "export") ? "test_export_errors"
                                    : "test_command_line_errors";
 }
 
@@ -1569,6 +1588,7 @@ int main(void)
         cmocka_unit_test(test_png_errors),
         cmocka_unit_test(test_command_line_errors),
         cmocka_unit_test(test_board_errors),
+        cmocka_unit_test(test_export_errors),
         cmocka_unit_test(test_out_of_memory_errors),
         cmocka_unit_test(test_errors_md_rows_are_the_checked_cases),
     };
