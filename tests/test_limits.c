@@ -1228,8 +1228,9 @@ static const error_case error_cases[] = {
      3,
      "domeblend: board: FILE exists and is not a socket: not replaced"},
     /* export (docs/export.md) */
-    {"export", EXPORT_SCENE, MK_TEXT, 0, 0, {"export", "FILE", "-o", "OUT.mpcdi", "--profile", "a3"},
-     2, "domeblend: FILE: --profile a3: channel A has no projector model (a3 needs one per "
+    {"export", EXPORT_SCENE, MK_TEXT, 0, 0,
+     {"export", "FILE", "-o", "OUT.mpcdi", "--profile", "a3"}, 2,
+     "domeblend: FILE: --profile a3: channel A has no projector model (a3 needs one per "
      "channel; --profile 2d needs none)"},
     {"export", EXPORT_SCENE, MK_TEXT, 0, 0,
      {"export", "FILE", "-o", "OUT.mpcdi", "--bit-depth", "24"}, 2,
