@@ -34,6 +34,12 @@ double dome_response_black(const dome_response *r)
     return r->table ? r->l[0] : r->black;
 }
 
+double dome_response_floor_pct(const dome_response *other, const dome_response *r, double v)
+{
+    double l = dome_response_eval(r, v);
+    return l > 0.0 ? 100.0 * dome_response_black(other) / l : 0.0;
+}
+
 int dome_response_ok(const dome_response *r)
 {
     if (!r->table)

@@ -26,6 +26,13 @@ double dome_response_eval(const dome_response *r, double v);
 /* Light at v = 0: what the valve shows at gain 0 (its black level). */
 double dome_response_black(const dome_response *r);
 
+/* The seam floor at video level v, percent: where two channels cover the
+ * band, the one at gain 0 still shows its black level, and against what
+ * one channel shows, response(v), that is 100 black / response(v) (the
+ * black of the other channel, r: docs/dome-model.md, "The floor"). No
+ * multiplier can remove it: it only lowers light. */
+double dome_response_floor_pct(const dome_response *other, const dome_response *r, double v);
+
 /* 1 when r is a light valve: gamma in (0, 10], black in [0, 1) or a table
  * of 2..DOME_RESPONSE_MAX points, v from 0 strictly up to 1, l finite,
  * non-decreasing, l(1) > 0; else 0. */
