@@ -20,12 +20,14 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
 
 #include "sim/cli/cmd.h"
+#include "sim/io/file.h"
 #include "sim/io/png.h"
 #include "sim/rig/render.h"
 #include "tests/support/cli_check.h"
@@ -518,6 +520,51 @@ static void test_dome_and_seam_figures_show_the_lens_coverage(void **state)
     expect_pixel(seam, 721, 399, 0, 0, 0);
 }
 
+/* --level: the seam at each video level, the worst as seam_dev_pct, a
+ * seam@V.png each; the black level of the other channel is the floor of a
+ * dark scene (docs/dome-model.md, "The floor"). */
+static void test_render_measures_the_seam_at_each_level(void **state)
+{
+    tmpdir *t = *state;
+    char path[600], dark[700], out[600], png[700];
+    gen_at(t, "256", "lv.scene", path, sizeof path, NULL, NULL, NULL);
+    tmpdir_file(t, "dark.scene", dark, sizeof dark);
+    char *text;
+    size_t len;
+    assert_int_equal(file_read_all(path, 1 << 24, &text, &len), 0);
+    char *at = strstr(text, "response gamma 1 black 0\n");
+    assert_non_null(at);
+    FILE *f = fopen(dark, "wb");
+    assert_non_null(f);
+    fprintf(f, "%.*sresponse gamma 1 black 0.02\n%s", (int)(at - text), text,
+            at + strlen("response gamma 1 black 0\n"));
+    fclose(f);
+    free(text);
+    tmpdir_file(t, "lv-out", out, sizeof out);
+    cli_result r;
+    CLI_RUN(&r, "render", dark, "-o", out, "--method", "normal", "--level", "0.05,1");
+    expect_status(&r, 0);
+    double d05 = figure(r.out, "seam_dev_pct@0.05"), d1 = figure(r.out, "seam_dev_pct@1");
+    assert_true(figure(r.out, "seam_dev_pct") == fmax(d05, d1));
+    /* Gamma 1, gains summing to one: the band is brighter by B / response(V),
+     * plus what the 256 raster's coarse band adds (about 5 % at black 0). */
+    double floor05 = 100.0 * 0.02 / (0.02 + 0.98 * 0.05), floor1 = 2.0;
+    assert_true(d05 >= floor05 - 0.1 && d05 < floor05 + 5.0);
+    assert_true(d1 >= floor1 - 0.1 && d1 < floor1 + 5.0);
+    assert_true(d05 > d1);
+    cli_result_free(&r);
+    static const char *const files[] = {"seam@0.05.png", "seam@1.png", "seam.png", "dome.png"};
+    for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
+        snprintf(png, sizeof png, "%s/%s", out, files[k]);
+        assert_true(access(png, F_OK) == 0);
+    }
+    /* One level: its figure, no per-level pictures. */
+    CLI_RUN(&r, "render", dark, "-o", out, "--level", "0.5");
+    expect_status(&r, 0);
+    assert_true(figure(r.out, "seam_dev_pct@0.5") == figure(r.out, "seam_dev_pct"));
+    cli_result_free(&r);
+}
+
 /* The number after "key=" where the key begins a field: after a blank or
  * at the start of a line (bench prints one figure per line). */
 static double field(const char *text, const char *key)
@@ -712,6 +759,7 @@ int main(void)
         T(test_failed_render_leaves_older_outputs),
         T(test_render_input_png_goes_through_the_multiplier),
         T(test_dome_and_seam_figures_show_the_lens_coverage),
+        T(test_render_measures_the_seam_at_each_level),
         T(test_bench_prints_its_figures),
         T(test_render_bench_and_report_agree_on_one_geometry),
         T(test_demo_scene_renders_without_warnings),

@@ -244,6 +244,13 @@ int cli_parse_ints(const char *cmd, const char *opt, const char *text, int nmax,
     return parse_list(cmd, opt, text, 1, nmax, NULL, one_int, &c, n);
 }
 
+int cli_parse_reals(const char *cmd, const char *opt, const char *text, int nmax, double lo,
+                    double hi, double *v, int *n)
+{
+    doubles_ctx c = {lo, hi, v};
+    return parse_list(cmd, opt, text, 1, nmax, NULL, one_double, &c, n);
+}
+
 /* One side of "WxH": its digits (leading zeros dropped: not octal here) in
  * 1..GC_MAX_DIM. 0, or -1 after the message. */
 static int parse_dim(const char *cmd, const char *opt, const char *digits, size_t len, int *out)

@@ -93,6 +93,10 @@ int cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n,
 int cli_parse_ints(const char *cmd, const char *opt, const char *text, int nmax, long lo,
                    long hi, int *v, int *n);
 
+/* The same for 1..nmax decimal numbers in lo..hi (cli_parse_doubles' rules). */
+int cli_parse_reals(const char *cmd, const char *opt, const char *text, int nmax, double lo,
+                    double hi, double *v, int *n);
+
 /* "WxH": decimal W, 'x', decimal H (leading zeros are not octal here), each
  * 1..GC_MAX_DIM. 0, or -1 after "CMD: OPT: 'TEXT' is not WxH" or
  * "CMD: OPT W: N is out of range 1..16384" (H likewise). */

@@ -25,6 +25,15 @@
 #include "sim/rig/render.h"
 
 #define RENDER_MANIFEST "render.json"
+#define RENDER_LEVELS_MAX 8
+
+/* The seam of the dome view at each requested level and the worst. */
+typedef struct {
+    int n;                  /* levels measured (0: none, no dome view) */
+    int per_level;          /* 1: print seam_dev_pct@V for each */
+    double level[RENDER_LEVELS_MAX], dev[RENDER_LEVELS_MAX];
+    double worst;           /* seam_dev_pct: the worst over the levels */
+} seam_levels;
 
 /* The default output folder (its parents are made; a given -o needs its parent). */
 static const char default_dir[] = "out";
@@ -38,6 +47,8 @@ typedef struct {
     int poke, gain;         /* drv_poke_names, render_gain_names */
     int method;             /* scene_method_names; -1: the scene's */
     double timing[2];       /* IO_US, FILL_PX_US; -1: the board's default */
+    double level[RENDER_LEVELS_MAX];    /* --level: the scene's video levels */
+    int nlevel;             /* 0: level 1 only, no per-level figures */
     render_opts o;          /* from the above */
     int argc;               /* the command line, for the manifest and the PNGs */
     char **argv;
@@ -64,6 +75,8 @@ static const opts_opt render_opts_table[] = {
                      "blend OLD_SCENE first, then SCENE incrementally")},
     {OPTS_DOUBLES_OPT("--timing", "IO_US,FILL_PX_US", render_args, timing, 0, 1e6,
                       "ISA time model: us per access, per FILL pixel (default 1,0.1)")},
+    {OPTS_REALS_OPT("--level", "V[,V...]", render_args, level, nlevel, 0.001, 1,
+                    "the seam of a uniform scene at each video level (default 1)")},
     {OPTS_FLAG_OPT("--json", render_args, json, "the figures as one JSON object")},
     CLI_BOARD_OPTS(render_args),
     {OPTS_FLAG_OPT("--verify", render_args, verify,
@@ -140,10 +153,10 @@ typedef struct {
 } channel_ref;
 
 /* The names this run writes into DIR (the manifest's "files"). */
-#define RENDER_MAX_FILES (3 * SCENE_MAX_CHANNELS + 4)
+#define RENDER_MAX_FILES (3 * SCENE_MAX_CHANNELS + 4 + RENDER_LEVELS_MAX)
 typedef struct {
     int n;
-    char name[RENDER_MAX_FILES][SCENE_NAME_MAX + 16];
+    char name[RENDER_MAX_FILES][64];
 } out_files;
 
 static void out_files_add(out_files *f, const char *name)
@@ -178,7 +191,7 @@ static int output_error(const render_args *a, const char *stage, const char *wha
  * reference figures. input: the user image, or NULL for the pattern. */
 static int write_outputs(const render_args *a, const char *dir, const uint8_t *input,
                          const scene *s, const dome_optics *op, render_rig *r, channel_ref *ref,
-                         int *has_dome, double *seam_dev, out_files *files)
+                         int *has_dome, seam_levels *seam, out_files *files)
 {
     char path[4096];
     db_error err;
@@ -250,8 +263,33 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
         char dome_png[4096], seam_png[4096];
         snprintf(dome_png, sizeof dome_png, "%s/dome.png", dir);
         snprintf(seam_png, sizeof seam_png, "%s/seam.png", dir);
-        if (dome_seam(s, op, in, seam_dev, dome_png, seam_png, &err) != DB_OK)
-            return output_error(a, dir, "dome view: ", &err);
+        /* Several levels: seam@V.png each, then dome.png and seam.png at
+         * the worst of them (docs/cli.md, "render"). */
+        seam->n = a->nlevel ? a->nlevel : 1;
+        seam->per_level = a->nlevel > 0;
+        int worst = 0;
+        for (int k = 0; k < seam->n; k++) {
+            seam->level[k] = a->nlevel ? a->level[k] : 1.0;
+            char name[32], lpng[4096];
+            snprintf(name, sizeof name, "seam@%.6g.png", seam->level[k]);
+            snprintf(lpng, sizeof lpng, "%s/%s", dir, name);
+            int several = seam->n > 1;
+            if (dome_seam_level(s, op, in, seam->level[k], &seam->dev[k],
+                                several ? NULL : dome_png, several ? lpng : seam_png,
+                                &err) != DB_OK)
+                return output_error(a, dir, "dome view: ", &err);
+            if (several)
+                out_files_add(files, name);
+            if (seam->dev[k] > seam->dev[worst])
+                worst = k;
+        }
+        seam->worst = seam->dev[worst];
+        if (seam->n > 1) {
+            double dev;
+            if (dome_seam_level(s, op, in, seam->level[worst], &dev, dome_png, seam_png, &err) !=
+                DB_OK)
+                return output_error(a, dir, "dome view: ", &err);
+        }
         out_files_add(files, "dome.png");
         out_files_add(files, "seam.png");
         *has_dome = 1;
@@ -287,7 +325,7 @@ static void channel_figures(const render_args *a, const scene *s, const render_r
 }
 
 static void print_figures(const render_args *a, const scene *s, const render_rig *r,
-                          const channel_ref *ref, int has_dome, double seam_dev, int json,
+                          const channel_ref *ref, int has_dome, const seam_levels *seam, int json,
                           FILE *out)
 {
     fig_row row;
@@ -303,7 +341,12 @@ static void print_figures(const render_args *a, const scene *s, const render_rig
         }
     }
     fig_row_clear(&row);
-    fig_real(&row, FIG_SEAM_DEV_PCT, seam_dev);
+    fig_real(&row, FIG_SEAM_DEV_PCT, seam->worst);
+    for (int k = 0; seam->per_level && k < seam->n; k++) {
+        char sub[FIG_SUB_MAX];
+        snprintf(sub, sizeof sub, "@%.6g", seam->level[k]);
+        fig_real_sub(&row, FIG_SEAM_DEV_PCT, sub, seam->dev[k]);
+    }
     if (json) {
         fprintf(out, "]");
         if (has_dome) {
@@ -346,7 +389,7 @@ static int same_boards(const scene *a, const scene *b)
  * (docs/cli.md, "The manifest"). CLI_EXIT_OK or the exit status after a message. */
 static int write_manifest(const render_args *a, const char *stage, const scene *s,
                           const render_rig *r, const channel_ref *ref, int has_dome,
-                          double seam_dev, const out_files *files)
+                          const seam_levels *seam, const out_files *files)
 {
     char path[4200], sha[65];
     if (file_sha256_hex(a->scene, sha) != 0) {
@@ -372,7 +415,7 @@ static int write_manifest(const render_args *a, const char *stage, const scene *
         json_put_string(f, a->trace);
     }
     fputs(",\"figures\":", f);
-    print_figures(a, s, r, ref, has_dome, seam_dev, 1, f);
+    print_figures(a, s, r, ref, has_dome, seam, 1, f);
     fputs(",\"files\":[", f);
     for (int k = 0; k < files->n; k++) {
         if (k)
@@ -543,14 +586,14 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
     if (rc == CLI_EXIT_OK && a->verify)
         rc = verify_boards(s, &r, ref);
     int has_dome = 0;
-    double seam_dev = 0;
+    seam_levels seam = {0};
     out_files files = {0}, earlier;
     if (rc == CLI_EXIT_OK)
-        rc = write_outputs(a, atomic_dir_stage(set), input, s, op, &r, ref, &has_dome, &seam_dev,
+        rc = write_outputs(a, atomic_dir_stage(set), input, s, op, &r, ref, &has_dome, &seam,
                            &files);
     if (rc == CLI_EXIT_OK) {
         out_files_add(&files, RENDER_MANIFEST);
-        rc = write_manifest(a, atomic_dir_stage(set), s, &r, ref, has_dome, seam_dev, &files);
+        rc = write_manifest(a, atomic_dir_stage(set), s, &r, ref, has_dome, &seam, &files);
     }
     read_old_manifest(a->dir, &earlier);
     if (rc == CLI_EXIT_OK && trace.f && atomic_dir_adopt(set, &trace, &err) != DB_OK)
@@ -567,7 +610,7 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
     /* Figures once the outputs are there; beside a trace on stdout they go
      * to stderr, so that stdout is the trace alone. */
     if (rc == CLI_EXIT_OK)
-        print_figures(a, s, &r, ref, has_dome, seam_dev, a->json,
+        print_figures(a, s, &r, ref, has_dome, &seam, a->json,
                       trace_to_stdout(a) ? stderr : stdout);
     if (rc == CLI_EXIT_OK && a->verify)
         rc = verify_verdict(s, ref);

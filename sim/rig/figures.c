@@ -72,6 +72,7 @@ static int fig_slot(fig_row *r, fig_key k)
     r->v[r->n].u = 0;
     r->v[r->n].f = 0.0;
     r->v[r->n].s[0] = '\0';
+    r->v[r->n].sub[0] = '\0';
     return r->n++;
 }
 
@@ -96,6 +97,15 @@ void fig_real(fig_row *r, fig_key k, double f)
         r->v[i].f = f;
 }
 
+void fig_real_sub(fig_row *r, fig_key k, const char *sub, double f)
+{
+    int i = fig_slot(r, k);
+    if (i >= 0) {
+        r->v[i].f = f;
+        snprintf(r->v[i].sub, sizeof r->v[i].sub, "%s", sub);
+    }
+}
+
 /* The value of entry i as text, quoted when quote is set and it is text. */
 static void fig_value(FILE *f, const fig_row *r, int i, int quote)
 {
@@ -116,7 +126,8 @@ static void fig_value(FILE *f, const fig_row *r, int i, int quote)
 void fig_print_kv(FILE *f, const fig_row *r, char sep)
 {
     for (int i = 0; i < r->n; i++) {
-        fprintf(f, "%s%s=", i ? (char[2]){sep, '\0'} : "", FIG_DEFS[r->v[i].key].key);
+        fprintf(f, "%s%s%s=", i ? (char[2]){sep, '\0'} : "", FIG_DEFS[r->v[i].key].key,
+                r->v[i].sub);
         fig_value(f, r, i, 0);
     }
     fputc('\n', f);
@@ -126,7 +137,7 @@ void fig_print_json(FILE *f, const fig_row *r)
 {
     fputc('{', f);
     for (int i = 0; i < r->n; i++) {
-        fprintf(f, "%s\"%s\":", i ? "," : "", FIG_DEFS[r->v[i].key].key);
+        fprintf(f, "%s\"%s%s\":", i ? "," : "", FIG_DEFS[r->v[i].key].key, r->v[i].sub);
         fig_value(f, r, i, 1);
     }
     fputc('}', f);

@@ -49,6 +49,7 @@ const fig_def *fig_def_of(fig_key k);
 
 #define FIG_ROW_MAX  40
 #define FIG_TEXT_MAX 40
+#define FIG_SUB_MAX  24     /* a key's qualifier: "@0.25", "_inset" */
 
 /* One line of figures, in the order they were added. */
 typedef struct {
@@ -58,6 +59,7 @@ typedef struct {
         uint64_t u;
         double f;
         char s[FIG_TEXT_MAX];
+        char sub[FIG_SUB_MAX];  /* printed right after the key; "" mostly */
     } v[FIG_ROW_MAX];
 } fig_row;
 
@@ -66,6 +68,10 @@ void fig_row_clear(fig_row *r);
 void fig_text(fig_row *r, fig_key k, const char *s);
 void fig_count(fig_row *r, fig_key k, uint64_t u);
 void fig_real(fig_row *r, fig_key k, double f);
+/* A real figure of key k qualified by sub, printed as KEY + sub
+ * (seam_dev_pct@0.25: the figure at one level of several). CSV columns
+ * match the key alone. */
+void fig_real_sub(fig_row *r, fig_key k, const char *sub, double f);
 
 /* "key=value" for each figure, separated by sep, then a newline. */
 void fig_print_kv(FILE *f, const fig_row *r, char sep);
