@@ -322,14 +322,22 @@ static void test_bad_input_is_refused_with_its_field(void **state)
     for (int k = 0; k < 9; k++)
         cases[k].ch = bt_channel(512, 512, 256, 256, N, in, out);
     cases[0].field = "raster"; cases[0].ch.w = 1;
-    cases[1].field = "raster"; cases[1].ch.h = 16385;
-    cases[2].field = "boundary"; cases[2].ch.n = 3;
-    cases[3].field = "kmax"; cases[3].ch.kmax = 0;
-    cases[4].field = "center"; cases[4].ch.cx = NAN;
-    cases[5].field = "ramp"; cases[5].ch.ramp = (blend_ramp){BLEND_RAMP_POWER, 0, 2, 0, 0.5, {0}};
-    cases[6].field = "ramp"; cases[6].ch.ramp = (blend_ramp){BLEND_RAMP_OFFSET, 300, 1, 1, 0.5, {0}};
-    cases[7].field = "ramp"; cases[7].ch.ramp = (blend_ramp){BLEND_RAMP_POWER, 0, 2, 1, 1.0, {0}};
-    cases[8].field = "method"; cases[8].ch.method = (blend_method)7;
+    cases[1].field = "raster";
+    cases[1].ch.h = 16385;
+    cases[2].field = "boundary";
+    cases[2].ch.n = 3;
+    cases[3].field = "kmax";
+    cases[3].ch.kmax = 0;
+    cases[4].field = "center";
+    cases[4].ch.cx = NAN;
+    cases[5].field = "ramp";
+    cases[5].ch.ramp = (blend_ramp){BLEND_RAMP_POWER, 0, 2, 0, 0.5, {0}};
+    cases[6].field = "ramp";
+    cases[6].ch.ramp = (blend_ramp){BLEND_RAMP_OFFSET, 300, 1, 1, 0.5, {0}};
+    cases[7].field = "ramp";
+    cases[7].ch.ramp = (blend_ramp){BLEND_RAMP_POWER, 0, 2, 1, 1.0, {0}};
+    cases[8].field = "method";
+    cases[8].ch.method = (blend_method)7;
     blend_plan p;
     blend_plan_init(&p);
     for (int k = 0; k < 9; k++) {
@@ -393,8 +401,8 @@ static void test_random_geometry_is_planned_or_refused(void **state)
         ch.method = (blend_method)(it % 3);
         ch.kmax = 1 + (int)(rnd(&seed) * 255);
         if (it % 5 == 0)
-            ch.ramp =
-                (blend_ramp){BLEND_RAMP_POWER, 0, 0.5 + 3 * rnd(&seed), 0.5 + 2 * rnd(&seed), 0.5, {0}};
+            ch.ramp = (blend_ramp){BLEND_RAMP_POWER,     0,   0.5 + 3 * rnd(&seed),
+                                   0.5 + 2 * rnd(&seed), 0.5, {0}};
         blend_plan p;
         db_error err = {0};
         blend_plan_init(&p);
