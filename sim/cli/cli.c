@@ -179,7 +179,7 @@ static int parse_list(const char *cmd, const char *opt, const char *text, int nm
     for (const char *c = text; (c = strchr(c, ',')) != NULL; c++)
         parts++;
     if (parts < nmin || parts > nmax) {
-        if (nmin == nmax)
+        if (nmin == nmax || what)
             cli_error("%s: %s: '%s' is not %s", cmd, opt, text, what);
         else
             cli_error("%s: %s: '%s' has more than %d values", cmd, opt, text, nmax);
@@ -217,9 +217,15 @@ static int one_double(const char *cmd, const char *opt, const char *part, int k,
 int cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n,
                       const char *what, double lo, double hi, double *v)
 {
-    doubles_ctx c = {lo, hi, v};
     int got;
-    return parse_list(cmd, opt, text, n, n, what, one_double, &c, &got);
+    return cli_parse_doubles_upto(cmd, opt, text, n, n, what, lo, hi, v, &got);
+}
+
+int cli_parse_doubles_upto(const char *cmd, const char *opt, const char *text, int nmin,
+                           int nmax, const char *what, double lo, double hi, double *v, int *n)
+{
+    doubles_ctx c = {lo, hi, v};
+    return parse_list(cmd, opt, text, nmin, nmax, what, one_double, &c, n);
 }
 
 typedef struct {

@@ -84,6 +84,9 @@ int cli_parse_double(const char *cmd, const char *opt, const char *text, double 
  * WHAT" for another count, else each number's own message. */
 int cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n,
                       const char *what, double lo, double hi, double *v);
+/* The same with nmin..nmax values, their number in *n. */
+int cli_parse_doubles_upto(const char *cmd, const char *opt, const char *text, int nmin,
+                           int nmax, const char *what, double lo, double hi, double *v, int *n);
 
 /* 1..nmax comma-separated whole numbers in lo..hi into v, *n their count:
  * "'TEXT' has more than NMAX values", else each number's own message. The

@@ -34,6 +34,10 @@ static const opts_opt gen_opts_table[] = {
     {OPTS_DOUBLES_OPT("--drift", "DX,DY,ROT", gen_args, o.drift, -1e5, 1e5,
                       "channel A's light-valve drift: px, px, degrees")},
     {OPTS_FLAG_OPT("--stale", gen_args, o.stale, "indicators as measured before the drift")},
+    {OPTS_DOUBLES_UPTO_OPT("--inset", "AZ,EL,FOV[,N]", gen_args, o.inset, o.inset_n, 3, -360.0,
+                           16384.0, "adds channel I: an area-of-interest inset projector")},
+    {OPTS_DOUBLE_OPT("--inset-band", "DEG", gen_args, o.inset_band, 1e-6, 89.999999,
+                     "the inset's rim band width (default 4)")},
     {OPTS_STRING_OPT("-o", "SCENE", gen_args, out,
                      "write SCENE (whole or not at all); default stdout")},
 };

@@ -94,6 +94,9 @@ static int parse_value(const opts_spec *spec, const opts_opt *o, const char *opt
     case OPTS_DOUBLE:
         return cli_parse_double(cmd, opt, text, o->lo, o->hi, (double *)dst);
     case OPTS_DOUBLES:
+        if (o->nmin)
+            return cli_parse_doubles_upto(cmd, opt, text, o->nmin, o->n, o->metavar, o->lo,
+                                          o->hi, (double *)dst, (int *)(args + o->count_off));
         return cli_parse_doubles(cmd, opt, text, o->n, o->metavar, o->lo, o->hi, (double *)dst);
     case OPTS_INTS:
         return cli_parse_ints(cmd, opt, text, o->n, (long)o->lo, (long)o->hi, (int *)dst,

@@ -28,7 +28,8 @@ typedef enum {
     OPTS_INT,       /* int in lo..hi (cli_parse_int) */
     OPTS_LONG,      /* long in lo..hi (cli_parse_int) */
     OPTS_DOUBLE,    /* double in lo..hi (cli_parse_double) */
-    OPTS_DOUBLES,   /* exactly n comma-separated doubles in lo..hi: double[n] */
+    OPTS_DOUBLES,   /* exactly n comma-separated doubles in lo..hi: double[n]; with
+                     * nmin, nmin..n of them, their number in count */
     OPTS_INTS,      /* 1..n comma-separated ints in lo..hi: int[n], their number in count */
     OPTS_NAME,      /* a name of names: int, its index (the enum value) */
     OPTS_STRINGS    /* repeatable: each value appended to const char *[n], their number in count */
@@ -44,6 +45,7 @@ typedef struct {
     size_t off;             /* offset of the destination in the args struct */
     size_t count_off;       /* OPTS_INTS, OPTS_STRINGS: offset of the int that gets their number */
     int n;                  /* OPTS_DOUBLES, OPTS_INTS, OPTS_STRINGS: length of the array */
+    int nmin;               /* OPTS_DOUBLES: fewest values; 0: exactly n */
     double lo, hi;          /* number kinds: the range, both ends accepted */
     const char *const *names;   /* OPTS_NAME: the table (base/names.h) */
     const char *needs;      /* missing value: "OPT needs NEEDS"; NULL: the
@@ -90,6 +92,11 @@ typedef struct opts_spec {
 #define OPTS_DOUBLES_OPT(NAME, META, T, M, LO, HI, HELP)                                      \
     .name = NAME, .kind = OPTS_DOUBLES, .metavar = META, .off = OPTS_AT(T, M[0], double),   \
     .n = OPTS_LEN(T, M), .lo = (LO), .hi = (HI), .help = HELP
+/* NMIN up to as many doubles as array member M holds; int member COUNT gets how many. */
+#define OPTS_DOUBLES_UPTO_OPT(NAME, META, T, M, COUNT, NMIN, LO, HI, HELP)                    \
+    .name = NAME, .kind = OPTS_DOUBLES, .metavar = META, .off = OPTS_AT(T, M[0], double),   \
+    .count_off = OPTS_AT(T, COUNT, int), .n = OPTS_LEN(T, M), .nmin = (NMIN), .lo = (LO),   \
+    .hi = (HI), .help = HELP
 /* Up to as many ints as array member M holds; int member COUNT gets how many. */
 #define OPTS_INTS_OPT(NAME, META, T, M, COUNT, LO, HI, HELP)                                  \
     .name = NAME, .kind = OPTS_INTS, .metavar = META, .off = OPTS_AT(T, M[0], int),         \

@@ -4,7 +4,12 @@
  */
 #include "sim/optics/optics.h"
 
+#include <math.h>
+#include <stdio.h>
 #include <string.h>
+
+#include "base/names.h"
+#include "sim/optics/projector.h"
 
 static const scene_range RANGE_COORD = {-1e6, 1e6, 0, 0};
 static const scene_range RANGE_AZ = {-360.0, 720.0, 0, 0};
@@ -16,6 +21,7 @@ static const scene_range RANGE_POS = {-1.0, 1.0, 1, 1};
 static const scene_range RANGE_EL = {-90.0, 90.0, 0, 0};
 static const scene_range RANGE_ANGLE = {-360.0, 360.0, 0, 0};
 static const scene_range RANGE_BAND = {0.0, 90.0, 1, 1};
+static const scene_range RANGE_INSET_FOV = {0.0, 180.0, 1, 0};
 
 /* response gamma G [black B] */
 static int st_response(void *ctx, scene_stmt *st)
@@ -102,8 +108,8 @@ static int st_projector(void *ctx, scene_stmt *st)
         [PK_FOV] = {"fov", 1, 1},       [PK_RADIUS] = {"radius", 1, 1},
         [PK_CENTER] = {"center", 2, 0}, [PK_POS] = {"pos", 3, 0},
         [PK_AIM] = {"aim", 2, 0},       [PK_ROLL] = {"roll", 1, 0},
-        [PK_DRIFT] = {"drift", 3, 0},   [PK_BAND] = {"band", 1, 1},
-        [PK_SIDE] = {"side", 1, 1},
+        [PK_DRIFT] = {"drift", 3, 0},   [PK_BAND] = {"band", 1, 0},
+        [PK_SIDE] = {"side", 1, 0},
     };
     dome_optics *o = ctx;
     const scene *s = scene_stmt_scene(st);
@@ -133,15 +139,145 @@ static int st_projector(void *ctx, scene_stmt *st)
     for (int key = 0; key < PK_COUNT; key++)
         if (keys[key].required && !given[key])
             return scene_stmt_fail(st, keys[key].name, "missing (required)");
+    /* band and side make the equator band together; a channel whose only
+     * band is the inset's needs neither (checked at the end of the file). */
+    if (given[PK_BAND] != given[PK_SIDE])
+        return scene_stmt_fail(st, given[PK_BAND] ? "side" : "band",
+                               "missing (band and side come together)");
     pr.present = 1;
     o->lens[scene_stmt_channel(st)] = pr;
+    return 0;
+}
+
+/* inset NAME aim AZ EL fov F band B (docs/scene-format.md, "inset") */
+static int st_inset(void *ctx, scene_stmt *st)
+{
+    dome_optics *o = ctx;
+    dome_inset in = {0};
+    const char *name = scene_stmt_field(st, 1, "NAME");
+    if (!name)
+        return -1;
+    char q[SCENE_QUOTE_MAX + 8];
+    scene_stmt_quote(name, q, sizeof q);
+    if (strlen(name) >= SCENE_NAME_MAX)
+        return scene_stmt_fail(st, "NAME", "must be 1..%d characters, got '%s'",
+                               SCENE_NAME_MAX - 1, q);
+    snprintf(in.band, sizeof in.band, "%s", name);
+    static const char *const words[] = {"aim", "fov", "band"};
+    static const int at[] = {2, 5, 7};
+    for (int k = 0; k < 3; k++) {
+        const char *w = scene_stmt_field(st, at[k], words[k]);
+        if (!w)
+            return -1;
+        if (strcmp(w, words[k]) != 0)
+            return scene_stmt_fail(st, words[k], "expected '%s' as field %d", words[k], at[k]);
+    }
+    if (scene_stmt_real(st, 3, "aim AZ", &RANGE_AZ, &in.aim_az) != 0 ||
+        scene_stmt_real(st, 4, "aim EL", &RANGE_EL, &in.aim_el) != 0 ||
+        scene_stmt_real(st, 6, "fov", &RANGE_INSET_FOV, &in.fov_deg) != 0)
+        return -1;
+    scene_range rb = {0.0, 0.5 * in.fov_deg, 1, 1};
+    if (scene_stmt_real(st, 8, "band", &rb, &in.band_deg) != 0)
+        return -1;
+    if (scene_stmt_no_more(st, 9) != 0)
+        return -1;
+    in.present = 1;
+    o->inset = in;
     return 0;
 }
 
 static const scene_ext OPTICS_STATEMENTS[] = {
     {"response", 0, 1, st_response},
     {"projector", 1, 1, st_projector},
+    {"inset", 0, 1, st_inset},
 };
+
+static int is_inset_band(const dome_optics *o, const scene_band *b)
+{
+    return o->inset.present && db_names_fold_equal(b->name, o->inset.band);
+}
+
+int dome_channel_bands(const scene *s, const dome_optics *o, int c, dome_band_geo *geo,
+                       int *nb)
+{
+    if (c < 0 || c >= s->nch || !o->lens[c].present)
+        return -1;
+    const dome_lens *l = &o->lens[c];
+    const dome_inset *in = &o->inset;
+    for (int b = 0; b < s->ch[c].nbands; b++) {
+        const scene_band *bd = &s->ch[c].band[b];
+        dome_band_geo g = {0};
+        if (is_inset_band(o, bd)) {
+            double ce = cos(in->aim_el * DOME_DEG);
+            g.axis[0] = ce * cos(in->aim_az * DOME_DEG);
+            g.axis[1] = ce * sin(in->aim_az * DOME_DEG);
+            g.axis[2] = sin(in->aim_el * DOME_DEG);
+            g.edge_deg = 0.5 * in->fov_deg - 0.5 * in->band_deg;
+            g.band_deg = in->band_deg;
+            g.side = bd->outside ? -1 : 1;
+        } else {
+            if (!(l->band_deg > 0.0) || l->side == 0)
+                return -1;
+            g.equator = 1;
+            g.axis[2] = 1.0;
+            g.edge_deg = 90.0;
+            g.band_deg = l->band_deg;
+            g.side = l->side;
+        }
+        geo[b] = g;
+    }
+    *nb = s->ch[c].nbands;
+    return 0;
+}
+
+int dome_inset_channel(const scene *s, const dome_optics *o)
+{
+    for (int c = 0; c < s->nch; c++)
+        if (o->lens[c].present)
+            for (int b = 0; b < s->ch[c].nbands; b++)
+                if (is_inset_band(o, &s->ch[c].band[b]) && !s->ch[c].band[b].outside)
+                    return c;
+    return -1;
+}
+
+void dome_inset_seam_name(const scene *s, const dome_optics *o, char *out, size_t outsz)
+{
+    int c = dome_inset_channel(s, o);
+    snprintf(out, outsz, "seam-%s", c >= 0 ? s->ch[c].name : o->inset.band);
+}
+
+/* What the statements mean together, once the whole file is read: every
+ * band of a projector channel has a geometry on the dome, and the inset's
+ * seam picture has a name of its own. Reported at the channel's line.
+ * 0, or -1 with err. */
+static int optics_check(const scene *s, const dome_optics *o, db_error *err)
+{
+    for (int c = 0; c < s->nch; c++) {
+        const dome_lens *l = &o->lens[c];
+        for (int b = 0; b < s->ch[c].nbands; b++) {
+            const scene_band *bd = &s->ch[c].band[b];
+            if (!l->present || is_inset_band(o, bd) || (l->band_deg > 0.0 && l->side != 0))
+                continue;
+            db_fail(err, DB_ERR_INPUT, s->ch[c].line, "projector band",
+                    "missing: band '%s' of channel '%s' is the equator band (projector band "
+                    "and side), and no inset statement names it",
+                    bd->name, s->ch[c].name);
+            return -1;
+        }
+    }
+    if (dome_inset_channel(s, o) >= 0) {
+        char pic[SCENE_NAME_MAX + 8];
+        dome_inset_seam_name(s, o, pic, sizeof pic);
+        for (int c = 0; c < s->nch; c++)
+            if (db_names_fold_equal(s->ch[c].name, pic)) {
+                db_fail(err, DB_ERR_INPUT, s->ch[c].line, "channel",
+                        "'%s' is the name of the inset's seam picture (%s.png)", s->ch[c].name,
+                        pic);
+                return -1;
+            }
+    }
+    return 0;
+}
 
 db_status dome_optics_parse(const char *text, size_t len, scene *s, dome_optics *o,
                             db_error *err)
@@ -149,7 +285,15 @@ db_status dome_optics_parse(const char *text, size_t len, scene *s, dome_optics 
     memset(o, 0, sizeof *o);
     o->resp_gamma = 1.0;
     o->resp_black = 0.0;
-    return scene_parse_ext(text, len, OPTICS_STATEMENTS,
-                           (int)(sizeof OPTICS_STATEMENTS / sizeof OPTICS_STATEMENTS[0]), o, s,
-                           err);
+    db_status st = scene_parse_ext(text, len, OPTICS_STATEMENTS,
+                                   (int)(sizeof OPTICS_STATEMENTS / sizeof OPTICS_STATEMENTS[0]),
+                                   o, s, err);
+    if (st != DB_OK)
+        return st;
+    if (optics_check(s, o, err) != 0) {
+        scene_free(s);
+        memset(o, 0, sizeof *o);
+        return DB_ERR_INPUT;
+    }
+    return DB_OK;
 }

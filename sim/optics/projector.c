@@ -157,3 +157,14 @@ double dome_band_t(double lat_deg, double band_deg, int side)
     double t = (s + 0.5 * band_deg) / band_deg;
     return t < 0.0 ? 0.0 : t > 1.0 ? 1.0 : t;
 }
+
+double dome_band_x(const dome_band_geo *g, const double v[3])
+{
+    if (g->equator)
+        return dome_latitude_deg(v);
+    const double *a = g->axis;
+    double cx = v[1] * a[2] - v[2] * a[1], cy = v[2] * a[0] - v[0] * a[2],
+           cz = v[0] * a[1] - v[1] * a[0];
+    /* atan2, accurate at every angle (acos is not near the axis). */
+    return g->edge_deg - atan2(sqrt(cx * cx + cy * cy + cz * cz), dot3(v, a)) / DOME_DEG;
+}

@@ -60,4 +60,11 @@ double dome_latitude_deg(const double v[3]);
  * zero band, a step at lat 0. The single definition of "where in the band"
  * for the reference and the figures. */
 double dome_band_t(double lat_deg, double band_deg, int side);
+
+/* The coordinate of band g at unit dome point v, degrees, positive toward
+ * g's axis: the latitude for the equator band, edge - (angle from the
+ * axis) for a ring (sim/optics/optics.h, dome_band_geo). Its position
+ * across the band is dome_band_t(x, g->band_deg, g->side). Both change by
+ * at most the arc v travels. */
+double dome_band_x(const dome_band_geo *g, const double v[3]);
 #endif

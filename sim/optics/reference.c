@@ -9,17 +9,39 @@
 #include <math.h>
 #include <string.h>
 
+/* The bands of one channel on the dome. */
+typedef struct {
+    int nb;
+    dome_band_geo g[SCENE_MAX_BANDS];
+} ref_bands;
+
+/* The reference level of positions t[0..nb) across the channel's bands:
+ * kmax * prod_b ramp(t_b) / kmax, as the planner combines them
+ * (blend/blend.h, blend_plan_bands). A band at its display level leaves
+ * the product as it is, so one band gives blend_ramp_eval itself. */
+static float bands_gain(const scene *s, const double *t, int nb)
+{
+    double k = blend_ramp_eval(&s->ramp, s->kmax, t[0]);
+    for (int b = 1; b < nb; b++) {
+        double kb = blend_ramp_eval(&s->ramp, s->kmax, t[b]);
+        if (kb != (double)s->kmax)
+            k = k * kb / s->kmax;
+    }
+    return (float)k;
+}
+
 /* The gain of raster point (x, y): one ray, no shortcut. The one
  * definition both references evaluate, so a pixel either computes gives
  * the same bits. */
-static float point_gain(const dome_projector *p, const dome_lens *sp, const scene *s, double x,
+static float point_gain(const dome_projector *p, const ref_bands *rb, const scene *s, double x,
                         double y)
 {
-    double v[3];
+    double v[3], t[SCENE_MAX_BANDS];
     if (dome_raster_to_dome(p, x, y, v) != 0)
         return 0.0f;
-    double t = dome_band_t(dome_latitude_deg(v), sp->band_deg, sp->side);
-    return (float)blend_ramp_eval(&s->ramp, s->kmax, t);
+    for (int b = 0; b < rb->nb; b++)
+        t[b] = dome_band_t(dome_band_x(&rb->g[b], v), rb->g[b].band_deg, rb->g[b].side);
+    return bands_gain(s, t, rb->nb);
 }
 
 int dome_reference_brute(const scene *s, const dome_optics *o, int c, float *kref)
@@ -28,13 +50,14 @@ int dome_reference_brute(const scene *s, const dome_optics *o, int c, float *kre
         return -1;
     const dome_lens *sp = &o->lens[c];
     dome_projector p;
-    if (dome_projector_init(&p, sp) != 0)
+    ref_bands rb;
+    if (dome_projector_init(&p, sp) != 0 || dome_channel_bands(s, o, c, rb.g, &rb.nb) != 0)
         return -1;
     /* One ray per pixel centre, no shortcut: whatever the blend gets wrong,
      * the reference must not share it. */
     for (int j = 0; j < s->h; j++)
         for (int i = 0; i < s->w; i++)
-            kref[(size_t)j * (size_t)s->w + (size_t)i] = point_gain(&p, sp, s, i + 0.5, j + 0.5);
+            kref[(size_t)j * (size_t)s->w + (size_t)i] = point_gain(&p, &rb, s, i + 0.5, j + 0.5);
     return 0;
 }
 
@@ -59,13 +82,12 @@ int dome_reference_brute(const scene *s, const dome_optics *o, int c, float *kre
 typedef struct {
     const scene *s;
     const dome_lens *sp;
+    ref_bands rb;
     dome_projector p;
     float *kref;
     double lx, ly;          /* the lens centre in the raster, after the drift */
     double r2;              /* the lens field's squared radius, px^2 */
     double lip;             /* latitude change per pixel of raster, at most, deg */
-    double half;            /* band / 2, deg (0 for no band: a step) */
-    float k0, k1;           /* the gains at t = 0 and t = 1 */
 } ref_ctx;
 
 /* The bound on the latitude's change per pixel. The raster point goes to
@@ -111,25 +133,29 @@ static void block_fill(ref_ctx *c, int x0, int y0, int x1, int y1, float k)
 }
 
 /* 1 when every pixel of the block (all in the lens field) certainly has
- * the same clamped t, with its gain in *k; else 0. */
+ * the same clamped t in every band, with its gain in *k; else 0. Each
+ * band's coordinate changes by at most the arc the dome point travels. */
 static int block_certain(const ref_ctx *c, int x0, int y0, int x1, int y1, float *k)
 {
-    double xc = 0.5 * (x0 + x1), yc = 0.5 * (y0 + y1), v[3];
+    double xc = 0.5 * (x0 + x1), yc = 0.5 * (y0 + y1), v[3], t[SCENE_MAX_BANDS];
     if (dome_raster_to_dome(&c->p, xc, yc, v) != 0)
         return 0;
-    double lat = dome_latitude_deg(v), s = c->sp->side < 0 ? -lat : lat;
     /* the farthest pixel centre from (xc, yc) */
     double dx = 0.5 * (x1 - x0) - 0.5, dy = 0.5 * (y1 - y0) - 0.5;
     double d = c->lip * sqrt(dx * dx + dy * dy) + LAT_MARGIN_DEG;
-    if (s - d > c->half) {
-        *k = c->k1;
-        return 1;
+    for (int b = 0; b < c->rb.nb; b++) {
+        const dome_band_geo *g = &c->rb.g[b];
+        double x = dome_band_x(g, v), s = g->side < 0 ? -x : x;
+        double half = g->band_deg > 0.0 ? 0.5 * g->band_deg : 0.0;
+        if (s - d > half)
+            t[b] = 1.0;
+        else if (s + d < -half)
+            t[b] = 0.0;
+        else
+            return 0;
     }
-    if (s + d < -c->half) {
-        *k = c->k0;
-        return 1;
-    }
-    return 0;
+    *k = bands_gain(c->s, t, c->rb.nb);
+    return 1;
 }
 
 static void ref_block(ref_ctx *c, int x0, int y0, int x1, int y1)
@@ -149,7 +175,7 @@ static void ref_block(ref_ctx *c, int x0, int y0, int x1, int y1)
         for (int j = y0; j < y1; j++)
             for (int i = x0; i < x1; i++)
                 c->kref[(size_t)j * (size_t)c->s->w + (size_t)i] =
-                    point_gain(&c->p, c->sp, c->s, i + 0.5, j + 0.5);
+                    point_gain(&c->p, &c->rb, c->s, i + 0.5, j + 0.5);
         return;
     }
     int xm = x1 - x0 > BLOCK_MIN ? x0 + (x1 - x0 + 1) / 2 : x1;
@@ -169,15 +195,12 @@ int dome_reference(const scene *s, const dome_optics *o, int c, float *kref)
     if (c < 0 || c >= s->nch)
         return -1;
     ref_ctx x = {.s = s, .sp = &o->lens[c], .kref = kref};
-    if (dome_projector_init(&x.p, x.sp) != 0)
+    if (dome_projector_init(&x.p, x.sp) != 0 || dome_channel_bands(s, o, c, x.rb.g, &x.rb.nb) != 0)
         return -1;
     x.lx = x.p.cx + x.p.dx;
     x.ly = x.p.cy + x.p.dy;
     x.r2 = x.p.radius * x.p.radius;
     x.lip = lip_deg_per_px(&x.p);
-    x.half = x.sp->band_deg > 0.0 ? 0.5 * x.sp->band_deg : 0.0;
-    x.k0 = (float)blend_ramp_eval(&s->ramp, s->kmax, 0.0);
-    x.k1 = (float)blend_ramp_eval(&s->ramp, s->kmax, 1.0);
     for (int y0 = 0; y0 < s->h; y0 += BLOCK_TOP)
         for (int x0 = 0; x0 < s->w; x0 += BLOCK_TOP)
             ref_block(&x, x0, y0, x0 + BLOCK_TOP < s->w ? x0 + BLOCK_TOP : s->w,

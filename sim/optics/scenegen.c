@@ -15,6 +15,7 @@
 #include "sim/io/atomic.h"
 
 #define GEN_RADIUS_SHARE 0.48   /* image circle inside the raster */
+#define GEN_INSET_ROWS   72
 
 void dome_gen_defaults(dome_gen_opts *o)
 {
@@ -24,6 +25,7 @@ void dome_gen_defaults(dome_gen_opts *o)
     o->radius = 0.0;
     o->band = 3.0;
     o->step = 10.0;
+    o->inset_band = 4.0;
 }
 
 static double gen_radius(const dome_gen_opts *o)
@@ -35,6 +37,36 @@ static int gen_rows(const dome_gen_opts *o)
 {
     /* Azimuths 0, step, 2 step, ... below 360: a closed loop. */
     return (int)ceil(360.0 / o->step - 1e-9);
+}
+
+/* The inset's values (docs/dome-model.md, "The inset"). 0, or -1 with err. */
+static int gen_inset_check(const dome_gen_opts *o, db_error *err)
+{
+    if (o->inset_n == 0)
+        return 0;
+    const double az = o->inset[0], el = o->inset[1], fov = o->inset[2], db = o->inset_band;
+    if (o->inset_n < 3 || o->inset_n > 4)
+        return db_fail(err, DB_ERR_INPUT, 0, NULL, "--inset takes AZ,EL,FOV[,N], got %d values",
+                       o->inset_n), -1;
+    if (!(az >= -360.0 && az <= 720.0))
+        return db_fail(err, DB_ERR_INPUT, 0, NULL,
+                       "--inset AZ must be -360..720 degrees, got %g", az), -1;
+    if (!(el >= -90.0 && el <= 90.0))
+        return db_fail(err, DB_ERR_INPUT, 0, NULL,
+                       "--inset EL must be -90..90 degrees, got %g", el), -1;
+    if (!(db > 0.0 && db < 90.0))
+        return db_fail(err, DB_ERR_INPUT, 0, NULL,
+                       "--inset-band must lie strictly between 0 and 90 degrees, got %g", db), -1;
+    if (!(fov > 2.0 * db && fov <= 180.0))
+        return db_fail(err, DB_ERR_INPUT, 0, NULL,
+                       "--inset FOV must be above twice the inset band (%g) and at most 180 "
+                       "degrees, got %g", 2.0 * db, fov), -1;
+    if (o->inset_n == 4 && o->inset[3] != (double)o->raster)
+        return db_fail(err, DB_ERR_INPUT, 0, NULL,
+                       "--inset N must be the raster, %d, got %g: a scene has one raster for "
+                       "all its channels (raster W H), so the inset's is the hemispheres'",
+                       o->raster, o->inset[3]), -1;
+    return 0;
 }
 
 /* The ranges gen accepts: those of the scene parser, plus a loop of 4 or
@@ -65,7 +97,7 @@ static int gen_check(const dome_gen_opts *o, db_error *err)
         db_fail(err, DB_ERR_INPUT, 0, NULL, "%s", bad);
         return -1;
     }
-    return 0;
+    return gen_inset_check(o, err);
 }
 
 /* The shortest decimal that reads back as x: the scene reproduces the model
@@ -173,6 +205,133 @@ db_status dome_gen_validate(const dome_gen_opts *o, db_error *err)
     return gen_check(o, err) != 0 || gen_fov_check(o, err) != 0 ? DB_ERR_INPUT : DB_OK;
 }
 
+/* The inset's projector: at the design eye, aimed at (AZ, EL), field FOV,
+ * the same image circle as the hemispheres' in the same raster. */
+static void gen_inset_projector(const dome_gen_opts *o, dome_lens *p)
+{
+    memset(p, 0, sizeof *p);
+    p->present = 1;
+    p->fov_deg = o->inset[2];
+    p->radius_px = gen_radius(o);
+    p->cx = p->cy = o->raster / 2.0;
+    p->aim_az = o->inset[0];
+    p->aim_el = o->inset[1];
+}
+
+/* The dome point at angle alpha (degrees) from the inset's axis and angle
+ * phi about it, in the inset lens's frame (phi counterclockwise on its
+ * screen). */
+static void ring_point(const dome_projector *in, double alpha, double phi, double v[3])
+{
+    double sa = sin(alpha * DOME_DEG), ca = cos(alpha * DOME_DEG);
+    double cp = cos(phi * DOME_DEG), sp = sin(phi * DOME_DEG);
+    for (int k = 0; k < 3; k++)
+        v[k] = ca * in->a[k] + sa * (cp * in->u[k] + sp * in->v[k]);
+}
+
+/* 1 when the lens meas shows some of the inset's ring on its raster. */
+static int sees_ring(const dome_gen_opts *o, const dome_projector *in,
+                     const dome_projector *meas)
+{
+    double rim = 0.5 * o->inset[2];
+    for (int e = 0; e <= 2; e++)
+        for (int k = 0; k < 360; k++) {
+            double v[3], x, y;
+            ring_point(in, rim - 0.5 * e * o->inset_band, k, v);
+            if (dome_dome_to_raster(meas, v, &x, &y) == 0 && x >= 0.0 && y >= 0.0 &&
+                x < o->raster && y < o->raster)
+                return 1;
+        }
+    return 0;
+}
+
+/* The quadrant origin of the ring's loop in the raster of meas: where its
+ * extreme rows and columns meet (as for the equator band: each quadrant
+ * then holds one monotone arc): the middle of the x of its top and bottom
+ * points, and of the y of its leftmost and rightmost, on the ring's
+ * centreline. 0; -1 when that lies off the raster (the planner's centroid
+ * then). */
+static int ring_center(const dome_gen_opts *o, const dome_projector *in,
+                       const dome_projector *meas, double c[2])
+{
+    double mid = 0.5 * o->inset[2] - 0.5 * o->inset_band;
+    double top[2] = {0, 1e300}, bot[2] = {0, -1e300}, left[2] = {1e300, 0},
+           right[2] = {-1e300, 0};
+    for (int k = 0; k < 3600; k++) {
+        double v[3], p[2];
+        ring_point(in, mid, k * 0.1, v);
+        (void)dome_dome_to_raster(meas, v, &p[0], &p[1]);
+        if (p[1] < top[1])
+            top[0] = p[0], top[1] = p[1];
+        if (p[1] > bot[1])
+            bot[0] = p[0], bot[1] = p[1];
+        if (p[0] < left[0])
+            left[0] = p[0], left[1] = p[1];
+        if (p[0] > right[0])
+            right[0] = p[0], right[1] = p[1];
+    }
+    c[0] = 0.5 * (top[0] + bot[0]);
+    c[1] = 0.5 * (left[1] + right[1]);
+    return c[0] >= 0.0 && c[1] >= 0.0 && c[0] < o->raster && c[1] < o->raster ? 0 : -1;
+}
+
+/* The inset's band in the raster of the lens meas: "band inset display
+ * inside|outside [center X Y]", then GEN_INSET_ROWS boundary rows round the
+ * ring, each through the lens (its f-theta extrapolation where a hemisphere
+ * does not show the point: a smooth closed loop whose part beyond the rim
+ * is dark anyway). hole: the hemisphere's band, display outside, its inner
+ * (display) point on the rim side. The centre: where the axis lands, when
+ * it lands in the field and on the raster; else none (the planner's). */
+static void gen_ring_band(const dome_gen_opts *o, FILE *f, const dome_projector *in,
+                          const dome_projector *meas, int hole)
+{
+    double rim = 0.5 * o->inset[2], edge = rim - o->inset_band, c[2];
+    fprintf(f, "band %s display %s", DOME_GEN_INSET_BAND, hole ? "outside" : "inside");
+    if (ring_center(o, in, meas, c) == 0)
+        fprintf(f, " center %.6f %.6f", c[0], c[1]);
+    fputc('\n', f);
+    for (int k = 0; k < GEN_INSET_ROWS; k++) {
+        double phi = k * 360.0 / GEN_INSET_ROWS, vi[3], vo[3], p[4];
+        ring_point(in, hole ? rim : edge, phi, vi);
+        ring_point(in, hole ? edge : rim, phi, vo);
+        (void)dome_dome_to_raster(meas, vi, &p[0], &p[1]);
+        (void)dome_dome_to_raster(meas, vo, &p[2], &p[3]);
+        fputs("boundary ", f);
+        put_num(f, phi);
+        fprintf(f, " %.6f %.6f %.6f %.6f\n", p[0], p[1], p[2], p[3]);
+    }
+}
+
+/* The projector line of sp. */
+static void put_projector(FILE *f, const dome_lens *sp)
+{
+    fputs("projector", f);
+    put_key(f, "fov", &sp->fov_deg, 1, ' ');
+    put_key(f, "radius", &sp->radius_px, 1, ' ');
+    put_key(f, "center", (const double[]){sp->cx, sp->cy}, 2, ' ');
+    put_key(f, "pos", sp->pos, 3, ' ');
+    put_key(f, "aim", (const double[]){sp->aim_az, sp->aim_el}, 2, ' ');
+    put_key(f, "roll", &sp->roll_deg, 1, ' ');
+    put_key(f, "drift", sp->drift, 3, ' ');
+    if (sp->side != 0) {
+        put_key(f, "band", &sp->band_deg, 1, ' ');
+        fprintf(f, " side %+d", sp->side);
+    }
+    fputc('\n', f);
+}
+
+/* Channel I: the inset projector and its own rim band, display inside. */
+static void gen_inset_channel(const dome_gen_opts *o, FILE *f)
+{
+    dome_lens sp;
+    dome_projector in;
+    gen_inset_projector(o, &sp);
+    (void)dome_projector_init(&in, &sp);
+    fprintf(f, "\nchannel %s port 0x%03X\n", DOME_GEN_INSET_CHANNEL, DOME_GEN_INSET_PORT);
+    put_projector(f, &sp);
+    gen_ring_band(o, f, &in, &in, 0);
+}
+
 /* One channel block. The indicators are the perceived raster positions of
  * the dome marks (thesis Figure 7): through the drifted model, or with
  * o->stale through the model before the drift while the projector line
@@ -213,16 +372,7 @@ static int gen_channel(const dome_gen_opts *o, FILE *f, const char *name, int po
      * is the lens centre. */
     fprintf(f, "\nchannel %s port 0x%03X\n", name, port);
     fprintf(f, "center %.6f %.6f\n", 0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]));
-    fputs("projector", f);
-    put_key(f, "fov", &sp.fov_deg, 1, ' ');
-    put_key(f, "radius", &sp.radius_px, 1, ' ');
-    put_key(f, "center", (const double[]){sp.cx, sp.cy}, 2, ' ');
-    put_key(f, "pos", sp.pos, 3, ' ');
-    put_key(f, "aim", (const double[]){sp.aim_az, sp.aim_el}, 2, ' ');
-    put_key(f, "roll", &sp.roll_deg, 1, ' ');
-    put_key(f, "drift", sp.drift, 3, ' ');
-    put_key(f, "band", &sp.band_deg, 1, ' ');
-    fprintf(f, " side %+d\n", sp.side);
+    put_projector(f, &sp);
     for (int k = 0; k < n; k++) {
         double az = k * o->step, lat = (k % 2 == 0 ? 0.5 : -0.5) * o->band;
         fputs("indicator ", f);
@@ -231,6 +381,15 @@ static int gen_channel(const dome_gen_opts *o, FILE *f, const char *name, int po
                 side * lat > 0.0 ? "inner" : "outer");
     }
     free(pt);
+    /* The hole round the inset, where this hemisphere shows its ring. */
+    if (o->inset_n) {
+        dome_lens isp;
+        dome_projector in;
+        gen_inset_projector(o, &isp);
+        (void)dome_projector_init(&in, &isp);
+        if (sees_ring(o, &in, &meas))
+            gen_ring_band(o, f, &in, &meas, 1);
+    }
     return 0;
 }
 
@@ -247,15 +406,36 @@ db_status dome_gen_write(const dome_gen_opts *o, FILE *f, db_error *err)
     put_key(f, "--offset", o->offset, 3, ',');
     put_key(f, "--tilt", &o->tilt, 1, ',');
     put_key(f, "--drift", o->drift, 3, ',');
-    fputs(o->stale ? " --stale\n" : "\n", f);
+    if (o->stale)
+        fputs(" --stale", f);
+    if (o->inset_n) {
+        double v[4] = {o->inset[0], o->inset[1], o->inset[2], o->raster};
+        put_key(f, "--inset", v, 4, ',');
+        put_key(f, "--inset-band", &o->inset_band, 1, ',');
+    }
+    fputc('\n', f);
     fprintf(f, "# Two opposite f-theta projectors (the 2E6 layout); docs/dome-model.md.\n");
+    if (o->inset_n)
+        fprintf(f, "# Channel I: an area-of-interest inset; the hemispheres hold a hole round it.\n");
     if (o->stale)
         fprintf(f, "# stale: channel A's indicators were measured before its drift.\n");
     fprintf(f, "raster %d %d\nkmax 255\nramp linear\nmethod quadrant\nresponse gamma 1 black 0\n",
             o->raster, o->raster);
+    if (o->inset_n) {
+        fprintf(f, "inset %s aim", DOME_GEN_INSET_BAND);
+        for (int k = 0; k < 2; k++) {
+            fputc(' ', f);
+            put_num(f, o->inset[k]);
+        }
+        put_key(f, "fov", &o->inset[2], 1, ' ');
+        put_key(f, "band", &o->inset_band, 1, ' ');
+        fputc('\n', f);
+    }
     if (gen_channel(o, f, "A", 0x300, +1, err) != 0
         || gen_channel(o, f, "B", 0x310, -1, err) != 0)
         return DB_ERR_NOMEM;
+    if (o->inset_n)
+        gen_inset_channel(o, f);
     if (fflush(f) != 0 || ferror(f))
         return db_fail(err, DB_ERR_IO, 0, NULL, "%s", strerror(errno ? errno : EIO));
     return DB_OK;

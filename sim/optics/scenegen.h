@@ -22,7 +22,17 @@ typedef struct {
     double tilt;        /* both lens axes tilted from vertical toward az 0 */
     double drift[3];    /* channel A light-valve drift: dx, dy px, rot deg */
     int stale;          /* indicators as measured before the drift */
+    /* The area-of-interest inset (docs/dome-model.md, "The inset"): 0
+     * values for none, else AZ, EL, FOV and optionally N (the raster). */
+    int inset_n;
+    double inset[4];
+    double inset_band;  /* the inset's rim band, degrees, default 4 */
 } dome_gen_opts;
+
+/* The inset's channel and the name of its bands. */
+#define DOME_GEN_INSET_CHANNEL "I"
+#define DOME_GEN_INSET_BAND    "inset"
+#define DOME_GEN_INSET_PORT    0x320
 
 void dome_gen_defaults(dome_gen_opts *o);
 
