@@ -178,7 +178,7 @@ static int output_error(const render_args *a, const char *stage, const char *wha
  * reference figures. input: the user image, or NULL for the pattern. */
 static int write_outputs(const render_args *a, const char *dir, const uint8_t *input,
                          const scene *s, const dome_optics *op, render_rig *r, channel_ref *ref,
-                         int *has_dome, double *seam_dev, out_files *files)
+                         int *has_dome, dome_seam_figures *seam_dev, out_files *files)
 {
     char path[4096];
     db_error err;
@@ -247,13 +247,20 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
         dome_view_input in[SCENE_MAX_CHANNELS];
         for (int c = 0; c < s->nch; c++)
             in[c] = (dome_view_input){s->w, s->h, r->gc[c].vmem, r->gc[c].pal};
-        char dome_png[4096], seam_png[4096];
+        char dome_png[4096], seam_png[4096], ring_png[4096], ring[SCENE_NAME_MAX + 16];
         snprintf(dome_png, sizeof dome_png, "%s/dome.png", dir);
         snprintf(seam_png, sizeof seam_png, "%s/seam.png", dir);
-        if (dome_seam(s, op, in, seam_dev, dome_png, seam_png, &err) != DB_OK)
+        /* The inset's ring, unrolled, beside the equator's (docs/dome-model.md). */
+        int has_ring = dome_inset_channel(s, op) >= 0;
+        dome_inset_seam_name(s, op, ring, sizeof ring);
+        snprintf(ring_png, sizeof ring_png, "%s/%s.png", dir, ring);
+        if (dome_seams(s, op, in, seam_dev, dome_png, seam_png, has_ring ? ring_png : NULL,
+                       &err) != DB_OK)
             return output_error(a, dir, "dome view: ", &err);
         out_files_add(files, "dome.png");
         out_files_add(files, "seam.png");
+        if (has_ring)
+            out_files_add(files, strrchr(ring_png, '/') + 1);
         *has_dome = 1;
     }
     return CLI_EXIT_OK;
@@ -287,7 +294,8 @@ static void channel_figures(const render_args *a, const scene *s, const render_r
 }
 
 static void print_figures(const render_args *a, const scene *s, const render_rig *r,
-                          const channel_ref *ref, int has_dome, double seam_dev, int json,
+                          const channel_ref *ref, int has_dome, const dome_seam_figures *seam_dev,
+                          int json,
                           FILE *out)
 {
     fig_row row;
@@ -303,7 +311,10 @@ static void print_figures(const render_args *a, const scene *s, const render_rig
         }
     }
     fig_row_clear(&row);
-    fig_real(&row, FIG_SEAM_DEV_PCT, seam_dev);
+    fig_real(&row, FIG_SEAM_DEV_PCT, seam_dev->worst);
+    /* Each band's own seam, where there are several (docs/cli.md, "Figures"). */
+    for (int b = 0; seam_dev->n > 1 && b < seam_dev->n; b++)
+        fig_real_of(&row, FIG_SEAM_DEV_PCT, seam_dev->name[b], seam_dev->dev_pct[b]);
     if (json) {
         fprintf(out, "]");
         if (has_dome) {
@@ -346,7 +357,7 @@ static int same_boards(const scene *a, const scene *b)
  * (docs/cli.md, "The manifest"). CLI_EXIT_OK or the exit status after a message. */
 static int write_manifest(const render_args *a, const char *stage, const scene *s,
                           const render_rig *r, const channel_ref *ref, int has_dome,
-                          double seam_dev, const out_files *files)
+                          const dome_seam_figures *seam_dev, const out_files *files)
 {
     char path[4200], sha[65];
     if (file_sha256_hex(a->scene, sha) != 0) {
@@ -543,14 +554,14 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
     if (rc == CLI_EXIT_OK && a->verify)
         rc = verify_boards(s, &r, ref);
     int has_dome = 0;
-    double seam_dev = 0;
+    dome_seam_figures seam_dev = {0};
     out_files files = {0}, earlier;
     if (rc == CLI_EXIT_OK)
         rc = write_outputs(a, atomic_dir_stage(set), input, s, op, &r, ref, &has_dome, &seam_dev,
                            &files);
     if (rc == CLI_EXIT_OK) {
         out_files_add(&files, RENDER_MANIFEST);
-        rc = write_manifest(a, atomic_dir_stage(set), s, &r, ref, has_dome, seam_dev, &files);
+        rc = write_manifest(a, atomic_dir_stage(set), s, &r, ref, has_dome, &seam_dev, &files);
     }
     read_old_manifest(a->dir, &earlier);
     if (rc == CLI_EXIT_OK && trace.f && atomic_dir_adopt(set, &trace, &err) != DB_OK)
@@ -567,7 +578,7 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
     /* Figures once the outputs are there; beside a trace on stdout they go
      * to stderr, so that stdout is the trace alone. */
     if (rc == CLI_EXIT_OK)
-        print_figures(a, s, &r, ref, has_dome, seam_dev, a->json,
+        print_figures(a, s, &r, ref, has_dome, &seam_dev, a->json,
                       trace_to_stdout(a) ? stderr : stdout);
     if (rc == CLI_EXIT_OK && a->verify)
         rc = verify_verdict(s, ref);

@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/names.h"
 #include "sim/io/canvas.h"
 
 /* Figure sizes: 0.25 degree of azimuth per column in both. */
@@ -66,11 +67,9 @@ static int channel_light(const seam_view *sv, int c, const double v[3], double *
 /* Summed light at (lat, az) degrees and what it should be: away from the
  * band one channel shows full light and every other covering channel its
  * black level, so L_ref = 1 + (covering - 1) * black. */
-static void light_at(const seam_view *sv, double lat, double az, double *l, double *lref,
-                     int *ncover)
+static void light_at_point(const seam_view *sv, const double v[3], double *l, double *lref,
+                           int *ncover)
 {
-    double cl = cos(lat * DOME_DEG);
-    double v[3] = {cl * cos(az * DOME_DEG), cl * sin(az * DOME_DEG), sin(lat * DOME_DEG)};
     double sum = 0.0;
     int n = 0;
     for (int c = 0; c < sv->n; c++) {
@@ -85,11 +84,49 @@ static void light_at(const seam_view *sv, double lat, double az, double *l, doub
     *lref = 1.0 + (n > 1 ? n - 1 : 0) * sv->black;
 }
 
-/* Relative deviation in percent; a hole (no channel) is -100 %. */
-static double deviation_at(const seam_view *sv, double lat, double az, int *ncover)
+static void light_at(const seam_view *sv, double lat, double az, double *l, double *lref,
+                     int *ncover)
 {
-    double l, lref;
-    light_at(sv, lat, az, &l, &lref, ncover);
+    double cl = cos(lat * DOME_DEG);
+    double v[3] = {cl * cos(az * DOME_DEG), cl * sin(az * DOME_DEG), sin(lat * DOME_DEG)};
+    light_at_point(sv, v, l, lref, ncover);
+}
+
+/* One seam: a band on the dome, walked by (u, x): u the angle round its
+ * axis (the azimuth for the equator, phi about the inset's axis in the
+ * inset lens's frame), x the band coordinate of dome_band_x (the latitude;
+ * for the ring, edge - the angle from the axis), the band |x| <= band/2. */
+typedef struct {
+    char name[SCENE_NAME_MAX];
+    int ring;
+    double band;                /* degrees */
+    double edge;                /* ring: angle of the band's middle from the axis */
+    dome_projector frame;       /* ring: a, u, v of the inset lens */
+} seam_strip;
+
+static void strip_point(const seam_strip *st, double u, double x, double v[3])
+{
+    if (!st->ring) {
+        double cl = cos(x * DOME_DEG);
+        v[0] = cl * cos(u * DOME_DEG);
+        v[1] = cl * sin(u * DOME_DEG);
+        v[2] = sin(x * DOME_DEG);
+        return;
+    }
+    double al = (st->edge - x) * DOME_DEG, sa = sin(al), ca = cos(al);
+    double cp = cos(u * DOME_DEG), sp = sin(u * DOME_DEG);
+    for (int k = 0; k < 3; k++)
+        v[k] = ca * st->frame.a[k] + sa * (cp * st->frame.u[k] + sp * st->frame.v[k]);
+}
+
+/* Relative deviation in percent at (u, x) of a strip; a hole (no channel)
+ * is -100 %. */
+static double deviation_at(const seam_view *sv, const seam_strip *st, double u, double x,
+                           int *ncover)
+{
+    double l, lref, v[3];
+    strip_point(st, u, x, v);
+    light_at_point(sv, v, &l, &lref, ncover);
     return (l - lref) / lref * 100.0;
 }
 
@@ -164,20 +201,23 @@ static db_status write_dome_png(const seam_view *sv, double dev, const char *pat
 }
 
 /* seam.png: the band magnified, latitude +band at the top to -band at the
- * bottom (twice the band, so its edges show), dashes at lat = +-band/2. */
-static db_status write_seam_png(const seam_view *sv, double band, double dev, const char *path,
-                          db_error *err)
+ * bottom (twice the band, so its edges show), dashes at lat = +-band/2.
+ * seam-NAME.png the same for the inset's ring, unrolled: phi about its axis
+ * left to right, the side toward the axis at the top, dashes at the rim
+ * and at the inner edge. */
+static db_status write_seam_png(const seam_view *sv, const seam_strip *strip, double dev,
+                                const char *path, db_error *err)
 {
     canvas cv;
     db_status st = canvas_new(&cv, DOME_FIG_W, SEAM_FIG_H + LEGEND_H, C_BG, err);
     if (st != DB_OK)
         return st;
-    double span = band > 0.0 ? band : 1.0;
+    double band = strip->band, span = band > 0.0 ? band : 1.0;
     for (int j = 0; j < SEAM_FIG_H; j++) {
-        double lat = span - (j + 0.5) * 2.0 * span / SEAM_FIG_H;
+        double x = span - (j + 0.5) * 2.0 * span / SEAM_FIG_H;
         for (int i = 0; i < DOME_FIG_W; i++) {
             int n;
-            double d = deviation_at(sv, lat, (i + 0.5) * 360.0 / DOME_FIG_W, &n);
+            double d = deviation_at(sv, strip, (i + 0.5) * 360.0 / DOME_FIG_W, x, &n);
             canvas_put(&cv, i, j, n ? seam_colour(d) : C_NONE);
         }
     }
@@ -193,9 +233,16 @@ static db_status write_seam_png(const seam_view *sv, double band, double dev, co
     canvas_fill_rect(&cv, 1080, y0, 40, 20, C_NONE);
     canvas_fill_rect(&cv, 1080, y0 + 20, 40, 1, C_TEXT);
     canvas_text(&cv, 1076, y0 + 30, "NONE", C_TEXT);
-    char cap[128];
-    snprintf(cap, sizeof cap, "SEAM (L-LREF)/LREF  LAT %+.2f TO %+.2f  DASHES: BAND  MAX %.2f%%",
-             span, -span, dev);
+    char cap[160];
+    if (strip->ring)
+        snprintf(cap, sizeof cap,
+                 "INSET RING (L-LREF)/LREF  PHI 0-360  RIM %+.2f TO %+.2f DEG  DASHES: BAND  "
+                 "MAX %.2f%%",
+                 -0.5 * band - span, span - 0.5 * band, dev);
+    else
+        snprintf(cap, sizeof cap,
+                 "SEAM (L-LREF)/LREF  LAT %+.2f TO %+.2f  DASHES: BAND  MAX %.2f%%", span, -span,
+                 dev);
     canvas_text(&cv, 20, y0 + 56, cap, C_TEXT);
     return canvas_write(&cv, path, err);
 }
@@ -238,32 +285,87 @@ static int seam_view_init(seam_view *sv, const scene *s, const dome_optics *o,
     return 0;
 }
 
-db_status dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in,
-                    double *seam_dev_pct, const char *dome_png, const char *seam_png, db_error *err)
+/* The seams of s: the equator band (the widest projector band, named
+ * after the first band of a hemisphere that is not the inset's), then the
+ * inset's ring. */
+static int seam_strips(const scene *s, const dome_optics *o, double band, seam_strip *st)
+{
+    int n = 0;
+    if (band > 0.0) {
+        memset(&st[n], 0, sizeof st[n]);
+        snprintf(st[n].name, sizeof st[n].name, "%s", SCENE_FIRST_BAND);
+        for (int c = 0, done = 0; c < s->nch && !done; c++)
+            if (o->lens[c].present && o->lens[c].band_deg > 0.0)
+                for (int b = 0; b < s->ch[c].nbands && !done; b++)
+                    if (!(o->inset.present &&
+                          db_names_fold_equal(s->ch[c].band[b].name, o->inset.band))) {
+                        snprintf(st[n].name, sizeof st[n].name, "%s", s->ch[c].band[b].name);
+                        done = 1;
+                    }
+        st[n++].band = band;
+    }
+    if (o->inset.present) {
+        memset(&st[n], 0, sizeof st[n]);
+        snprintf(st[n].name, sizeof st[n].name, "%s", o->inset.band);
+        st[n].ring = 1;
+        st[n].band = o->inset.band_deg;
+        st[n].edge = 0.5 * o->inset.fov_deg - 0.5 * o->inset.band_deg;
+        dome_lens l = {.present = 1, .fov_deg = 90.0, .radius_px = 1.0,
+                       .aim_az = o->inset.aim_az, .aim_el = o->inset.aim_el};
+        (void)dome_projector_init(&st[n].frame, &l);
+        n++;
+    }
+    return n;
+}
+
+db_status dome_seams(const scene *s, const dome_optics *o, const dome_view_input *in,
+                     dome_seam_figures *r, const char *dome_png, const char *seam_png,
+                     const char *ring_png, db_error *err)
 {
     seam_view sv;
     double band;
     if (seam_view_init(&sv, s, o, in, &band, err) != 0)
         return DB_ERR_INPUT;
-    /* Dense samples: 0.05 degree of azimuth is finer than a pixel at the
+    seam_strip strip[DOME_SEAM_MAX];
+    memset(r, 0, sizeof *r);
+    r->n = seam_strips(s, o, band, strip);
+    /* Dense samples: 0.05 degree round the axis is finer than a pixel at the
      * band of a 1024 raster (about 0.19 degree), so no pixel is skipped. */
     int naz = (int)lround(360.0 / DOME_SEAM_AZ_STEP);
-    int nlat = band > 0.0 ? DOME_SEAM_NLAT : 1;
-    double worst = 0.0;
-    for (int k = 0; k < nlat; k++) {
-        double lat = nlat > 1 ? -0.5 * band + band * k / (nlat - 1) : 0.0;
-        for (int m = 0; m < naz; m++) {
-            int n;
-            double d = fabs(deviation_at(&sv, lat, m * DOME_SEAM_AZ_STEP, &n));
-            if (d > worst)
-                worst = d;
+    for (int b = 0; b < r->n; b++) {
+        const seam_strip *st = &strip[b];
+        int nx = st->band > 0.0 ? DOME_SEAM_NLAT : 1;
+        double worst = 0.0;
+        for (int k = 0; k < nx; k++) {
+            double x = nx > 1 ? -0.5 * st->band + st->band * k / (nx - 1) : 0.0;
+            for (int m = 0; m < naz; m++) {
+                int n;
+                double d = fabs(deviation_at(&sv, st, m * DOME_SEAM_AZ_STEP, x, &n));
+                if (d > worst)
+                    worst = d;
+            }
         }
+        memcpy(r->name[b], st->name, sizeof r->name[b]);
+        r->dev_pct[b] = worst;
+        if (worst > r->worst)
+            r->worst = worst;
     }
-    *seam_dev_pct = worst;
     db_status st = DB_OK;
     if (dome_png)
-        st = write_dome_png(&sv, worst, dome_png, err);
-    if (st == DB_OK && seam_png)
-        st = write_seam_png(&sv, band, worst, seam_png, err);
+        st = write_dome_png(&sv, r->worst, dome_png, err);
+    for (int b = 0; b < r->n && st == DB_OK; b++) {
+        const char *path = strip[b].ring ? ring_png : seam_png;
+        if (path)
+            st = write_seam_png(&sv, &strip[b], r->dev_pct[b], path, err);
+    }
+    return st;
+}
+
+db_status dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in,
+                    double *seam_dev_pct, const char *dome_png, const char *seam_png, db_error *err)
+{
+    dome_seam_figures r;
+    db_status st = dome_seams(s, o, in, &r, dome_png, seam_png, NULL, err);
+    *seam_dev_pct = r.worst;
     return st;
 }

@@ -21,7 +21,7 @@ typedef struct {
 } dome_view_input;
 
 /* Seam deviation: max |L - L_ref| / L_ref * 100 over sample
- * points of the band |lat| <= band/2 (azimuth every DOME_SEAM_AZ_STEP deg x
+ * points of every band (the worst of dome_seams), here of the equator band |lat| <= band/2 (azimuth every DOME_SEAM_AZ_STEP deg x
  * DOME_SEAM_NLAT latitudes), L the light of all channels through the scene's
  * response model, L_ref = 1 + (covering channels - 1) * black. in holds one
  * entry per scene channel (channels without a projector are skipped).
@@ -33,4 +33,20 @@ typedef struct {
 db_status dome_seam(const scene *s, const dome_optics *o, const dome_view_input *in,
                     double *seam_dev_pct, const char *dome_png, const char *seam_png,
                     db_error *err);
+
+/* Every seam of a scene (docs/dome-model.md, "Seam deviation"): the
+ * equator band and the inset's ring, each named for its band. */
+#define DOME_SEAM_MAX 2
+typedef struct {
+    int n;
+    char name[DOME_SEAM_MAX][SCENE_NAME_MAX];
+    double dev_pct[DOME_SEAM_MAX];  /* each seam's max |L - L_ref| / L_ref, % */
+    double worst;                   /* the largest of them */
+} dome_seam_figures;
+
+/* dome_seam over every seam into r; ring_png (may be NULL) gets the
+ * inset's ring unrolled (seam-NAME.png, dome_inset_seam_name). */
+db_status dome_seams(const scene *s, const dome_optics *o, const dome_view_input *in,
+                     dome_seam_figures *r, const char *dome_png, const char *seam_png,
+                     const char *ring_png, db_error *err);
 #endif

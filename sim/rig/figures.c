@@ -72,6 +72,7 @@ static int fig_slot(fig_row *r, fig_key k)
     r->v[r->n].u = 0;
     r->v[r->n].f = 0.0;
     r->v[r->n].s[0] = '\0';
+    r->v[r->n].suffix[0] = '\0';
     return r->n++;
 }
 
@@ -96,6 +97,23 @@ void fig_real(fig_row *r, fig_key k, double f)
         r->v[i].f = f;
 }
 
+void fig_real_of(fig_row *r, fig_key k, const char *suffix, double f)
+{
+    int i = fig_slot(r, k);
+    if (i >= 0) {
+        r->v[i].f = f;
+        snprintf(r->v[i].suffix, sizeof r->v[i].suffix, "%s", suffix);
+    }
+}
+
+/* The key of entry i as printed: KEY or KEY_SUFFIX. */
+static void fig_name(FILE *f, const fig_row *r, int i)
+{
+    fputs(FIG_DEFS[r->v[i].key].key, f);
+    if (r->v[i].suffix[0])
+        fprintf(f, "_%s", r->v[i].suffix);
+}
+
 /* The value of entry i as text, quoted when quote is set and it is text. */
 static void fig_value(FILE *f, const fig_row *r, int i, int quote)
 {
@@ -116,7 +134,9 @@ static void fig_value(FILE *f, const fig_row *r, int i, int quote)
 void fig_print_kv(FILE *f, const fig_row *r, char sep)
 {
     for (int i = 0; i < r->n; i++) {
-        fprintf(f, "%s%s=", i ? (char[2]){sep, '\0'} : "", FIG_DEFS[r->v[i].key].key);
+        fputs(i ? (char[2]){sep, '\0'} : "", f);
+        fig_name(f, r, i);
+        fputc('=', f);
         fig_value(f, r, i, 0);
     }
     fputc('\n', f);
@@ -126,7 +146,9 @@ void fig_print_json(FILE *f, const fig_row *r)
 {
     fputc('{', f);
     for (int i = 0; i < r->n; i++) {
-        fprintf(f, "%s\"%s\":", i ? "," : "", FIG_DEFS[r->v[i].key].key);
+        fputs(i ? ",\"" : "\"", f);
+        fig_name(f, r, i);
+        fputs("\":", f);
         fig_value(f, r, i, 1);
     }
     fputc('}', f);
@@ -145,7 +167,7 @@ void fig_print_csv_row(FILE *f, const fig_row *r, const fig_key *keys, int n)
         if (k)
             fputc(',', f);
         for (int i = 0; i < r->n; i++)
-            if (r->v[i].key == keys[k]) {
+            if (r->v[i].key == keys[k] && !r->v[i].suffix[0]) {
                 fig_value(f, r, i, 0);
                 break;
             }

@@ -58,6 +58,7 @@ typedef struct {
         uint64_t u;
         double f;
         char s[FIG_TEXT_MAX];
+        char suffix[FIG_TEXT_MAX];  /* "": the key alone; else KEY_SUFFIX */
     } v[FIG_ROW_MAX];
 } fig_row;
 
@@ -66,6 +67,9 @@ void fig_row_clear(fig_row *r);
 void fig_text(fig_row *r, fig_key k, const char *s);
 void fig_count(fig_row *r, fig_key k, uint64_t u);
 void fig_real(fig_row *r, fig_key k, double f);
+/* The same figure of one part (a band): printed as KEY_SUFFIX
+ * ("seam_dev_pct_inset"); a CSV column takes the plain key's entry. */
+void fig_real_of(fig_row *r, fig_key k, const char *suffix, double f);
 
 /* "key=value" for each figure, separated by sep, then a newline. */
 void fig_print_kv(FILE *f, const fig_row *r, char sep);
