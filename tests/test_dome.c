@@ -680,6 +680,278 @@ static void gen_rejects_options_out_of_range(void **state)
     assert_int_equal(dome_gen_write(&o, stdout, &err), DB_ERR_INPUT);
 }
 
+
+/* ---- the area-of-interest inset (docs/dome-model.md, "The inset") */
+
+static void inset_opts(dome_gen_opts *o, int raster, double az, double el, double fov)
+{
+    dome_gen_defaults(o);
+    o->raster = raster;
+    o->inset_n = 3;
+    o->inset[0] = az;
+    o->inset[1] = el;
+    o->inset[2] = fov;
+}
+
+static int band_of(const scene *s, int c, const char *name)
+{
+    for (int b = 0; b < s->ch[c].nbands; b++)
+        if (strcmp(s->ch[c].band[b].name, name) == 0)
+            return b;
+    return -1;
+}
+
+static void gen_inset_adds_channel_I_and_a_hole_where_seen(void **state)
+{
+    (void)state;
+    dome_gen_opts o;
+    inset_opts(&o, 256, 20, 30, 45);    /* lowest point at latitude 7.5: A alone */
+    scene s;
+    dome_optics op;
+    gen_scene(&o, &s, &op);
+    assert_int_equal(s.nch, 3);
+    assert_string_equal(s.ch[2].name, "I");
+    assert_int_equal(scene_channel_port(&s, 2), 0x320);
+    assert_true(op.inset.present);
+    assert_string_equal(op.inset.band, DOME_GEN_INSET_BAND);
+    int bi = band_of(&s, 2, "inset"), ba = band_of(&s, 0, "inset");
+    assert_int_equal(s.ch[2].nbands, 1);
+    assert_int_equal(bi, 0);
+    assert_false(s.ch[2].band[bi].outside);
+    assert_true(ba > 0);
+    assert_true(s.ch[0].band[ba].outside);
+    assert_true(s.ch[0].band[ba].nrows >= 24);
+    assert_int_equal(band_of(&s, 1, "inset"), -1);
+    assert_int_equal(dome_inset_channel(&s, &op), 2);
+    assert_int_equal(op.lens[2].side, 0);
+    scene_free(&s);
+}
+
+static void gen_inset_across_the_equator_holes_both_hemispheres(void **state)
+{
+    (void)state;
+    dome_gen_opts o;
+    inset_opts(&o, 256, 200, 10, 60);   /* latitudes -20..40 */
+    scene s;
+    dome_optics op;
+    gen_scene(&o, &s, &op);
+    assert_true(s.ch[0].band[band_of(&s, 0, "inset")].outside);
+    assert_true(s.ch[1].band[band_of(&s, 1, "inset")].outside);
+    scene_free(&s);
+}
+
+/* The angle of unit v from the inset's axis, degrees: an independent
+ * spelling of the ring (acos of the dot product). */
+static double inset_angle(const dome_inset *in, const double v[3])
+{
+    double ce = cos(in->aim_el * DOME_DEG);
+    double a[3] = {ce * cos(in->aim_az * DOME_DEG), ce * sin(in->aim_az * DOME_DEG),
+                   sin(in->aim_el * DOME_DEG)};
+    return acos(v[0] * a[0] + v[1] * a[1] + v[2] * a[2]) / DOME_DEG;
+}
+
+/* A hemisphere pixel in the inset's ring (and in the equator band, the
+ * inset straddling it) has the gain of its equator band times the gain of
+ * its hole, whose position is 1 - the inset's own there. */
+static void reference_is_the_product_of_the_band_gains(void **state)
+{
+    (void)state;
+    dome_gen_opts o;
+    inset_opts(&o, 512, 200, 10, 60);
+    scene s;
+    dome_optics op;
+    gen_scene(&o, &s, &op);
+    size_t np = (size_t)s.w * (size_t)s.h;
+    float *k = malloc(np * sizeof *k);
+    assert_non_null(k);
+    const dome_inset *in = &op.inset;
+    for (int c = 0; c < 2; c++) {
+        assert_int_equal(dome_reference(&s, &op, c, k), 0);
+        dome_projector p;
+        assert_int_equal(dome_projector_init(&p, &op.lens[c]), 0);
+        int both = 0, ring = 0;
+        for (int j = 0; j < s.h; j++)
+            for (int i = 0; i < s.w; i++) {
+                double v[3];
+                if (dome_raster_to_dome(&p, i + 0.5, j + 0.5, v) != 0)
+                    continue;
+                double lat = asin(v[2]) / DOME_DEG;
+                double te = fmin(fmax((op.lens[c].side * lat + 1.5) / 3.0, 0.0), 1.0);
+                double ti = fmin(fmax((0.5 * in->fov_deg - inset_angle(in, v)) / in->band_deg,
+                                      0.0), 1.0);
+                double want = 255.0 * te * (1.0 - ti);
+                assert_true(fabs(k[(size_t)j * s.w + i] - want) < 1e-3);
+                ring += ti > 0.0 && ti < 1.0;
+                both += ti > 0.0 && ti < 1.0 && te > 0.0 && te < 1.0;
+            }
+        assert_true(ring > 100);
+        assert_true(both > 10);
+    }
+    /* The inset's own channel: the ring's position itself. */
+    assert_int_equal(dome_reference(&s, &op, 2, k), 0);
+    dome_projector p;
+    assert_int_equal(dome_projector_init(&p, &op.lens[2]), 0);
+    for (int j = 0; j < s.h; j += 3)
+        for (int i = 0; i < s.w; i += 3) {
+            double v[3];
+            if (dome_raster_to_dome(&p, i + 0.5, j + 0.5, v) != 0)
+                continue;
+            double ti = fmin(fmax((0.5 * in->fov_deg - inset_angle(in, v)) / in->band_deg,
+                                  0.0), 1.0);
+            assert_true(fabs(k[(size_t)j * s.w + i] - 255.0 * ti) < 1e-3);
+        }
+    free(k);
+    scene_free(&s);
+}
+
+static void reference_equals_the_brute_force_on_inset_domes(void **state)
+{
+    (void)state;
+    static const double insets[][3] = {{20, 30, 45}, {200, 10, 60}, {0, 60, 30}};
+    for (size_t g = 0; g < sizeof insets / sizeof insets[0]; g++) {
+        dome_gen_opts o;
+        inset_opts(&o, 256, insets[g][0], insets[g][1], insets[g][2]);
+        scene s;
+        dome_optics op;
+        gen_scene(&o, &s, &op);
+        size_t npx = (size_t)s.w * (size_t)s.h;
+        float *fast = malloc(npx * sizeof *fast), *brute = malloc(npx * sizeof *brute);
+        assert_non_null(fast);
+        assert_non_null(brute);
+        for (int rk = 0; rk < 2; rk++) {
+            s.ramp = BLEND_RAMP_DEFAULT;
+            if (rk) {
+                s.ramp.kind = BLEND_RAMP_SMOOTH;
+                s.ramp.gamma = 2.2;
+            }
+            for (int c = 0; c < s.nch; c++) {
+                memset(fast, 0xA5, npx * sizeof *fast);
+                assert_int_equal(dome_reference(&s, &op, c, fast), 0);
+                assert_int_equal(dome_reference_brute(&s, &op, c, brute), 0);
+                if (memcmp(fast, brute, npx * sizeof *fast) != 0)
+                    fail_msg("inset %zu, channel %d, ramp %d: the references differ", g, c, rk);
+            }
+        }
+        free(fast);
+        free(brute);
+        scene_free(&s);
+    }
+}
+
+/* A perfect blend of an inset dome (video memory = the rounded reference):
+ * one seam figure per band, the worst of them the whole, the ring's within
+ * the bilinear floor of its band (docs/dome-model.md), and seam-I.png. */
+static void inset_seams_are_measured_per_band(void **state)
+{
+    (void)state;
+    dome_gen_opts o;
+    inset_opts(&o, 1024, 30, 30, 45);  /* clear of the equator band */
+    scene s;
+    dome_optics op;
+    gen_scene(&o, &s, &op);
+    size_t np = (size_t)s.w * (size_t)s.h;
+    float *k = malloc(np * sizeof *k);
+    uint8_t *vm[3];
+    gc_rgb pal[256];
+    dome_view_input in[3];
+    for (int i = 0; i < 256; i++)
+        pal[i] = (gc_rgb){(uint8_t)i, (uint8_t)i, (uint8_t)i};
+    for (int c = 0; c < 3; c++) {
+        vm[c] = malloc(np);
+        assert_non_null(vm[c]);
+        assert_int_equal(dome_reference(&s, &op, c, k), 0);
+        for (size_t p = 0; p < np; p++)
+            vm[c][p] = (uint8_t)lround(k[p]);
+        in[c] = (dome_view_input){s.w, s.h, vm[c], pal};
+    }
+    char dir[] = "/tmp/domeblend-inset-XXXXXX", ring[64];
+    assert_non_null(mkdtemp(dir));
+    dome_inset_seam_name(&s, &op, ring, sizeof ring);
+    assert_string_equal(ring, "seam-I");
+    char path[128];
+    snprintf(path, sizeof path, "%s/%s.png", dir, ring);
+    dome_seam_figures r;
+    db_error err = {0};
+    assert_int_equal(dome_seams(&s, &op, in, &r, NULL, NULL, path, &err), DB_OK);
+    assert_int_equal(r.n, 2);
+    assert_string_equal(r.name[0], "main");
+    assert_string_equal(r.name[1], "inset");
+    assert_true(r.worst == fmax(r.dev_pct[0], r.dev_pct[1]));
+    print_message("seams of a perfect inset blend: main %.3f %%, inset %.3f %%\n", r.dev_pct[0],
+                  r.dev_pct[1]);
+    assert_true(r.dev_pct[1] > 0.0 && r.dev_pct[1] < 1.6);
+    assert_int_equal(access(path, F_OK), 0);
+    unlink(path);
+    rmdir(dir);
+    for (int c = 0; c < 3; c++)
+        free(vm[c]);
+    free(k);
+    scene_free(&s);
+}
+
+static void gen_refuses_bad_insets(void **state)
+{
+    (void)state;
+    static const struct { double v[4]; int n; double band; const char *msg; } bad[] = {
+        {{0, 100, 45, 0}, 3, 4, "--inset EL must be -90..90"},
+        {{0, 30, 8, 0}, 3, 4, "--inset FOV must be above twice the inset band"},
+        {{0, 30, 190, 0}, 3, 4, "at most 180"},
+        {{0, 30, 45, 512}, 4, 4, "--inset N must be the raster, 1024, got 512"},
+        {{0, 30, 45, 0}, 3, 0, "--inset-band must lie strictly between 0 and 90"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        dome_gen_opts o;
+        inset_opts(&o, 1024, bad[i].v[0], bad[i].v[1], bad[i].v[2]);
+        o.inset[3] = bad[i].v[3];
+        o.inset_n = bad[i].n;
+        o.inset_band = bad[i].band;
+        db_error err = {0};
+        assert_int_equal(dome_gen_validate(&o, &err), DB_ERR_INPUT);
+        if (!strstr(err.msg, bad[i].msg))
+            fail_msg("case %zu: '%s' lacks '%s'", i, err.msg, bad[i].msg);
+    }
+    dome_gen_opts o;
+    inset_opts(&o, 1024, 0, 30, 45);
+    o.inset[3] = 1024;
+    o.inset_n = 4;
+    assert_int_equal(dome_gen_validate(&o, NULL), DB_OK);
+}
+
+/* The inset statement's place and fields; a projector channel whose band
+ * has no geometry on the dome is refused at its channel line. */
+static void inset_statement_is_checked(void **state)
+{
+    (void)state;
+    static const char *const head = "domeblend-scene 1\nraster 64 64\n";
+    static const char *const rows =
+        "boundary 0 40 32 44 32\nboundary 90 32 24 32 20\nboundary 180 24 32 20 32\n"
+        "boundary 270 32 40 32 44\n";
+    char text[1024];
+    scene s;
+    dome_optics op;
+    db_error e = {0};
+    snprintf(text, sizeof text, "%sinset ring aim 0 30 fov 40 band 4\nchannel I\n"
+             "projector fov 40 radius 30 aim 0 30\nband ring\n%s", head, rows);
+    assert_int_equal(dome_optics_parse(text, strlen(text), &s, &op, &e), DB_OK);
+    assert_true(op.inset.present);
+    assert_true(op.inset.fov_deg == 40.0 && op.inset.band_deg == 4.0);
+    scene_free(&s);
+    snprintf(text, sizeof text, "%schannel I\nprojector fov 40 radius 30 aim 0 30\n%s", head,
+             rows);
+    assert_int_equal(dome_optics_parse(text, strlen(text), &s, &op, &e), DB_ERR_INPUT);
+    assert_int_equal(e.line, 3);
+    assert_string_equal(e.field, "projector band");
+    snprintf(text, sizeof text, "%sinset ring aim 0 30 fov 40 band 20\nchannel I\n%s", head,
+             rows);
+    assert_int_equal(dome_optics_parse(text, strlen(text), &s, &op, &e), DB_ERR_INPUT);
+    assert_string_equal(e.field, "inset band");
+    snprintf(text, sizeof text, "%sinset ring aim 0 30 fov 40 band 4\nchannel I\n"
+             "projector fov 40 radius 30 aim 0 30\nband ring\n%schannel seam-I\n%s", head,
+             rows, rows);
+    assert_int_equal(dome_optics_parse(text, strlen(text), &s, &op, &e), DB_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "seam picture"));
+}
+
 static void gen_command_parses_options_and_writes_atomically(void **state)
 {
     (void)state;
@@ -754,6 +1026,13 @@ int main(void)
         cmocka_unit_test(gen_rejects_options_out_of_range),
         cmocka_unit_test(gen_command_parses_options_and_writes_atomically),
         cmocka_unit_test(fixture_is_the_default_gen_scene),
+        cmocka_unit_test(gen_inset_adds_channel_I_and_a_hole_where_seen),
+        cmocka_unit_test(gen_inset_across_the_equator_holes_both_hemispheres),
+        cmocka_unit_test(reference_is_the_product_of_the_band_gains),
+        cmocka_unit_test(reference_equals_the_brute_force_on_inset_domes),
+        cmocka_unit_test(inset_seams_are_measured_per_band),
+        cmocka_unit_test(gen_refuses_bad_insets),
+        cmocka_unit_test(inset_statement_is_checked),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

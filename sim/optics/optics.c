@@ -198,16 +198,18 @@ static int is_inset_band(const dome_optics *o, const scene_band *b)
 }
 
 int dome_channel_bands(const scene *s, const dome_optics *o, int c, dome_band_geo *geo,
-                       int *nb)
+                       int *nbands)
 {
     if (c < 0 || c >= s->nch || !o->lens[c].present)
         return -1;
     const dome_lens *l = &o->lens[c];
     const dome_inset *in = &o->inset;
-    for (int b = 0; b < s->ch[c].nbands; b++) {
-        const scene_band *bd = &s->ch[c].band[b];
+    /* A channel of no band (a scene built in memory) has the equator's. */
+    int nb = s->ch[c].nbands > 0 ? s->ch[c].nbands : 1;
+    for (int b = 0; b < nb; b++) {
+        const scene_band *bd = s->ch[c].nbands > 0 ? &s->ch[c].band[b] : NULL;
         dome_band_geo g = {0};
-        if (is_inset_band(o, bd)) {
+        if (bd && is_inset_band(o, bd)) {
             double ce = cos(in->aim_el * DOME_DEG);
             g.axis[0] = ce * cos(in->aim_az * DOME_DEG);
             g.axis[1] = ce * sin(in->aim_az * DOME_DEG);
@@ -216,7 +218,7 @@ int dome_channel_bands(const scene *s, const dome_optics *o, int c, dome_band_ge
             g.band_deg = in->band_deg;
             g.side = bd->outside ? -1 : 1;
         } else {
-            if (!(l->band_deg > 0.0) || l->side == 0)
+            if (l->side == 0)
                 return -1;
             g.equator = 1;
             g.axis[2] = 1.0;
@@ -226,7 +228,7 @@ int dome_channel_bands(const scene *s, const dome_optics *o, int c, dome_band_ge
         }
         geo[b] = g;
     }
-    *nb = s->ch[c].nbands;
+    *nbands = nb;
     return 0;
 }
 
@@ -256,7 +258,7 @@ static int optics_check(const scene *s, const dome_optics *o, db_error *err)
         const dome_lens *l = &o->lens[c];
         for (int b = 0; b < s->ch[c].nbands; b++) {
             const scene_band *bd = &s->ch[c].band[b];
-            if (!l->present || is_inset_band(o, bd) || (l->band_deg > 0.0 && l->side != 0))
+            if (!l->present || is_inset_band(o, bd) || l->side != 0)
                 continue;
             db_fail(err, DB_ERR_INPUT, s->ch[c].line, "projector band",
                     "missing: band '%s' of channel '%s' is the equator band (projector band "
