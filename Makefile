@@ -131,9 +131,10 @@ check-run: $(TEST_BIN) $(BUILD)/domeblend
 demo: deps
 	@$(MAKE) --no-print-directory demo-run
 demo-run: $(BUILD)/domeblend
-	@mkdir -p out/normal
+	@mkdir -p out/normal out/inset
 	$(BUILD)/domeblend render fixtures/dome-2e6.scene -o out --input pattern
 	$(BUILD)/domeblend render fixtures/dome-2e6.scene -o out/normal --method normal --input pattern
+	$(BUILD)/domeblend render fixtures/dome-2e6-inset.scene -o out/inset --method normal --input pattern
 
 bench: $(BUILD)/domeblend
 	$(BUILD)/domeblend bench --raster 4096

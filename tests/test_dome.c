@@ -889,6 +889,22 @@ static void inset_seams_are_measured_per_band(void **state)
     scene_free(&s);
 }
 
+/* fixtures/dome-2e6-inset.scene is `gen --inset 0,45,30`: the thesis'
+ * patch of the forward display, latitudes 30 to 60. */
+static void inset_fixture_is_its_gen_scene(void **state)
+{
+    (void)state;
+    dome_gen_opts o;
+    inset_opts(&o, 1024, 0, 45, 30);
+    size_t len, flen;
+    char *want = gen_text(&o, &len), *got;
+    assert_int_equal(file_read_all("fixtures/dome-2e6-inset.scene", 1 << 20, &got, &flen), 0);
+    assert_int_equal(flen, len);
+    assert_memory_equal(got, want, len);
+    free(want);
+    free(got);
+}
+
 static void gen_refuses_bad_insets(void **state)
 {
     (void)state;
@@ -1032,6 +1048,7 @@ int main(void)
         cmocka_unit_test(reference_equals_the_brute_force_on_inset_domes),
         cmocka_unit_test(inset_seams_are_measured_per_band),
         cmocka_unit_test(gen_refuses_bad_insets),
+        cmocka_unit_test(inset_fixture_is_its_gen_scene),
         cmocka_unit_test(inset_statement_is_checked),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
