@@ -997,6 +997,14 @@ static const error_case error_cases[] = {
      {"diff", "-", "-", "--raw", "64x64"},
      2,
      "domeblend: diff: only one side can be - (stdin)"},
+    {"cli", NULL, 0, 0, 0, {"gen", "--inset", "0,30,45,512"}, 2,
+     "domeblend: gen: --inset N must be the raster, 1024, got 512: a scene has one raster for "
+     "all its channels (raster W H), so the inset's is the hemispheres'"},
+    {"cli", NULL, 0, 0, 0, {"gen", "--inset", "0,30"}, 2,
+     "domeblend: gen: --inset: '0,30' is not AZ,EL,FOV[,N]"},
+    {"cli", NULL, 0, 0, 0, {"gen", "--inset", "0,30,6"}, 2,
+     "domeblend: gen: --inset FOV must be above twice the inset band (8) and at most 180 "
+     "degrees, got 6"},
     {"cli",
      NULL,
      0,
