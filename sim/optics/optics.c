@@ -143,7 +143,7 @@ static int st_projector(void *ctx, scene_stmt *st)
      * band is the inset's needs neither (checked at the end of the file). */
     if (given[PK_BAND] != given[PK_SIDE])
         return scene_stmt_fail(st, given[PK_BAND] ? "side" : "band",
-                               "missing (band and side come together)");
+                               "missing (required)");
     pr.present = 1;
     o->lens[scene_stmt_channel(st)] = pr;
     return 0;

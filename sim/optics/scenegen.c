@@ -416,7 +416,8 @@ db_status dome_gen_write(const dome_gen_opts *o, FILE *f, db_error *err)
     fputc('\n', f);
     fprintf(f, "# Two opposite f-theta projectors (the 2E6 layout); docs/dome-model.md.\n");
     if (o->inset_n)
-        fprintf(f, "# Channel I: an area-of-interest inset; the hemispheres hold a hole round it.\n");
+        fputs("# Channel I: an area-of-interest inset; the hemispheres hold a hole round "
+              "it.\n", f);
     if (o->stale)
         fprintf(f, "# stale: channel A's indicators were measured before its drift.\n");
     fprintf(f, "raster %d %d\nkmax 255\nramp linear\nmethod quadrant\nresponse gamma 1 black 0\n",

@@ -20,8 +20,9 @@ typedef struct {
     const gc_rgb *pal;
 } dome_view_input;
 
-/* Seam deviation: max |L - L_ref| / L_ref * 100 over sample
- * points of every band (the worst of dome_seams), here of the equator band |lat| <= band/2 (azimuth every DOME_SEAM_AZ_STEP deg x
+/* Seam deviation: max |L - L_ref| / L_ref * 100 over sample points of
+ * every band (the worst of dome_seams); of the equator band |lat| <=
+ * band/2 (azimuth every DOME_SEAM_AZ_STEP deg x
  * DOME_SEAM_NLAT latitudes), L the light of all channels through the scene's
  * response model, L_ref = 1 + (covering channels - 1) * black. in holds one
  * entry per scene channel (channels without a projector are skipped).
