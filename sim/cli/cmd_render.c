@@ -33,6 +33,7 @@ typedef struct {
     int per_level;          /* 1: print seam_dev_pct@V for each */
     double level[RENDER_LEVELS_MAX], dev[RENDER_LEVELS_MAX];
     double worst;           /* seam_dev_pct: the worst over the levels */
+    dome_seam_figures bands;    /* each band's seam at the worst level */
 } seam_levels;
 
 /* The default output folder (its parents are made; a given -o needs its parent). */
@@ -260,38 +261,47 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
         dome_view_input in[SCENE_MAX_CHANNELS];
         for (int c = 0; c < s->nch; c++)
             in[c] = (dome_view_input){s->w, s->h, r->gc[c].vmem, r->gc[c].pal};
-        char dome_png[4096], seam_png[4096];
+        char dome_png[4096], seam_png[4096], ring_png[4096], ring[SCENE_NAME_MAX + 16];
         snprintf(dome_png, sizeof dome_png, "%s/dome.png", dir);
         snprintf(seam_png, sizeof seam_png, "%s/seam.png", dir);
-        /* Several levels: seam@V.png each, then dome.png and seam.png at
-         * the worst of them (docs/cli.md, "render"). */
+        /* The inset's ring, unrolled, beside the equator's (docs/dome-model.md). */
+        int has_ring = dome_inset_channel(s, op) >= 0;
+        dome_inset_seam_name(s, op, ring, sizeof ring);
+        snprintf(ring_png, sizeof ring_png, "%s/%s.png", dir, ring);
+        /* Several levels: seam@V.png each, then dome.png, seam.png and the
+         * ring's at the worst of them (docs/cli.md, "render"). */
         seam->n = a->nlevel ? a->nlevel : 1;
         seam->per_level = a->nlevel > 0;
-        int worst = 0;
+        int worst = 0, several = seam->n > 1;
         for (int k = 0; k < seam->n; k++) {
             seam->level[k] = a->nlevel ? a->level[k] : 1.0;
             char name[32], lpng[4096];
             snprintf(name, sizeof name, "seam@%.6g.png", seam->level[k]);
             snprintf(lpng, sizeof lpng, "%s/%s", dir, name);
-            int several = seam->n > 1;
-            if (dome_seam_level(s, op, in, seam->level[k], &seam->dev[k],
-                                several ? NULL : dome_png, several ? lpng : seam_png,
-                                &err) != DB_OK)
+            dome_seam_figures fig;
+            if (dome_seams_level(s, op, in, seam->level[k], &fig, several ? NULL : dome_png,
+                                 several ? lpng : seam_png,
+                                 several || !has_ring ? NULL : ring_png, &err) != DB_OK)
                 return output_error(a, dir, "dome view: ", &err);
             if (several)
                 out_files_add(files, name);
-            if (seam->dev[k] > seam->dev[worst])
+            seam->dev[k] = fig.worst;
+            if (k == 0 || seam->dev[k] > seam->dev[worst]) {
                 worst = k;
+                seam->bands = fig;
+            }
         }
         seam->worst = seam->dev[worst];
-        if (seam->n > 1) {
-            double dev;
-            if (dome_seam_level(s, op, in, seam->level[worst], &dev, dome_png, seam_png, &err) !=
-                DB_OK)
+        if (several) {
+            dome_seam_figures fig;
+            if (dome_seams_level(s, op, in, seam->level[worst], &fig, dome_png, seam_png,
+                                 has_ring ? ring_png : NULL, &err) != DB_OK)
                 return output_error(a, dir, "dome view: ", &err);
         }
         out_files_add(files, "dome.png");
         out_files_add(files, "seam.png");
+        if (has_ring)
+            out_files_add(files, strrchr(ring_png, '/') + 1);
         *has_dome = 1;
     }
     return CLI_EXIT_OK;
@@ -342,6 +352,13 @@ static void print_figures(const render_args *a, const scene *s, const render_rig
     }
     fig_row_clear(&row);
     fig_real(&row, FIG_SEAM_DEV_PCT, seam->worst);
+    /* Each band's own seam, where there are several (docs/cli.md, "Figures"),
+     * at the worst level; then each level's worst. */
+    for (int b = 0; seam->bands.n > 1 && b < seam->bands.n; b++) {
+        char sub[FIG_SUB_MAX];
+        snprintf(sub, sizeof sub, "_%s", seam->bands.name[b]);
+        fig_real_sub(&row, FIG_SEAM_DEV_PCT, sub, seam->bands.dev_pct[b]);
+    }
     for (int k = 0; seam->per_level && k < seam->n; k++) {
         char sub[FIG_SUB_MAX];
         snprintf(sub, sizeof sub, "@%.6g", seam->level[k]);

@@ -156,7 +156,7 @@ void fig_print_csv_row(FILE *f, const fig_row *r, const fig_key *keys, int n)
         if (k)
             fputc(',', f);
         for (int i = 0; i < r->n; i++)
-            if (r->v[i].key == keys[k]) {
+            if (r->v[i].key == keys[k] && !r->v[i].sub[0]) {
                 fig_value(f, r, i, 0);
                 break;
             }
