@@ -15,6 +15,9 @@
 
 #include "blend/internal.h"
 
+/* How a hole is planned (docs/algorithm.md section 11). */
+#define HOLE_FLAGS (BLEND_PLAN_OCTANT_LAYOUT)
+
 /* A stretch of one band's raster row: pixels i0..i1, a constant position
  * or positions v[(i - i0) * step]. */
 typedef struct {
@@ -395,7 +398,8 @@ db_status blend_plan_bands(const blend_channel *band, int nb, blend_plan *p, db_
         /* One band keeps its own regions: the thesis' plan, a hole's
          * positions reversed and then through the ramp. */
         blend_channel c = band_as_channel(&band[0], band[0].outside);
-        st = blend_plan_build(&c, p, &be);
+        st = blend_plan_build_flags(&c, p, &be, BLEND_BAND_WIDEST,
+                                    band[0].outside ? HOLE_FLAGS : 0);
         if (st == DB_OK && (band[0].outside || band[0].center_auto))
             st = star_check(&c, p, &be);
         if (st != DB_OK)
@@ -416,7 +420,8 @@ db_status blend_plan_bands(const blend_channel *band, int nb, blend_plan *p, db_
     for (int b = 0; b < nb; b++) {
         blend_channel c = band_as_channel(&band[b], 1);
         blend_plan_init(&br[b].plan);
-        st = blend_plan_build(&c, &br[b].plan, &be);
+        st = blend_plan_build_flags(&c, &br[b].plan, &be, BLEND_BAND_WIDEST,
+                                    band[b].outside ? HOLE_FLAGS : 0);
         if (st == DB_OK)
             st = star_check(&c, &br[b].plan, &be);
         if (st != DB_OK) {

@@ -219,6 +219,8 @@ typedef struct {
     double cx, cy;              /* the quadrant origin the regions are about
                                  * (the channel's, unless stats.origin_moved):
                                  * pass these to blend_region_line_end */
+    blend_method layout;        /* BLEND_OCTANT or BLEND_QUADRANT: the regions'
+                                 * layout (blend_region_line_end's m) */
 } blend_plan;
 
 /* An empty plan (no buffers). */

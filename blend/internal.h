@@ -168,4 +168,12 @@ blend_band_kernels blend_band_pick(int max_width);
 db_status blend_plan_build_with(const blend_channel *ch, blend_plan *p,
                                 db_error *err, int max_width);
 
+/* Octant regions whatever the method (a hole's, docs/algorithm.md section
+ * 11): its lines then meet its ring within 45 degrees of its radius. */
+#define BLEND_PLAN_OCTANT_LAYOUT 1
+
+/* blend_plan_build_with and flags (BLEND_PLAN_*). */
+db_status blend_plan_build_flags(const blend_channel *ch, blend_plan *p, db_error *err,
+                                 int max_width, int flags);
+
 #endif

@@ -787,7 +787,7 @@ static int region_plan(blend_plan *p, const blend_channel *ch, region_ctx *r,
         p->stats.missed_regions++;
     line_eval le;
     for (int32_t ys = 0; ys < g->nlines; ys++) {
-        int32_t e = blend_region_line_end(g, ch->method, ch->w, ch->h, ch->cx, ch->cy, ys);
+        int32_t e = blend_region_line_end(g, p->layout, ch->w, ch->h, ch->cx, ch->cy, ys);
         double yj = ys + 0.5;
         p->line_start[(*line)++] = p->nruns;
         p->stats.lines++;
@@ -836,17 +836,18 @@ static db_status plan_out_of_memory(blend_plan *p, db_error *err)
     return db_fail(err, DB_ERR_NOMEM, 0, "plan", "out of memory");
 }
 
-/* Regions and line numbering of the plan for channel c. */
-static void plan_layout(blend_plan *p, const blend_channel *c)
+/* Regions and line numbering of the plan for channel c: octants for the
+ * octant method (or with BLEND_PLAN_OCTANT_LAYOUT), else quadrants. */
+static void plan_layout(blend_plan *p, const blend_channel *c, int flags)
 {
     p->w = c->w;
     p->h = c->h;
     p->kmax = c->kmax;
     p->cx = c->cx;
     p->cy = c->cy;
-    p->nregions = blend_regions(c->w, c->h, c->cx, c->cy,
-                                c->method == BLEND_OCTANT ? BLEND_OCTANT : BLEND_QUADRANT,
-                                p->region);
+    p->layout = c->method == BLEND_OCTANT || (flags & BLEND_PLAN_OCTANT_LAYOUT) ? BLEND_OCTANT
+                                                                                : BLEND_QUADRANT;
+    p->nregions = blend_regions(c->w, c->h, c->cx, c->cy, p->layout, p->region);
     p->nlines = 0;
     for (int k = 0; k < p->nregions; k++) {
         p->region[k].line0 = p->nlines;
@@ -863,6 +864,12 @@ db_status blend_plan_build(const blend_channel *ch, blend_plan *p, db_error *err
 
 db_status blend_plan_build_with(const blend_channel *ch, blend_plan *p, db_error *err,
                                 int max_width)
+{
+    return blend_plan_build_flags(ch, p, err, max_width, 0);
+}
+
+db_status blend_plan_build_flags(const blend_channel *ch, blend_plan *p, db_error *err,
+                                 int max_width, int flags)
 {
     if (!ch || !p)
         return db_fail(err, DB_ERR_INPUT, 0, "channel", "no channel or plan");
@@ -892,7 +899,7 @@ db_status blend_plan_build_with(const blend_channel *ch, blend_plan *p, db_error
         c.cx = g.x;
         c.cy = g.y;
     }
-    plan_layout(p, &c);
+    plan_layout(p, &c, flags);
     p->stats.origin_moved = (uint64_t)moved;
     p->stats.loops_swapped = (uint64_t)swapped;
     /* Scratch for one build: both loops in standard space, their edges and

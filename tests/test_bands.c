@@ -17,7 +17,7 @@
 
 #include <cmocka.h>
 
-#include "blend/blend.h"
+#include "blend/internal.h"
 #include "blend/scene.h"
 #include "driver/driver.h"
 #include "hw/gc.h"
@@ -107,8 +107,9 @@ static void test_one_band_plans_as_the_thesis_planner(void **state)
     }
 }
 
-/* A hole is the same two loops planned with the display inside, and the
- * position reversed: with the linear ramp at kmax 255, level 255 - level. */
+/* A hole is the same two loops planned with the display inside (in the
+ * octant layout a hole is planned in), and the position reversed: with the
+ * linear ramp at kmax 255, level 255 - level. */
 static void test_hole_is_the_complement_of_its_loops(void **state)
 {
     (void)state;
@@ -116,7 +117,15 @@ static void test_hole_is_the_complement_of_its_loops(void **state)
         test_band hole, in;
         band_init(&hole, 120, 70, 20, 34, 1, methods[m]);
         band_init(&in, 120, 70, 20, 34, 0, methods[m]);
-        uint8_t *a = plan_bands(&hole.ch, 1, NULL), *b = plan_bands(&in.ch, 1, NULL);
+        uint8_t *a = plan_bands(&hole.ch, 1, NULL);
+        blend_plan p;
+        blend_plan_init(&p);
+        assert_int_equal(blend_plan_build_flags(&in.ch, &p, NULL, BLEND_BAND_WIDEST,
+                                                BLEND_PLAN_OCTANT_LAYOUT),
+                         DB_OK);
+        assert_int_equal(p.layout, BLEND_OCTANT);
+        uint8_t *b = raster_of(&p);
+        blend_plan_free(&p);
         for (size_t k = 0; k < (size_t)W * H; k++)
             if (a[k] != 255 - b[k])
                 fail_msg("%s: pixel %zu: hole %d, inside %d", scene_method_name(methods[m]), k,

@@ -163,7 +163,7 @@ static void stab_check_plan(const blend_plan *p, const blend_channel *ch, int di
             int32_t next = 0, end = p->nregions == 1 && p->region[0].nlines == p->h &&
                                             p->region[0].width == p->w
                                         ? p->w
-                                        : blend_region_line_end(g, ch->method, ch->w, ch->h,
+                                        : blend_region_line_end(g, p->layout, ch->w, ch->h,
                                                                 p->cx, p->cy, ys);
             int last = dir < 0 ? p->kmax : 0;
             for (size_t q = p->line_start[L]; q < p->line_start[L + 1]; q++) {
