@@ -16,7 +16,7 @@
 #include "blend/internal.h"
 
 /* How a hole is planned (docs/algorithm.md section 11). */
-#define HOLE_FLAGS (BLEND_PLAN_OCTANT_LAYOUT)
+#define HOLE_FLAGS (BLEND_PLAN_OCTANT_LAYOUT | BLEND_PLAN_NEAREST_EDGE)
 
 /* A stretch of one band's raster row: pixels i0..i1, a constant position
  * or positions v[(i - i0) * step]. */

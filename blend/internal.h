@@ -171,6 +171,28 @@ db_status blend_plan_build_with(const blend_channel *ch, blend_plan *p,
 /* Octant regions whatever the method (a hole's, docs/algorithm.md section
  * 11): its lines then meet its ring within 45 degrees of its radius. */
 #define BLEND_PLAN_OCTANT_LAYOUT 1
+/* The normal method's distances to the edges nearest each pixel
+ * (blend/nearest.c) instead of the edges its line crosses. */
+#define BLEND_PLAN_NEAREST_EDGE 2
+
+/* ---- the boundary nearest a pixel (blend/nearest.c) */
+
+typedef struct {
+    const blend_pt *p;
+    int n;
+    const blend_circle *c;  /* each edge's local circle */
+    double orient;          /* the loop's turning sense (+-1) */
+    int k;                  /* the last pixel's nearest edge; -1: none yet */
+} blend_nearest;
+
+/* Over loop p (n points, orientation orient), cbuf holding n circles. */
+void blend_nearest_init(blend_nearest *s, const blend_pt *p, int n, blend_circle *cbuf,
+                        double orient);
+
+/* The signed distance of q from the local circle of the loop's edge nearest
+ * q, positive inside the loop (blend_circle_side). Consecutive pixels of a
+ * line walk from the last one's edge; set s->k = -1 to search afresh. */
+double blend_nearest_side(blend_nearest *s, blend_pt q);
 
 /* blend_plan_build_with and flags (BLEND_PLAN_*). */
 db_status blend_plan_build_flags(const blend_channel *ch, blend_plan *p, db_error *err,

@@ -46,6 +46,8 @@ typedef struct {
     const int *ko_prof;     /* per column: the outer boundary's lowest edge */
     const int *ki_prof;     /* ... and the inner's (blend_loop_profile) */
     double orient_o, orient_i;  /* +-1: the loops' turning sense here */
+    int nearest;                /* BLEND_PLAN_NEAREST_EDGE (normal only): */
+    blend_nearest no, ni;       /* the loops' edges nearest each pixel */
     int ko_last, ki_last;   /* edges whose local circle is cached: */
     blend_circle co_last, ci_last;  /* consecutive lines share an arc */
 } region_ctx;
@@ -295,6 +297,7 @@ static void region_prepare(region_ctx *r, const blend_region *g,
     r->orient_o = blend_loop_area2(out, n) > 0.0 ? 1.0 : -1.0;
     r->orient_i = blend_loop_area2(in, n) > 0.0 ? 1.0 : -1.0;
     r->ko_last = r->ki_last = -1;
+    r->nearest = 0;
 }
 
 /* Does the segment a-b meet the box [0, w] x [0, h]? (Liang-Barsky.) */
@@ -726,10 +729,25 @@ static void line_positions_normal(const blend_band_kernels *k, const line_eval *
         }
 }
 
+/* BLEND_PLAN_NEAREST_EDGE: the distance ratio of the band pixels a..b-1
+ * into t[], each distance to the local circle of the loop's edge nearest
+ * the pixel (blend/nearest.c); where it is not finite, the linear ramp. */
+static void line_positions_nearest(region_ctx *r, const line_eval *le, double yj, int32_t a,
+                                   int32_t b, double *t)
+{
+    for (int32_t xs = a; xs < b; xs++) {
+        blend_pt q = {xs + 0.5, yj};
+        double so = blend_nearest_side(&r->no, q), si = blend_nearest_side(&r->ni, q);
+        double dO = so > 0.0 ? so : 0.0, dI = si < 0.0 ? -si : 0.0;
+        double v = dO / (dO + dI);
+        t[xs - a] = isfinite(v) ? v : ramp_at(le, xs);
+    }
+}
+
 /* Emits the runs of one evaluated line of e pixels (Figure 19). */
 static int line_emit(blend_plan *p, const blend_channel *ch,
                      const level_table *lt, const line_eval *le, double yj,
-                     int32_t e, double *tbuf)
+                     int32_t e, double *tbuf, region_ctx *r)
 {
     uint8_t km = (uint8_t)ch->kmax;
     size_t first = p->nruns;
@@ -746,7 +764,10 @@ static int line_emit(blend_plan *p, const blend_channel *ch,
         if (blend_grow((void **)&p->vals, &p->cap_vals, p->nvals + len + BLEND_BAND_SLACK, 1) < 0)
             return -1;
         uint8_t *v = p->vals + p->nvals;
-        if (ch->method == BLEND_NORMAL && has_normal_bounds(le)) {
+        if (ch->method == BLEND_NORMAL && r->nearest) {
+            line_positions_nearest(r, le, yj, a, b, tbuf);
+            lt->k.quantise(tbuf, len, v, 0);
+        } else if (ch->method == BLEND_NORMAL && has_normal_bounds(le)) {
             if (!line_levels_normal(&lt->k, le, yj, a, b, v)) {
                 line_positions_normal(&lt->k, le, yj, a, b, tbuf);
                 lt->k.quantise(tbuf, len, v, 0);
@@ -799,7 +820,7 @@ static int region_plan(blend_plan *p, const blend_channel *ch, region_ctx *r,
             le.kind = LINE_MASKED;  /* below Ymin: no evaluation */
         else
             line_evaluate(r, ch->method, yj, &le);
-        if (line_emit(p, ch, lt, &le, yj, e, tbuf) < 0)
+        if (line_emit(p, ch, lt, &le, yj, e, tbuf, r) < 0)
             return -1;
     }
     return 0;
@@ -905,8 +926,10 @@ db_status blend_plan_build_flags(const blend_channel *ch, blend_plan *p, db_erro
     /* Scratch for one build: both loops in standard space, their edges and
      * active lists, the positions of one line. */
     size_t n = (size_t)c.n, longest = (size_t)(c.w > c.h ? c.w : c.h);
+    int nearest = c.method == BLEND_NORMAL && (flags & BLEND_PLAN_NEAREST_EDGE);
     void *scratch = malloc(n * (2 * sizeof(blend_pt) + 2 * sizeof(blend_edge) + 2 * sizeof(int)) +
-                           longest * (2 * sizeof(double) + 2 * sizeof(int)));
+                           longest * (2 * sizeof(double) + 2 * sizeof(int)) +
+                           (nearest ? 2 * n * sizeof(blend_circle) : 0));
     if (!scratch ||
         blend_grow((void **)&p->line_start, &p->cap_lines, p->nlines + 1, sizeof(size_t)) < 0 ||
         blend_grow((void **)&p->runs, &p->cap_runs, 3 * p->nlines + 1, sizeof(blend_run)) < 0) {
@@ -917,6 +940,7 @@ db_status blend_plan_build_flags(const blend_channel *ch, blend_plan *p, db_erro
     blend_edge *eb = (blend_edge *)(in + n);
     double *tbuf = (double *)(eb + 2 * n), *prof = tbuf + longest;
     int *ab = (int *)(prof + longest), *kprof = ab + 2 * n;
+    blend_circle *cb = (blend_circle *)(kprof + 2 * longest);
     level_table lt;
     level_table_init(&lt, &c.ramp, c.kmax, max_width);
     size_t line = 0;
@@ -924,6 +948,11 @@ db_status blend_plan_build_flags(const blend_channel *ch, blend_plan *p, db_erro
     for (int k = 0; k < p->nregions && rc == 0; k++) {
         region_ctx r;
         region_prepare(&r, &p->region[k], &c, out, in, eb, ab, prof, kprof);
+        if (nearest) {
+            r.nearest = 1;
+            blend_nearest_init(&r.no, r.out, r.n, cb, r.orient_o);
+            blend_nearest_init(&r.ni, r.in, r.n, cb + n, r.orient_i);
+        }
         rc = region_plan(p, &c, &r, &lt, tbuf, &line);
     }
     free(scratch);
