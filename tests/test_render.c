@@ -520,6 +520,42 @@ static void test_dome_and_seam_figures_show_the_lens_coverage(void **state)
     expect_pixel(seam, 721, 399, 0, 0, 0);
 }
 
+/* --measure leaves out what the user does not need; --reference brute is
+ * the oracle the fast reference equals bit for bit. */
+static void test_render_measures_only_what_is_asked(void **state)
+{
+    tmpdir *t = *state;
+    char path[600], out[600], png[700];
+    gen(t, "ms.scene", path, sizeof path, NULL, NULL, NULL);
+    tmpdir_file(t, "ms-out", out, sizeof out);
+    cli_result r, b;
+    CLI_RUN(&r, "render", path, "-o", out, "--measure", "error");
+    expect_status(&r, 0);
+    assert_non_null(strstr(r.out, "max_err="));
+    assert_null(strstr(r.out, "seam_dev_pct"));
+    snprintf(png, sizeof png, "%s/dome.png", out);
+    assert_true(access(png, F_OK) != 0);
+    CLI_RUN(&b, "render", path, "-o", out, "--measure", "error", "--reference", "brute");
+    expect_status(&b, 0);
+    static const char *const keys[] = {"max_err", "rms_err", "over1_pct"};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
+        assert_true(figure(r.out, keys[k]) == figure(b.out, keys[k]));
+    cli_result_free(&r);
+    cli_result_free(&b);
+    CLI_RUN(&r, "render", path, "-o", out, "--measure", "seam");
+    expect_status(&r, 0);
+    assert_null(strstr(r.out, "max_err="));
+    assert_non_null(strstr(r.out, "seam_dev_pct="));
+    assert_true(access(png, F_OK) == 0);
+    cli_result_free(&r);
+    CLI_RUN(&r, "render", path, "-o", out, "--measure", "none");
+    expect_status(&r, 0);
+    assert_null(strstr(r.out, "max_err="));
+    assert_null(strstr(r.out, "seam_dev_pct"));
+    assert_true(access(png, F_OK) != 0);
+    cli_result_free(&r);
+}
+
 /* --level: the seam at each video level, the worst as seam_dev_pct, a
  * seam@V.png each; the black level of the other channel is the floor of a
  * dark scene (docs/dome-model.md, "The floor"). */
@@ -760,6 +796,7 @@ int main(void)
         T(test_render_input_png_goes_through_the_multiplier),
         T(test_dome_and_seam_figures_show_the_lens_coverage),
         T(test_render_measures_the_seam_at_each_level),
+        T(test_render_measures_only_what_is_asked),
         T(test_bench_prints_its_figures),
         T(test_render_bench_and_report_agree_on_one_geometry),
         T(test_demo_scene_renders_without_warnings),

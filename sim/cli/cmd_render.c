@@ -27,6 +27,14 @@
 #define RENDER_MANIFEST "render.json"
 #define RENDER_LEVELS_MAX 8
 
+/* What render measures against the projector models (--measure). */
+enum { MEASURE_ALL, MEASURE_ERROR, MEASURE_SEAM, MEASURE_NONE };
+static const char *const measure_names[] = {"all", "error", "seam", "none", NULL};
+
+/* How the reference is computed (--reference): sim/optics/reference.h. */
+enum { REFERENCE_FAST, REFERENCE_BRUTE };
+static const char *const reference_names[] = {"fast", "brute", NULL};
+
 /* The seam of the dome view at each requested level and the worst. */
 typedef struct {
     int n;                  /* levels measured (0: none, no dome view) */
@@ -50,6 +58,8 @@ typedef struct {
     double timing[2];       /* IO_US, FILL_PX_US; -1: the board's default */
     double level[RENDER_LEVELS_MAX];    /* --level: the scene's video levels */
     int nlevel;             /* 0: level 1 only, no per-level figures */
+    int measure;            /* measure_names */
+    int reference;          /* reference_names */
     render_opts o;          /* from the above */
     int argc;               /* the command line, for the manifest and the PNGs */
     char **argv;
@@ -78,6 +88,10 @@ static const opts_opt render_opts_table[] = {
                       "ISA time model: us per access, per FILL pixel (default 1,0.1)")},
     {OPTS_REALS_OPT("--level", "V[,V...]", render_args, level, nlevel, 0.001, 1,
                     "the seam of a uniform scene at each video level (default 1)")},
+    {OPTS_NAME_OPT("--measure", NULL, measure_names, render_args, measure,
+                   "what to measure against the projector models (default all)")},
+    {OPTS_NAME_OPT("--reference", NULL, reference_names, render_args, reference,
+                   "the exact reference at the band's cost, or one ray per pixel")},
     {OPTS_FLAG_OPT("--json", render_args, json, "the figures as one JSON object")},
     CLI_BOARD_OPTS(render_args),
     {OPTS_FLAG_OPT("--verify", render_args, verify,
@@ -232,11 +246,15 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
     float *kref = NULL;
     uint8_t *levels = NULL;
     int nproj = 0;
+    int want_error = a->measure == MEASURE_ALL || a->measure == MEASURE_ERROR;
+    int want_seam = a->measure == MEASURE_ALL || a->measure == MEASURE_SEAM;
     for (int c = 0; c < s->nch; c++) {
         ref[c].has_ref = 0;
         if (!op->lens[c].present)
             continue;
         nproj++;
+        if (!want_error)
+            continue;
         if (!kref)
             kref = malloc(npx * sizeof *kref);
         if (!levels)
@@ -247,7 +265,8 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
             cli_error("out of memory for the reference");
             return CLI_EXIT_IO;
         }
-        if (dome_reference(s, op, c, kref) != 0)
+        if ((a->reference == REFERENCE_BRUTE ? dome_reference_brute(s, op, c, kref)
+                                             : dome_reference(s, op, c, kref)) != 0)
             continue;
         for (size_t p = 0; p < npx; p++)
             levels[p] = lut[r->gc[c].vmem[p]];
@@ -257,7 +276,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
     free(kref);
     free(levels);
     *has_dome = 0;
-    if (nproj >= 2) {
+    if (nproj >= 2 && want_seam) {
         dome_view_input in[SCENE_MAX_CHANNELS];
         for (int c = 0; c < s->nch; c++)
             in[c] = (dome_view_input){s->w, s->h, r->gc[c].vmem, r->gc[c].pal};
