@@ -43,7 +43,7 @@ CMOCKA_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 CMOCKA_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
 DB_CFLAGS := -std=c11 -Wall -Wextra -Werror $(OPT) -I. -D_POSIX_C_SOURCE=200809L \
              -DDOMEBLEND_VERSION='"$(VERSION)"' -MMD -MP
-LDLIBS  := -lm
+LDLIBS  := -lm -pthread
 
 CORE_SRC := $(wildcard base/*.c hw/*.c driver/*.c blend/*.c)
 SIM_SRC  := $(filter-out sim/cli/main.c,$(wildcard sim/io/*.c sim/optics/*.c sim/rig/*.c sim/cli/*.c))

@@ -520,6 +520,61 @@ static void test_dome_and_seam_figures_show_the_lens_coverage(void **state)
     expect_pixel(seam, 721, 399, 0, 0, 0);
 }
 
+/* Figures without the times (which differ run to run). */
+static void strip_times(char *text)
+{
+    static const char *const timed[] = {"plan_us=", "fill_us=", "bus_us="};
+    for (size_t k = 0; k < sizeof timed / sizeof timed[0]; k++)
+        for (char *p = strstr(text, timed[k]); p; p = strstr(p + 1, timed[k])) {
+            char *v = p + strlen(timed[k]), *q = v;
+            while (*q && *q != ' ' && *q != '\n')
+                q++;
+            memmove(v, q, strlen(q) + 1);   /* the value dropped */
+        }
+}
+
+/* --jobs: every output the same for 1 and 2 threads (pixels of every PNG,
+ * every figure but the times), on an inset dome (three channels, holes). */
+static void test_render_is_the_same_for_any_number_of_jobs(void **state)
+{
+    tmpdir *t = *state;
+    char path[600], o1[600], o2[600];
+    gen_at(t, "256", "jobs.scene", path, sizeof path, "--inset", "30,20,60", NULL);
+    tmpdir_file(t, "jobs-1", o1, sizeof o1);
+    tmpdir_file(t, "jobs-2", o2, sizeof o2);
+    cli_result r1, r2;
+    CLI_RUN(&r1, "render", path, "-o", o1, "--method", "normal", "--jobs", "1");
+    CLI_RUN(&r2, "render", path, "-o", o2, "--method", "normal", "--jobs", "2");
+    expect_status(&r1, 0);
+    expect_status(&r2, 0);
+    strip_times(r1.out);
+    strip_times(r2.out);
+    assert_string_equal(r1.out, r2.out);
+    assert_non_null(strstr(r1.out, "seam_dev_pct_inset="));
+    cli_result_free(&r1);
+    cli_result_free(&r2);
+    static const char *const files[] = {"A.png", "B.png", "I.png", "dome.png", "seam.png",
+                                        "seam-I.png"};
+    for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
+        char p1[700], p2[700];
+        snprintf(p1, sizeof p1, "%s/%s", o1, files[k]);
+        snprintf(p2, sizeof p2, "%s/%s", o2, files[k]);
+        pngio_image a, b;
+        assert_int_equal(pngio_read(p1, NULL, &a, NULL), DB_OK);
+        assert_int_equal(pngio_read(p2, NULL, &b, NULL), DB_OK);
+        assert_true(a.w == b.w && a.h == b.h);
+        size_t n = (size_t)a.w * (size_t)a.h;
+        if (a.idx) {
+            assert_memory_equal(a.idx, b.idx, n);
+            assert_memory_equal(a.pal, b.pal, sizeof a.pal);
+        } else {
+            assert_memory_equal(a.rgb, b.rgb, 3 * n);
+        }
+        pngio_image_free(&a);
+        pngio_image_free(&b);
+    }
+}
+
 /* --measure leaves out what the user does not need; --reference brute is
  * the oracle the fast reference equals bit for bit. */
 static void test_render_measures_only_what_is_asked(void **state)
@@ -797,6 +852,7 @@ int main(void)
         T(test_dome_and_seam_figures_show_the_lens_coverage),
         T(test_render_measures_the_seam_at_each_level),
         T(test_render_measures_only_what_is_asked),
+        T(test_render_is_the_same_for_any_number_of_jobs),
         T(test_bench_prints_its_figures),
         T(test_render_bench_and_report_agree_on_one_geometry),
         T(test_demo_scene_renders_without_warnings),

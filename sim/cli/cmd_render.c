@@ -23,6 +23,7 @@
 #include "sim/io/png.h"
 #include "sim/rig/figures.h"
 #include "sim/rig/render.h"
+#include "sim/io/jobs.h"
 
 #define RENDER_MANIFEST "render.json"
 #define RENDER_LEVELS_MAX 8
@@ -59,6 +60,7 @@ typedef struct {
     double level[RENDER_LEVELS_MAX];    /* --level: the scene's video levels */
     int nlevel;             /* 0: level 1 only, no per-level figures */
     int measure;            /* measure_names */
+    int jobs;               /* --jobs; 0: the cores */
     int reference;          /* reference_names */
     render_opts o;          /* from the above */
     int argc;               /* the command line, for the manifest and the PNGs */
@@ -92,6 +94,8 @@ static const opts_opt render_opts_table[] = {
                    "what to measure against the projector models (default all)")},
     {OPTS_NAME_OPT("--reference", NULL, reference_names, render_args, reference,
                    "the exact reference at the band's cost, or one ray per pixel")},
+    {OPTS_INT_OPT("--jobs", "N", render_args, jobs, 1, JOBS_MAX,
+                  "threads for the reference and the seam (default: the cores)")},
     {OPTS_FLAG_OPT("--json", render_args, json, "the figures as one JSON object")},
     CLI_BOARD_OPTS(render_args),
     {OPTS_FLAG_OPT("--verify", render_args, verify,
@@ -123,6 +127,7 @@ static int parse_args(int argc, char **argv, render_args *a)
         return rc;
     if (a->board && cli_check_board("render", a->board) != 0)
         return CLI_EXIT_BAD_INPUT;
+    jobs_set(a->jobs);
     a->o.board = a->board;
     a->o.timeout_s = a->timeout;
     a->o.poke = (drv_poke_mode)a->poke;

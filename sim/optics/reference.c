@@ -9,6 +9,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "sim/io/jobs.h"
+
 /* The bands of one channel on the dome. */
 typedef struct {
     int nb;
@@ -190,6 +192,19 @@ static void ref_block(ref_ctx *c, int x0, int y0, int x1, int y1)
     }
 }
 
+/* Part `part` of nparts: every nparts-th row of top blocks (interleaved,
+ * so the band's rows spread over the parts). Blocks write disjoint pixels:
+ * the floats are the same for any split. */
+static void ref_part(void *arg, int part, int nparts)
+{
+    ref_ctx *x = arg;
+    const scene *s = x->s;
+    for (int y0 = part * BLOCK_TOP; y0 < s->h; y0 += nparts * BLOCK_TOP)
+        for (int x0 = 0; x0 < s->w; x0 += BLOCK_TOP)
+            ref_block(x, x0, y0, x0 + BLOCK_TOP < s->w ? x0 + BLOCK_TOP : s->w,
+                      y0 + BLOCK_TOP < s->h ? y0 + BLOCK_TOP : s->h);
+}
+
 int dome_reference(const scene *s, const dome_optics *o, int c, float *kref)
 {
     if (c < 0 || c >= s->nch)
@@ -201,10 +216,7 @@ int dome_reference(const scene *s, const dome_optics *o, int c, float *kref)
     x.ly = x.p.cy + x.p.dy;
     x.r2 = x.p.radius * x.p.radius;
     x.lip = lip_deg_per_px(&x.p);
-    for (int y0 = 0; y0 < s->h; y0 += BLOCK_TOP)
-        for (int x0 = 0; x0 < s->w; x0 += BLOCK_TOP)
-            ref_block(&x, x0, y0, x0 + BLOCK_TOP < s->w ? x0 + BLOCK_TOP : s->w,
-                      y0 + BLOCK_TOP < s->h ? y0 + BLOCK_TOP : s->h);
+    jobs_run((s->h + BLOCK_TOP - 1) / BLOCK_TOP, ref_part, &x);
     return 0;
 }
 

@@ -14,6 +14,7 @@
 
 #include "base/names.h"
 #include "sim/io/canvas.h"
+#include "sim/io/jobs.h"
 
 /* Figure sizes: 0.25 degree of azimuth per column in both. */
 #define DOME_FIG_W   1440
@@ -164,21 +165,51 @@ static canvas_colour seam_colour(double dev_pct)
 
 /* dome.png: equirectangular, azimuth 0..360 left to right, latitude +90 at
  * the top to -90 at the bottom. */
+/* A figure's rows drawn in parts (each row's pixels its own: the same
+ * picture for any split). */
+typedef struct {
+    const seam_view *sv;
+    const seam_strip *strip;    /* NULL: dome.png */
+    canvas *cv;
+    int rows;
+} draw_job;
+
+static void dome_rows(void *arg, int part, int nparts)
+{
+    draw_job *d = arg;
+    for (int j = part; j < d->rows; j += nparts) {
+        double lat = 90.0 - (j + 0.5) * 180.0 / DOME_FIG_H;
+        for (int i = 0; i < DOME_FIG_W; i++) {
+            double l, lref;
+            int n;
+            light_at(d->sv, lat, (i + 0.5) * 360.0 / DOME_FIG_W, &l, &lref, &n);
+            canvas_put(d->cv, i, j, n ? dome_colour(l / lref) : C_NONE);
+        }
+    }
+}
+
+static void seam_rows(void *arg, int part, int nparts)
+{
+    draw_job *d = arg;
+    double band = d->strip->band, span = band > 0.0 ? band : 1.0;
+    for (int j = part; j < d->rows; j += nparts) {
+        double x = span - (j + 0.5) * 2.0 * span / SEAM_FIG_H;
+        for (int i = 0; i < DOME_FIG_W; i++) {
+            int n;
+            double dv = deviation_at(d->sv, d->strip, (i + 0.5) * 360.0 / DOME_FIG_W, x, &n);
+            canvas_put(d->cv, i, j, n ? seam_colour(dv) : C_NONE);
+        }
+    }
+}
+
 static db_status write_dome_png(const seam_view *sv, double dev, const char *path, db_error *err)
 {
     canvas cv;
     db_status st = canvas_new(&cv, DOME_FIG_W, DOME_FIG_H + LEGEND_H, C_BG, err);
     if (st != DB_OK)
         return st;
-    for (int j = 0; j < DOME_FIG_H; j++) {
-        double lat = 90.0 - (j + 0.5) * 180.0 / DOME_FIG_H;
-        for (int i = 0; i < DOME_FIG_W; i++) {
-            double l, lref;
-            int n;
-            light_at(sv, lat, (i + 0.5) * 360.0 / DOME_FIG_W, &l, &lref, &n);
-            canvas_put(&cv, i, j, n ? dome_colour(l / lref) : C_NONE);
-        }
-    }
+    draw_job dj = {sv, NULL, &cv, DOME_FIG_H};
+    jobs_run(DOME_FIG_H, dome_rows, &dj);
     /* Faint graticule every 30 degrees for orientation, kept off the band. */
     for (int g = 1; g < 6; g++)
         if (g != 3)
@@ -215,14 +246,8 @@ static db_status write_seam_png(const seam_view *sv, const seam_strip *strip, do
     if (st != DB_OK)
         return st;
     double band = strip->band, span = band > 0.0 ? band : 1.0;
-    for (int j = 0; j < SEAM_FIG_H; j++) {
-        double x = span - (j + 0.5) * 2.0 * span / SEAM_FIG_H;
-        for (int i = 0; i < DOME_FIG_W; i++) {
-            int n;
-            double d = deviation_at(sv, strip, (i + 0.5) * 360.0 / DOME_FIG_W, x, &n);
-            canvas_put(&cv, i, j, n ? seam_colour(d) : C_NONE);
-        }
-    }
+    draw_job dj = {sv, strip, &cv, SEAM_FIG_H};
+    jobs_run(SEAM_FIG_H, seam_rows, &dj);
     for (int e = 0; e < 2; e++) {
         int row = (int)lround((span - (e ? -0.5 : 0.5) * band) / (2.0 * span) * SEAM_FIG_H);
         for (int i = 0; i < DOME_FIG_W; i += 16)
@@ -331,6 +356,33 @@ static int seam_strips(const scene *s, const dome_optics *o, double band, seam_s
     return n;
 }
 
+/* One strip's samples, split by azimuth (round its axis) into parts: each
+ * part's largest deviation, combined by the caller in part order (max is
+ * exact: the same answer for any split). */
+typedef struct {
+    const seam_view *sv;
+    const seam_strip *st;
+    int naz, nx;
+    double worst[JOBS_MAX];
+} strip_job;
+
+static void strip_part(void *arg, int part, int nparts)
+{
+    strip_job *j = arg;
+    int m0 = (int)((long)j->naz * part / nparts), m1 = (int)((long)j->naz * (part + 1) / nparts);
+    double worst = 0.0;
+    for (int k = 0; k < j->nx; k++) {
+        double x = j->nx > 1 ? -0.5 * j->st->band + j->st->band * k / (j->nx - 1) : 0.0;
+        for (int m = m0; m < m1; m++) {
+            int n;
+            double d = fabs(deviation_at(j->sv, j->st, m * DOME_SEAM_AZ_STEP, x, &n));
+            if (d > worst)
+                worst = d;
+        }
+    }
+    j->worst[part] = worst;
+}
+
 db_status dome_seams(const scene *s, const dome_optics *o, const dome_view_input *in,
                      dome_seam_figures *r, const char *dome_png, const char *seam_png,
                      const char *ring_png, db_error *err)
@@ -354,17 +406,13 @@ db_status dome_seams_level(const scene *s, const dome_optics *o, const dome_view
     int naz = (int)lround(360.0 / DOME_SEAM_AZ_STEP);
     for (int b = 0; b < r->n; b++) {
         const seam_strip *st = &strip[b];
-        int nx = st->band > 0.0 ? DOME_SEAM_NLAT : 1;
+        strip_job j = {.sv = &sv, .st = st, .naz = naz, .nx = st->band > 0.0 ? DOME_SEAM_NLAT : 1};
+        for (int k = 0; k < JOBS_MAX; k++)
+            j.worst[k] = 0.0;
+        jobs_run(JOBS_MAX, strip_part, &j);
         double worst = 0.0;
-        for (int k = 0; k < nx; k++) {
-            double x = nx > 1 ? -0.5 * st->band + st->band * k / (nx - 1) : 0.0;
-            for (int m = 0; m < naz; m++) {
-                int n;
-                double d = fabs(deviation_at(&sv, st, m * DOME_SEAM_AZ_STEP, x, &n));
-                if (d > worst)
-                    worst = d;
-            }
-        }
+        for (int k = 0; k < JOBS_MAX; k++)
+            worst = j.worst[k] > worst ? j.worst[k] : worst;
         memcpy(r->name[b], st->name, sizeof r->name[b]);
         r->dev_pct[b] = worst;
         if (worst > r->worst)
