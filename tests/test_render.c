@@ -575,6 +575,33 @@ static void test_render_is_the_same_for_any_number_of_jobs(void **state)
     }
 }
 
+/* The progress meter: on stderr with --progress, nothing when stderr is a
+ * pipe (as here) without it or with --quiet; stdout the same either way. */
+static void test_render_progress_goes_to_stderr_only_when_asked(void **state)
+{
+    tmpdir *t = *state;
+    char path[600], out[600];
+    gen(t, "pg.scene", path, sizeof path, NULL, NULL, NULL);
+    tmpdir_file(t, "pg-out", out, sizeof out);
+    cli_result a, b, c;
+    CLI_RUN(&a, "render", path, "-o", out, "--progress");
+    CLI_RUN(&b, "render", path, "-o", out);
+    CLI_RUN(&c, "render", path, "-o", out, "--progress", "--quiet");
+    expect_status(&a, 0);
+    expect_status(&b, 0);
+    expect_status(&c, 0);
+    assert_non_null(strstr(a.err, "\rdomeblend render: blend"));
+    assert_true(a.err[a.errlen - 1] == '\r');     /* the line erased at the end */
+    assert_int_equal(b.errlen, 0);
+    assert_int_equal(c.errlen, 0);
+    strip_times(a.out);
+    strip_times(b.out);
+    assert_string_equal(a.out, b.out);
+    cli_result_free(&a);
+    cli_result_free(&b);
+    cli_result_free(&c);
+}
+
 /* --measure leaves out what the user does not need; --reference brute is
  * the oracle the fast reference equals bit for bit. */
 static void test_render_measures_only_what_is_asked(void **state)
@@ -853,6 +880,7 @@ int main(void)
         T(test_render_measures_the_seam_at_each_level),
         T(test_render_measures_only_what_is_asked),
         T(test_render_is_the_same_for_any_number_of_jobs),
+        T(test_render_progress_goes_to_stderr_only_when_asked),
         T(test_bench_prints_its_figures),
         T(test_render_bench_and_report_agree_on_one_geometry),
         T(test_demo_scene_renders_without_warnings),

@@ -1,5 +1,6 @@
 /* sim/cli/cli.c — what the subcommands share: messages, files, numbers. */
 #include "sim/cli/cmd.h"
+#include "sim/io/progress.h"
 #include "sim/io/file.h"
 #include "sim/rig/boards.h"
 
@@ -374,3 +375,7 @@ int cli_make_dir(const char *dir, int parents)
     return cli_make_dir_created(dir, parents, &created);
 }
 
+void cli_progress(int progress, int quiet)
+{
+    progress_set(quiet ? PROGRESS_OFF : progress ? PROGRESS_ON : PROGRESS_AUTO);
+}

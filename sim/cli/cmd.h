@@ -114,6 +114,16 @@ int cli_parse_wxh(const char *cmd, const char *opt, const char *text, int *w, in
     {OPTS_DOUBLE_OPT("--timeout", "SEC", T, timeout, 0.01, 3600,                            \
                      "longest wait for a board, seconds (default 5)")}
 
+/* --progress and --quiet of a command that can work long (int members
+ * progress, quiet of T; cli_progress sets the meter from them). */
+#define CLI_PROGRESS_OPTS(T)                                                                 \
+    {OPTS_FLAG_OPT("--progress", T, progress, "a progress meter on stderr even off a terminal")}, \
+    {OPTS_FLAG_OPT("--quiet", T, quiet, "no progress meter, even on a terminal")}
+
+/* The meter as --progress and --quiet say (--quiet wins; neither: on a
+ * terminal only; sim/io/progress.h). */
+void cli_progress(int progress, int quiet);
+
 /* Checks a --board address (sim/rig/boards.h). 0, or -1 after
  * "CMD: --board: 'X' is not emu, unix:PATH, tcp:HOST:PORT or devport:PATH"
  * (or the address's own fault: "bad port ..."). */

@@ -12,6 +12,7 @@
 #include "sim/optics/scenegen.h"
 #include "sim/rig/figures.h"
 #include "sim/rig/render.h"
+#include "sim/io/progress.h"
 
 typedef struct {
     long raster, repeat;
@@ -19,6 +20,7 @@ typedef struct {
     int ramp;               /* scene_ramp_names */
     const char *board;      /* --board ADDR: the wire's cost too; NULL: emu */
     double timeout;
+    int progress, quiet;    /* the meter */
 } bench_args;
 
 static const opts_opt bench_opts_table[] = {
@@ -31,6 +33,7 @@ static const opts_opt bench_opts_table[] = {
     {OPTS_INT_OPT("--repeat", "R", bench_args, repeat, 1, 1000,
                   "runs per timing, 1..1000 (default 7)")},
     CLI_BOARD_OPTS(bench_args),
+    CLI_PROGRESS_OPTS(bench_args),
 };
 
 const opts_spec cmd_bench_spec = OPTS_SPEC(
@@ -183,6 +186,7 @@ int cmd_bench(int argc, char **argv)
         return prc;
     if (a.board && cli_check_board("bench", a.board) != 0)
         return CLI_EXIT_BAD_INPUT;
+    cli_progress(a.progress, a.quiet);
     dome_gen_opts g;
     dome_gen_defaults(&g);
     g.raster = (int)a.raster;
@@ -204,6 +208,7 @@ int cmd_bench(int argc, char **argv)
         return cli_fail("bench", &err);
     }
     int n = (int)a.repeat, rc = CLI_EXIT_OK;
+    progress_begin("bench", n + 2 + (n < 3 ? n : 3));
     double *t_memset = calloc((size_t)n, sizeof(double)),
            *t_plan = calloc((size_t)n, sizeof(double));
     double *t_fill = calloc((size_t)n, sizeof(double)), *t_bus = calloc((size_t)n, sizeof(double));
@@ -226,6 +231,7 @@ int cmd_bench(int argc, char **argv)
         warm = i == 0 || t < warm ? t : warm;
     }
     for (int i = 0; i < n && rc == CLI_EXIT_OK; i++) {
+        progress_step(i, "blend");
         double t0 = render_now_us();
         memset(r.direct, i & 0xFF, npx);
         t_memset[i] = render_now_us() - t0;
@@ -243,10 +249,12 @@ int cmd_bench(int argc, char **argv)
                           || apply_once(&r, &one, DRV_POKE_PIXEL, &pixel, &err) != DB_OK))
         rc = cli_fail("bench", &err);
     for (int i = 0; i < nref && rc == CLI_EXIT_OK; i++) {
+        progress_step(n + 2 + i, "reference");
         double t0 = render_now_us();
         dome_reference(&one, &op, 0, kref);
         t_ref[i] = render_now_us() - t0;
     }
+    progress_end();
     if (rc == CLI_EXIT_OK) {
         double ms = median(t_memset, n), plan = median(t_plan, n), fill = median(t_fill, n);
         fig_row row;

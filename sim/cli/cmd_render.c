@@ -24,6 +24,7 @@
 #include "sim/rig/figures.h"
 #include "sim/rig/render.h"
 #include "sim/io/jobs.h"
+#include "sim/io/progress.h"
 
 #define RENDER_MANIFEST "render.json"
 #define RENDER_LEVELS_MAX 8
@@ -61,6 +62,7 @@ typedef struct {
     int nlevel;             /* 0: level 1 only, no per-level figures */
     int measure;            /* measure_names */
     int jobs;               /* --jobs; 0: the cores */
+    int progress, quiet;    /* the meter (sim/io/progress.h) */
     int reference;          /* reference_names */
     render_opts o;          /* from the above */
     int argc;               /* the command line, for the manifest and the PNGs */
@@ -97,6 +99,7 @@ static const opts_opt render_opts_table[] = {
     {OPTS_INT_OPT("--jobs", "N", render_args, jobs, 1, JOBS_MAX,
                   "threads for the reference and the seam (default: the cores)")},
     {OPTS_FLAG_OPT("--json", render_args, json, "the figures as one JSON object")},
+    CLI_PROGRESS_OPTS(render_args),
     CLI_BOARD_OPTS(render_args),
     {OPTS_FLAG_OPT("--verify", render_args, verify,
                    "read every board back and compare it with the golden model")},
@@ -128,6 +131,7 @@ static int parse_args(int argc, char **argv, render_args *a)
     if (a->board && cli_check_board("render", a->board) != 0)
         return CLI_EXIT_BAD_INPUT;
     jobs_set(a->jobs);
+    cli_progress(a->progress, a->quiet);
     a->o.board = a->board;
     a->o.timeout_s = a->timeout;
     a->o.poke = (drv_poke_mode)a->poke;
@@ -253,6 +257,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
     int nproj = 0;
     int want_error = a->measure == MEASURE_ALL || a->measure == MEASURE_ERROR;
     int want_seam = a->measure == MEASURE_ALL || a->measure == MEASURE_SEAM;
+    char stage[64];
     for (int c = 0; c < s->nch; c++) {
         ref[c].has_ref = 0;
         if (!op->lens[c].present)
@@ -270,6 +275,8 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
             cli_error("out of memory for the reference");
             return CLI_EXIT_IO;
         }
+        snprintf(stage, sizeof stage, "reference %s", s->ch[c].name);
+        progress_step(s->nch + c, stage);
         if ((a->reference == REFERENCE_BRUTE ? dome_reference_brute(s, op, c, kref)
                                              : dome_reference(s, op, c, kref)) != 0)
             continue;
@@ -302,6 +309,8 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
             char name[32], lpng[4096];
             snprintf(name, sizeof name, "seam@%.6g.png", seam->level[k]);
             snprintf(lpng, sizeof lpng, "%s/%s", dir, name);
+            snprintf(stage, sizeof stage, "seam at level %g", seam->level[k]);
+            progress_step(2 * s->nch + k, stage);
             dome_seam_figures fig;
             if (dome_seams_level(s, op, in, seam->level[k], &fig, several ? NULL : dome_png,
                                  several ? lpng : seam_png,
@@ -611,6 +620,8 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
     int rig_open = 0;
     /* A scene whose geometry gives no plan is bad input; running out of
      * memory while planning is not the scene's fault (docs/errors.md). */
+    progress_begin("render", 2 * s->nch + (a->nlevel ? a->nlevel : 1));
+    progress_step(0, "blend");
     if (rc == CLI_EXIT_OK && render_rig_open(&r, s, &o, &err) != DB_OK) {
         rc = cli_fail(NULL, &err);
     } else if (rc == CLI_EXIT_OK) {
@@ -636,6 +647,7 @@ static int run_staged(const render_args *a, const scene *s, const dome_optics *o
         out_files_add(&files, RENDER_MANIFEST);
         rc = write_manifest(a, atomic_dir_stage(set), s, &r, ref, has_dome, &seam, &files);
     }
+    progress_end();
     read_old_manifest(a->dir, &earlier);
     if (rc == CLI_EXIT_OK && trace.f && atomic_dir_adopt(set, &trace, &err) != DB_OK)
         rc = cli_fail(NULL, &err);

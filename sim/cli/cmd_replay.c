@@ -16,6 +16,9 @@
  * A trace that cannot be parsed is bad input: "domeblend: TRACE:LINE:
  * message", exit 2.
  */
+#include <pthread.h>
+#include <stdatomic.h>
+#include <time.h>
 #include "sim/cli/cmd.h"
 
 #include <errno.h>
@@ -23,11 +26,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 
 #include "hw/trace.h"
 #include "sim/io/atomic.h"
 #include "sim/io/png.h"
 #include "sim/rig/boards.h"
+#include "sim/io/progress.h"
 
 #define REPLAY_DEFAULT_DIR "out"
 #define REPLAY_CAUSES_SHOWN 10  /* invalid accesses explained on stderr */
@@ -37,6 +42,7 @@ typedef struct {
     int strict;             /* --strict */
     const char *board;      /* --board ADDR; NULL: emu */
     double timeout;
+    int progress, quiet;    /* the meter */
 } replay_args;
 
 static const opts_opt replay_opts_table[] = {
@@ -47,6 +53,7 @@ static const opts_opt replay_opts_table[] = {
     {OPTS_FLAG_OPT("--strict", replay_args, strict,
                    "exit 1 on any invalid access or read mismatch (for a bring-up CI)")},
     CLI_BOARD_OPTS(replay_args),
+    CLI_PROGRESS_OPTS(replay_args),
 };
 
 const opts_spec cmd_replay_spec = OPTS_SPEC(
@@ -83,6 +90,27 @@ static db_status replay_seat(void *ctx, const trace_board_decl *d, db_error *err
     return rig_boards_seat(ctx, d, NULL, "board", err);
 }
 
+/* The meter of a replay: a watcher thread reads how far the reader is in
+ * the file (ftell locks the stream, so it sees a consistent position)
+ * every 0.1 s, until told to stop. */
+typedef struct {
+    FILE *f;
+    long size;
+    atomic_int stop;
+} replay_watch;
+
+static void *replay_watcher(void *arg)
+{
+    replay_watch *w = arg;
+    struct timespec tick = {0, 100 * 1000 * 1000};
+    while (!atomic_load(&w->stop)) {
+        long pos = ftell(w->f);
+        progress_step(pos < 0 ? -1 : pos / 1024, "KiB of the trace");
+        nanosleep(&tick, NULL);
+    }
+    return NULL;
+}
+
 /* Replays the trace at path ('-': stdin) into *r, explaining its invalid
  * accesses on stderr; with b, into b's boards on its bus instead.
  * CLI_EXIT_OK, or a message and CLI_EXIT_BAD_INPUT (missing or bad trace, a
@@ -98,15 +126,28 @@ static int replay_load(const char *path, trace_replay *r, rig_boards *b)
     }
     /* fopen takes a folder; its first read would only say "read error". */
     struct stat st;
-    if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+    int have_st = fstat(fileno(f), &st) == 0;
+    if (have_st && S_ISDIR(st.st_mode)) {
         cli_error("%s: %s", path, strerror(EISDIR));
         fclose(f);
         return CLI_EXIT_BAD_INPUT;
     }
     db_error err;
     replay_causes causes = {path, 0};
+    replay_watch w = {f, 0, 0};
+    pthread_t watcher;
+    int watching = 0;
+    if (!is_stdin && have_st && S_ISREG(st.st_mode)) {
+        progress_begin("replay", st.st_size / 1024);
+        watching = pthread_create(&watcher, NULL, replay_watcher, &w) == 0;
+    }
     db_status rs = b ? trace_replay_into(f, b->bus, replay_seat, b, r, &err)
                      : trace_replay_file(f, r, replay_print_cause, &causes, &err);
+    if (watching) {
+        atomic_store(&w.stop, 1);
+        pthread_join(watcher, NULL);
+    }
+    progress_end();
     if (!is_stdin)
         fclose(f);
     if (causes.seen > REPLAY_CAUSES_SHOWN)
@@ -188,6 +229,7 @@ int cmd_replay(int argc, char **argv)
         return rc;
     if (a.board && cli_check_board("replay", a.board) != 0)
         return CLI_EXIT_BAD_INPUT;
+    cli_progress(a.progress, a.quiet);
     const char *trace = a.trace, *dir = a.dir;
     /* Boards outside: the trace drives them in place of its own. */
     static isa_bus bus;

@@ -10,6 +10,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "sim/io/progress.h"
+
 const char *const render_gain_names[] = {
     [GAIN_IN_MEMORY] = "memory",
     [GAIN_IN_PALETTE] = "palette",
@@ -230,6 +232,9 @@ db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int 
     size_t npx = (size_t)s->w * (size_t)s->h;
     for (int c = 0; c < s->nch; c++) {
         render_figures *f = &r->fig[c];
+        char stage[48];
+        snprintf(stage, sizeof stage, "blend %s", s->ch[c].name);
+        progress_step(-1, stage);
         db_status st = render_plan_channel(s, c, o, &r->plan, f, err);
         if (st != DB_OK)
             return st;
