@@ -98,7 +98,8 @@ $(BUILD)/tests/test_atomic_faults: TEST_LDFLAGS = -Wl,--wrap=fsync,--wrap=fclose
 # Every test binary runs from the top folder; the CLI tests find the binary
 # through DOMEBLEND. One line per binary, then a closing count.
 # VALGRIND=1 runs the end-to-end tests (E2E_TESTS) with every domeblend
-# process they start under valgrind memcheck (errors and definite leaks fail).
+# process they start under valgrind memcheck (errors and definite leaks fail),
+# each announced by a RUN line before it starts (they take minutes).
 E2E_TESTS := $(filter $(BUILD)/tests/test_cli $(BUILD)/tests/test_render $(BUILD)/tests/test_limits,$(TEST_BIN))
 CHECK_BIN := $(if $(filter 1,$(VALGRIND)),$(E2E_TESTS),$(TEST_BIN))
 # Shell tests (the installed library): not under valgrind, which has nothing
@@ -117,6 +118,7 @@ check-run: $(TEST_BIN) $(BUILD)/domeblend
 	@if [ "$(VALGRIND)" = 1 ]; then sh mk/deps.sh valgrind || exit 1; fi; \
 	pass=0; fail=0; skipped=0; \
 	for t in $(CHECK_BIN); do \
+	    if [ "$(VALGRIND)" = 1 ]; then echo "RUN  $$t under valgrind (minutes)"; fi; \
 	    if DOMEBLEND=$(BUILD)/domeblend DOMEBLEND_VALGRIND="$(VALGRIND)" $$t > $$t.log 2>&1; then \
 	        pass=$$((pass+1)); \
 	        sk=$$(sed -n 's/^\[  SKIPPED \] \([A-Za-z0-9_]*\)$$/\1/p' $$t.log | sort -u); \
