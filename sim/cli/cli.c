@@ -81,6 +81,11 @@ void cli_scene_boards(const scene *s, wire_board *b)
 
 int cli_load_scene(const char *path, scene *s, dome_optics *o)
 {
+    return cli_load_scene_text(path, s, o, NULL, NULL);
+}
+
+int cli_load_scene_text(const char *path, scene *s, dome_optics *o, char **keep, size_t *keep_len)
+{
     char *text;
     size_t len;
     if (file_read_all(path, SCENE_FILE_MAX, &text, &len) != 0) {
@@ -94,7 +99,12 @@ int cli_load_scene(const char *path, scene *s, dome_optics *o)
     }
     db_error err;
     int rc = dome_optics_parse(text, len, s, o, &err);
-    free(text);
+    if (rc == 0 && keep) {
+        *keep = text;
+        *keep_len = len;
+    } else {
+        free(text);
+    }
     if (rc != 0 && err.status == DB_ERR_NOMEM) {
         cli_error("%s: out of memory", path);
         return CLI_EXIT_IO;
@@ -220,6 +230,13 @@ int cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n,
     doubles_ctx c = {lo, hi, v};
     int got;
     return parse_list(cmd, opt, text, n, n, what, one_double, &c, &got);
+}
+
+int cli_parse_reals(const char *cmd, const char *opt, const char *text, int nmax, double lo,
+                    double hi, double *v, int *n)
+{
+    doubles_ctx c = {lo, hi, v};
+    return parse_list(cmd, opt, text, 1, nmax, NULL, one_double, &c, n);
 }
 
 typedef struct {

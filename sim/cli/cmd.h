@@ -31,11 +31,12 @@ int cmd_board(int argc, char **argv);
 int cmd_conform(int argc, char **argv);
 int cmd_dump(int argc, char **argv);
 int cmd_export(int argc, char **argv);
+int cmd_tune(int argc, char **argv);
 
 /* Their command lines (sim/cli/opts.h), for the top-level usage. */
 extern const opts_spec cmd_render_spec, cmd_gen_spec, cmd_replay_spec, cmd_diff_spec,
     cmd_report_spec, cmd_bench_spec, cmd_board_spec, cmd_conform_spec, cmd_dump_spec,
-    cmd_export_spec;
+    cmd_export_spec, cmd_tune_spec;
 
 /* Prints "domeblend: " + message + newline to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -61,6 +62,10 @@ int cli_fail(const char *prefix, const db_error *err);
  * "domeblend: FILE:LINE: field: message" and returns CLI_EXIT_BAD_INPUT
  * (CLI_EXIT_IO when the file cannot be read). */
 int cli_load_scene(const char *path, scene *s, dome_optics *o);
+/* The same, the file's bytes kept in *keep (free()) and their number in
+ * *keep_len when it succeeds. */
+int cli_load_scene_text(const char *path, scene *s, dome_optics *o, char **keep,
+                        size_t *keep_len);
 
 /* The boards of s's channels (name, base port, raster) into b[0..s->nch):
  * a trace head's, a board server's, the boards to dump. */
@@ -92,6 +97,11 @@ int cli_parse_doubles(const char *cmd, const char *opt, const char *text, int n,
  * same list parser as cli_parse_doubles. */
 int cli_parse_ints(const char *cmd, const char *opt, const char *text, int nmax, long lo,
                    long hi, int *v, int *n);
+
+/* 1..nmax comma-separated numbers in lo..hi into v, *n their count (the
+ * messages of cli_parse_ints and cli_parse_double). */
+int cli_parse_reals(const char *cmd, const char *opt, const char *text, int nmax, double lo,
+                    double hi, double *v, int *n);
 
 /* "WxH": decimal W, 'x', decimal H (leading zeros are not octal here), each
  * 1..GC_MAX_DIM. 0, or -1 after "CMD: OPT: 'TEXT' is not WxH" or

@@ -30,6 +30,7 @@ static const main_command main_commands[] = {
     {&cmd_conform_spec, cmd_conform},
     {&cmd_dump_spec, cmd_dump},
     {&cmd_export_spec, cmd_export},
+    {&cmd_tune_spec, cmd_tune},
     {&cmd_board_spec, cmd_board},
 };
 #define MAIN_NCOMMANDS (sizeof main_commands / sizeof main_commands[0])

@@ -98,6 +98,9 @@ static int parse_value(const opts_spec *spec, const opts_opt *o, const char *opt
     case OPTS_INTS:
         return cli_parse_ints(cmd, opt, text, o->n, (long)o->lo, (long)o->hi, (int *)dst,
                               (int *)(args + o->count_off));
+    case OPTS_REALS:
+        return cli_parse_reals(cmd, opt, text, o->n, o->lo, o->hi, (double *)dst,
+                               (int *)(args + o->count_off));
     case OPTS_STRINGS: {
         int *count = (int *)(args + o->count_off);
         if (*count >= o->n) {

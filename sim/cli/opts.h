@@ -30,6 +30,7 @@ typedef enum {
     OPTS_DOUBLE,    /* double in lo..hi (cli_parse_double) */
     OPTS_DOUBLES,   /* exactly n comma-separated doubles in lo..hi: double[n] */
     OPTS_INTS,      /* 1..n comma-separated ints in lo..hi: int[n], their number in count */
+    OPTS_REALS,     /* 1..n comma-separated doubles in lo..hi: double[n], their number in count */
     OPTS_NAME,      /* a name of names: int, its index (the enum value) */
     OPTS_STRINGS    /* repeatable: each value appended to const char *[n], their number in count */
 } opts_kind;
@@ -93,6 +94,11 @@ typedef struct opts_spec {
 /* Up to as many ints as array member M holds; int member COUNT gets how many. */
 #define OPTS_INTS_OPT(NAME, META, T, M, COUNT, LO, HI, HELP)                                  \
     .name = NAME, .kind = OPTS_INTS, .metavar = META, .off = OPTS_AT(T, M[0], int),         \
+    .count_off = OPTS_AT(T, COUNT, int), .n = OPTS_LEN(T, M), .lo = (LO), .hi = (HI),       \
+    .help = HELP
+/* Up to as many doubles as array member M holds; int member COUNT gets how many. */
+#define OPTS_REALS_OPT(NAME, META, T, M, COUNT, LO, HI, HELP)                                 \
+    .name = NAME, .kind = OPTS_REALS, .metavar = META, .off = OPTS_AT(T, M[0], double),     \
     .count_off = OPTS_AT(T, COUNT, int), .n = OPTS_LEN(T, M), .lo = (LO), .hi = (HI),       \
     .help = HELP
 /* META NULL: the names themselves ("span|pixel|auto"). */

@@ -52,6 +52,18 @@ static const fig_def FIG_DEFS[FIG_COUNT] = {
     [FIG_FILL_OVER_MEMSET] = {"fill_over_memset", FIG_REAL, 3},
     [FIG_FILL_OVER_MEMSET_WARM] = {"fill_over_memset_warm", FIG_REAL, 3},
     [FIG_REFERENCE_OVER_PLAN] = {"reference_over_plan", FIG_REAL, 3},
+    [FIG_FAMILIES] = {"families", FIG_TEXT, 0},
+    [FIG_LEVELS] = {"levels", FIG_TEXT, 0},
+    [FIG_FAMILY] = {"family", FIG_TEXT, 0},
+    [FIG_LEVEL] = {"level", FIG_REAL, 3},
+    [FIG_FLOOR_PCT] = {"floor_pct", FIG_REAL, 3},
+    [FIG_WORST_PCT] = {"worst_pct", FIG_REAL, 3},
+    [FIG_K0] = {"k0", FIG_REAL, 2},
+    [FIG_P] = {"p", FIG_REAL, 4},
+    [FIG_GAMMA] = {"gamma", FIG_REAL, 4},
+    [FIG_CANDIDATES] = {"candidates", FIG_COUNTER, 0},
+    [FIG_TUNE_S] = {"tune_s", FIG_REAL, 3},
+    [FIG_CHOSEN] = {"chosen", FIG_TEXT, 0},
 };
 
 const fig_def *fig_def_of(fig_key k)

@@ -33,6 +33,9 @@ typedef enum {
     /* the floors of bench (docs/results.md, "Speed") */
     FIG_MEMSET_WARM_US, FIG_DIRECT_OVER_MEMSET_WARM, FIG_FILL_OVER_MEMSET,
     FIG_FILL_OVER_MEMSET_WARM, FIG_REFERENCE_OVER_PLAN,
+    /* tune and report's seam against level (docs/cli.md, "tune") */
+    FIG_FAMILIES, FIG_LEVELS, FIG_FAMILY, FIG_LEVEL, FIG_FLOOR_PCT, FIG_WORST_PCT, FIG_K0, FIG_P,
+    FIG_GAMMA, FIG_CANDIDATES, FIG_TUNE_S, FIG_CHOSEN,
     FIG_COUNT
 } fig_key;
 
