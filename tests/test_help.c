@@ -25,7 +25,7 @@
 #define NAME_LEN 32
 
 static const char *const commands[] = {"render", "gen",   "replay", "diff",   "report",
-                                       "bench",  "conform", "dump", "export", "board"};
+                                       "bench",  "conform", "dump", "export", "board", "tune"};
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
 typedef struct {

@@ -1256,6 +1256,18 @@ static const error_case error_cases[] = {
      "domeblend: OUT/none/x.mpcdi: No such file or directory"},
     {"export", EXPORT_SCENE, MK_TEXT, MK_DIR, 0, {"export", "FILE", "-o", "OTHER"}, 3,
      "domeblend: OTHER: not a regular file"},
+    /* tune (docs/cli.md, "tune") */
+    {"tune", EXPORT_SCENE, MK_TEXT, 0, 0, {"tune", "FILE", "--levels", "0"}, 2,
+     "domeblend: tune: --levels: 0 is out of range 0.001..1"},
+    {"tune", EXPORT_SCENE, MK_TEXT, 0, 0, {"tune", "FILE", "--levels", "0.25,x"}, 2,
+     "domeblend: tune: --levels: 'x' is not a number"},
+    {"tune", EXPORT_SCENE, MK_TEXT, 0, 0,
+     {"tune", "FILE", "--levels", "0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9"}, 2,
+     "domeblend: tune: --levels: '0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9' has more than 8 values"},
+    {"tune", HEAD "channel A\n" ROWS4 HOLE4, MK_TEXT, 0, 0, {"tune", "FILE", "-o", "OUT.scene"},
+     2,
+     "domeblend: FILE: channel A: tune cannot tune a channel of 2 bands: the ramp is a palette "
+     "change (--gain palette), and memory would hold one band's position"},
 };
 #define N_CASES (sizeof error_cases / sizeof error_cases[0])
 
@@ -1505,6 +1517,7 @@ CLASS_TEST(test_png_errors, "png")
 CLASS_TEST(test_command_line_errors, "cli")
 CLASS_TEST(test_board_errors, "board")
 CLASS_TEST(test_export_errors, "export")
+CLASS_TEST(test_tune_errors, "tune")
 
 /* The test that checks a case, as docs/errors.md names it. */
 static const char *case_test(const error_case *c)
@@ -1516,6 +1529,7 @@ static const char *case_test(const error_case *c)
            : !strcmp(cls, "png")   ? "test_png_errors"
            : !strcmp(cls, "board") ? "test_board_errors"
            : !strcmp(cls, "export") ? "test_export_errors"
+           : !strcmp(cls, "tune") ? "test_tune_errors"
                                    : "test_command_line_errors";
 }
 
@@ -1602,6 +1616,7 @@ int main(void)
         cmocka_unit_test(test_command_line_errors),
         cmocka_unit_test(test_board_errors),
         cmocka_unit_test(test_export_errors),
+        cmocka_unit_test(test_tune_errors),
         cmocka_unit_test(test_out_of_memory_errors),
         cmocka_unit_test(test_errors_md_rows_are_the_checked_cases),
     };
