@@ -327,7 +327,8 @@ static void test_bad_input_is_refused_with_its_field(void **state)
     cases[3].field = "kmax"; cases[3].ch.kmax = 0;
     cases[4].field = "center"; cases[4].ch.cx = NAN;
     cases[5].field = "ramp"; cases[5].ch.ramp = (blend_ramp){BLEND_RAMP_POWER, 0, 2, 0, 0.5, {0}};
-    cases[6].field = "ramp"; cases[6].ch.ramp = (blend_ramp){BLEND_RAMP_OFFSET, 300, 1, 1, 0.5, {0}};
+    cases[6].field = "ramp";
+    cases[6].ch.ramp = (blend_ramp){BLEND_RAMP_OFFSET, 300, 1, 1, 0.5, {0}};
     cases[7].field = "ramp"; cases[7].ch.ramp = (blend_ramp){BLEND_RAMP_POWER, 0, 2, 1, 1.0, {0}};
     cases[8].field = "method"; cases[8].ch.method = (blend_method)7;
     blend_plan p;
@@ -393,8 +394,8 @@ static void test_random_geometry_is_planned_or_refused(void **state)
         ch.method = (blend_method)(it % 3);
         ch.kmax = 1 + (int)(rnd(&seed) * 255);
         if (it % 5 == 0)
-            ch.ramp =
-                (blend_ramp){BLEND_RAMP_POWER, 0, 0.5 + 3 * rnd(&seed), 0.5 + 2 * rnd(&seed), 0.5, {0}};
+            ch.ramp = (blend_ramp){BLEND_RAMP_POWER, 0, 0.5 + 3 * rnd(&seed),
+                                   0.5 + 2 * rnd(&seed), 0.5, {0}};
         blend_plan p;
         db_error err = {0};
         blend_plan_init(&p);
