@@ -328,7 +328,7 @@ static int write_plot(const char *dir, const report_row *rows, int n)
 }
 
 static int write_file(const char *path, int (*fn)(FILE *, const report_row *, int),
-                      const report_row *rows, int n)
+                      const report_row *rows, int n, const char *extra)
 {
     atomic_file af;
     db_error err;
@@ -336,7 +336,7 @@ static int write_file(const char *path, int (*fn)(FILE *, const report_row *, in
         cli_fail(NULL, &err);
         return -1;
     }
-    if (fn(af.f, rows, n) != 0) {
+    if (fn(af.f, rows, n) != 0 || (extra && fputs(extra, af.f) < 0)) {
         atomic_abort(&af);
         cli_error("%s: write failed", path);
         return -1;
@@ -346,6 +346,29 @@ static int write_file(const char *path, int (*fn)(FILE *, const report_row *, in
         return -1;
     }
     return 0;
+}
+
+/* The seam against scene level on the default dome at raster n with
+ * response gamma 2.2 black 0.02 (docs/cli.md, "report"): its lines, its
+ * markdown in *md, DIR/report-seam.png. */
+static int seam_levels(const char *dir, int n, char **md)
+{
+    dome_gen_opts go;
+    dome_gen_defaults(&go);
+    go.raster = n;
+    scene s;
+    dome_optics op;
+    db_error err;
+    if (render_gen_scene(&go, &s, &op, &err) != DB_OK) {
+        cli_error("report: 2e6: %s", err.msg);
+        return CLI_EXIT_IO;
+    }
+    op.resp = (dome_response){0, 2.2, 0.02, 0, {0}, {0}};
+    char png[4200];
+    snprintf(png, sizeof png, "%s/report-seam.png", dir);
+    int rc = cli_seam_against_level(&s, &op, png, md);
+    scene_free(&s);
+    return rc;
 }
 
 int cmd_report(int argc, char **argv)
@@ -422,18 +445,21 @@ int cmd_report(int argc, char **argv)
             scene_free(&s);
         }
     }
-    char path[4200];
+    char path[4200], *seam_md = NULL;
+    if (rc == CLI_EXIT_OK)
+        rc = seam_levels(dir, rasters[0], &seam_md);
     if (rc == CLI_EXIT_OK) {
         snprintf(path, sizeof path, "%s/report.csv", dir);
-        if (write_file(path, write_csv, rows, n) != 0)
+        if (write_file(path, write_csv, rows, n, NULL) != 0)
             rc = CLI_EXIT_IO;
     }
     if (rc == CLI_EXIT_OK) {
         char md[4200];
         snprintf(md, sizeof md, "%s/report.md", dir);
-        if (write_file(md, write_md, rows, n) != 0)
+        if (write_file(md, write_md, rows, n, seam_md) != 0)
             rc = CLI_EXIT_IO;
     }
+    free(seam_md);
     if (rc == CLI_EXIT_OK)
         rc = write_plot(dir, rows, n);
     free(rows);

@@ -487,6 +487,82 @@ static int run_tune(const tune_args *a, const scene *s, const dome_optics *op, c
     return rc;
 }
 
+int cli_seam_against_level(const scene *s, const dome_optics *op, const char *png, char **md)
+{
+    uint8_t *vmem[SCENE_MAX_CHANNELS] = {0};
+    dome_seam_samples ss = {0};
+    dome_seam_levels lv, tl;
+    db_error err;
+    static const double tune_levels[] = {0.25, 0.5, 1.0};
+    double v[NPLOT];
+    *md = NULL;
+    int rc = plan_memory("report", s, vmem);
+    if (rc == CLI_EXIT_OK &&
+        dome_seam_samples_build(s, op, (const uint8_t *const *)vmem, &ss, &err) != DB_OK)
+        rc = cli_fail("report", &err);
+    for (int c = 0; c < s->nch; c++)
+        free(vmem[c]);
+    int n = rc == CLI_EXIT_OK ? plot_level_set(&ss, v) : 0;
+    if (rc == CLI_EXIT_OK && (dome_seam_levels_init(&ss, v, n, &lv, &err) != DB_OK ||
+                              dome_seam_levels_init(&ss, tune_levels, 3, &tl, &err) != DB_OK))
+        rc = cli_fail("report", &err);
+    tune_row rows[NBASE + 1];
+    memset(rows, 0, sizeof rows);
+    for (int b = 0; b < NBASE; b++) {
+        rows[b].name = baselines[b].name;
+        rows[b].ramp = baselines[b].ramp;
+    }
+    /* The offset family only: one parameter keeps report's time. */
+    if (rc == CLI_EXIT_OK)
+        rc = tune_family(&ss, &tl, s->kmax, DOME_TUNE_OFFSET, NULL, &rows[NBASE]);
+    size_t len = 0;
+    FILE *f = rc == CLI_EXIT_OK ? open_memstream(md, &len) : NULL;
+    if (rc == CLI_EXIT_OK && !f) {
+        cli_error("report: out of memory");
+        rc = CLI_EXIT_IO;
+    }
+    if (rc == CLI_EXIT_OK) {
+        fprintf(f, "\n#### seam against level — 2e6, %dx%d, quadrant, --gain palette, "
+                   "response gamma 2.2 black 0.02\n\n| level | floor_pct |",
+                s->w, s->h);
+        for (int r = 0; r <= NBASE; r++)
+            fprintf(f, " %s%s |", rows[r].name, r == NBASE ? " (tuned)" : "");
+        fprintf(f, "\n|---:|---:|");
+        for (int r = 0; r <= NBASE; r++)
+            fprintf(f, "---:|");
+        fprintf(f, "\n");
+        double dev[NBASE + 1][DOME_SEAM_MAX_LEVELS], floors[DOME_SEAM_MAX_LEVELS];
+        for (int l = 0; l < lv.n; l++)
+            floors[l] = floor_at(&ss, v[l]);
+        for (int r = 0; r <= NBASE; r++) {
+            rows[r].worst = dome_tune_seam(&ss, &lv, &rows[r].ramp, s->kmax, dev[r]);
+            memcpy(rows[r].dev, dev[r], sizeof rows[r].dev);
+            print_levels(&rows[r], &lv, floors);
+        }
+        for (int l = 0; l < lv.n; l++) {
+            fprintf(f, "| %g | %.3f |", v[l], floors[l]);
+            for (int r = 0; r <= NBASE; r++)
+                fprintf(f, " %.3f |", dev[r][l]);
+            fprintf(f, "\n");
+        }
+        fprintf(f, "\nThe tuned ramp: offset %.2f, tuned on levels 0.25, 0.5, 1.\n",
+                rows[NBASE].ramp.k0);
+        if (fclose(f) != 0) {
+            cli_error("report: out of memory");
+            rc = CLI_EXIT_IO;
+        }
+    }
+    if (rc == CLI_EXIT_OK && png) {
+        char title[128];
+        snprintf(title, sizeof title,
+                 "domeblend report: seam against level (2e6 %dx%d, gamma 2.2 black 0.02)", s->w,
+                 s->h);
+        rc = write_plot(png, title, &ss, rows, NBASE + 1, s->kmax);
+    }
+    dome_seam_samples_free(&ss);
+    return rc;
+}
+
 int cmd_tune(int argc, char **argv)
 {
     tune_args a = {.levels = {0.25, 0.5, 1.0}, .nlevels = 3, .family = -1};
