@@ -29,7 +29,7 @@ extern const char *const dome_tune_family_names[];
 
 /* The lut family's bounds: sweeps over the levels, trial moves in all. */
 #define DOME_TUNE_LUT_SWEEPS 400
-#define DOME_TUNE_LUT_TRIALS 10000
+#define DOME_TUNE_LUT_TRIALS 6000
 
 typedef struct {
     blend_ramp ramp;                    /* the best found */
