@@ -82,6 +82,11 @@ void cli_scene_boards(const scene *s, wire_board *b)
 
 int cli_load_scene(const char *path, scene *s, dome_optics *o)
 {
+    return cli_load_scene_text(path, s, o, NULL, NULL);
+}
+
+int cli_load_scene_text(const char *path, scene *s, dome_optics *o, char **keep, size_t *keep_len)
+{
     char *text;
     size_t len;
     if (file_read_all(path, SCENE_FILE_MAX, &text, &len) != 0) {
@@ -95,7 +100,12 @@ int cli_load_scene(const char *path, scene *s, dome_optics *o)
     }
     db_error err;
     int rc = dome_optics_parse(text, len, s, o, &err);
-    free(text);
+    if (rc == 0 && keep) {
+        *keep = text;
+        *keep_len = len;
+    } else {
+        free(text);
+    }
     if (rc != 0 && err.status == DB_ERR_NOMEM) {
         cli_error("%s: out of memory", path);
         return CLI_EXIT_IO;
@@ -229,6 +239,13 @@ int cli_parse_doubles_upto(const char *cmd, const char *opt, const char *text, i
     return parse_list(cmd, opt, text, nmin, nmax, what, one_double, &c, n);
 }
 
+int cli_parse_reals(const char *cmd, const char *opt, const char *text, int nmax, double lo,
+                    double hi, double *v, int *n)
+{
+    doubles_ctx c = {lo, hi, v};
+    return parse_list(cmd, opt, text, 1, nmax, NULL, one_double, &c, n);
+}
+
 typedef struct {
     long lo, hi;
     int *v;
@@ -249,13 +266,6 @@ int cli_parse_ints(const char *cmd, const char *opt, const char *text, int nmax,
 {
     ints_ctx c = {lo, hi, v};
     return parse_list(cmd, opt, text, 1, nmax, NULL, one_int, &c, n);
-}
-
-int cli_parse_reals(const char *cmd, const char *opt, const char *text, int nmax, double lo,
-                    double hi, double *v, int *n)
-{
-    doubles_ctx c = {lo, hi, v};
-    return parse_list(cmd, opt, text, 1, nmax, NULL, one_double, &c, n);
 }
 
 /* One side of "WxH": its digits (leading zeros dropped: not octal here) in

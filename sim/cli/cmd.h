@@ -31,11 +31,19 @@ int cmd_board(int argc, char **argv);
 int cmd_conform(int argc, char **argv);
 int cmd_dump(int argc, char **argv);
 int cmd_export(int argc, char **argv);
+int cmd_tune(int argc, char **argv);
 
 /* Their command lines (sim/cli/opts.h), for the top-level usage. */
 extern const opts_spec cmd_render_spec, cmd_gen_spec, cmd_replay_spec, cmd_diff_spec,
     cmd_report_spec, cmd_bench_spec, cmd_board_spec, cmd_conform_spec, cmd_dump_spec,
-    cmd_export_spec;
+    cmd_export_spec, cmd_tune_spec;
+
+/* report's seam against level (docs/cli.md, "report"): for s with optics
+ * op, planned under --gain palette, the seam at the levels 0.02 .. 1 of
+ * linear, offset 160, smooth and the offset ramp tuned on 0.25, 0.5, 1,
+ * printed as tune prints them, as a markdown table in *md (free()) and
+ * plotted into png (NULL: none). CLI_EXIT_OK or the status after a message. */
+int cli_seam_against_level(const scene *s, const dome_optics *op, const char *png, char **md);
 
 /* Prints "domeblend: " + message + newline to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -61,6 +69,10 @@ int cli_fail(const char *prefix, const db_error *err);
  * "domeblend: FILE:LINE: field: message" and returns CLI_EXIT_BAD_INPUT
  * (CLI_EXIT_IO when the file cannot be read). */
 int cli_load_scene(const char *path, scene *s, dome_optics *o);
+/* The same, the file's bytes kept in *keep (free()) and their number in
+ * *keep_len when it succeeds. */
+int cli_load_scene_text(const char *path, scene *s, dome_optics *o, char **keep,
+                        size_t *keep_len);
 
 /* The boards of s's channels (name, base port, raster) into b[0..s->nch):
  * a trace head's, a board server's, the boards to dump. */
