@@ -9,6 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sim/io/jobs.h"
+#include "sim/io/progress.h"
 #include "base/names.h"
 #include "sim/cli/cmd.h"
 #include "sim/io/atomic.h"
@@ -21,6 +23,8 @@ typedef struct {
     double levels[DOME_SEAM_MAX_LEVELS];
     int nlevels;
     int family;             /* dome_tune_family_names; -1: offset and power */
+    int jobs;               /* --jobs; 0: the cores */
+    int progress, quiet;    /* the meter */
 } tune_args;
 
 static const opts_opt tune_opts_table[] = {
@@ -33,6 +37,9 @@ static const opts_opt tune_opts_table[] = {
                      "write SCENE with the tuned ramp there (whole or not at all)")},
     {OPTS_STRING_OPT("--plot", "PNG", tune_args, plot,
                      "the plot of seam against level (default: TUNED.png beside -o)")},
+    {OPTS_INT_OPT("--jobs", "N", tune_args, jobs, 1, JOBS_MAX,
+                  "threads for the lut search (default: the cores)")},
+    CLI_PROGRESS_OPTS(tune_args),
 };
 
 const opts_spec cmd_tune_spec = OPTS_SPEC(
@@ -451,18 +458,24 @@ static int run_tune(const tune_args *a, const scene *s, const dome_optics *op, c
     }
     long candidates = 0;
     int best = -1;
+    progress_begin("tune", nf);
     for (int k = 0; k < nf && rc == CLI_EXIT_OK; k++) {
         const blend_ramp *start = best >= 0 ? &rows[best].ramp : NULL;
         tune_row *r = &rows[nrows];
+        char stage[48];
+        snprintf(stage, sizeof stage, "family %s", dome_tune_family_names[fams[k]]);
+        progress_step(k, stage);
         rc = tune_family(&ss, &lv, s->kmax, (dome_tune_family)fams[k], start, r);
         if (rc != CLI_EXIT_OK)
             break;
         candidates += r->candidates;
-        print_levels(r, &lv, floors);
         if (best < 0 || r->worst < rows[best].worst)
             best = nrows;
         nrows++;
     }
+    progress_end();     /* the families' lines after the meter is gone */
+    for (int k = nrows - (rc == CLI_EXIT_OK ? nf : 0); rc == CLI_EXIT_OK && k < nrows; k++)
+        print_levels(&rows[k], &lv, floors);
     if (rc == CLI_EXIT_OK) {
         fig_row fr;
         fig_row_clear(&fr);
@@ -569,6 +582,8 @@ int cmd_tune(int argc, char **argv)
     int prc = opts_parse(&cmd_tune_spec, argc, argv, &a);
     if (prc != OPTS_GO_ON)
         return prc;
+    jobs_set(a.jobs);
+    cli_progress(a.progress, a.quiet);
     double t0 = render_now_us();
     scene s;
     dome_optics op;

@@ -23,6 +23,41 @@ typedef struct {
 /* Light at video level v (clamped to [0, 1]; NaN is 0). */
 double dome_response_eval(const dome_response *r, double v);
 
+/* A table's segments by cells of v, for many evaluations (tune's): cell k
+ * of DOME_RESPONSE_CELLS covers [k, k+1) / DOME_RESPONSE_CELLS and first[k]
+ * is the segment that holds its start, so a lookup walks a step or two
+ * instead of a binary search. */
+#define DOME_RESPONSE_CELLS 1024
+typedef struct {
+    unsigned char first[DOME_RESPONSE_CELLS + 1];
+} dome_response_index;
+
+/* ix for r (a table; for a model nothing to index). */
+void dome_response_index_init(const dome_response *r, dome_response_index *ix);
+
+/* dome_response_eval(r, v), bit for bit, through ix. */
+double dome_response_eval_indexed(const dome_response *r, const dome_response_index *ix,
+                                  double v);
+
+/* The same for a table (r->table set), inline for tune's inner loop: the
+ * one definition dome_response_eval_indexed calls. */
+static inline double dome_response_table_at(const dome_response *r,
+                                            const dome_response_index *ix, double v)
+{
+    v = !(v > 0.0) ? 0.0 : v > 1.0 ? 1.0 : v;
+    int k = (int)(v * DOME_RESPONSE_CELLS);
+    k = k > DOME_RESPONSE_CELLS ? DOME_RESPONSE_CELLS : k;
+    /* first[k] holds k / CELLS <= v; a rounding in v * CELLS can only put
+     * v a cell too high, so step back while the segment starts past v. */
+    int lo = ix->first[k];
+    while (lo > 0 && r->v[lo] > v)
+        lo--;
+    while (lo < r->n - 2 && r->v[lo + 1] <= v)
+        lo++;
+    double f = (v - r->v[lo]) / (r->v[lo + 1] - r->v[lo]);
+    return r->l[lo] + f * (r->l[lo + 1] - r->l[lo]);
+}
+
 /* Light at v = 0: what the valve shows at gain 0 (its black level). */
 double dome_response_black(const dome_response *r);
 

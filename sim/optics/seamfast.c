@@ -79,6 +79,7 @@ db_status dome_seam_samples_build(const scene *s, const dome_optics *o,
             return db_fail(err, DB_ERR_INPUT, 0, NULL,
                            "channel %s: projector model is not a lens", s->ch[c].name);
         ss->resp[ss->nch] = *dome_optics_response(o, c);
+        dome_response_index_init(&ss->resp[ss->nch], &ss->rix[ss->nch]);
         if (!dome_response_ok(&ss->resp[ss->nch]))
             return db_fail(err, DB_ERR_INPUT, 0, NULL,
                            "channel %s: the response is not a light valve", s->ch[c].name);
@@ -182,7 +183,7 @@ void dome_seam_sample_dev(const dome_seam_samples *ss, const dome_seam_levels *l
         const dome_response *r = &ss->resp[c];
         if (r->table) {
             for (int l = 0; l < lv->n; l++)
-                sum[l] += dome_response_eval(r, lv->level[l] * g);
+                sum[l] += dome_response_table_at(r, &ss->rix[c], lv->level[l] * g);
             continue;
         }
         /* B + (1 - B) (V g)^G, with g^G once for every level. */

@@ -28,6 +28,7 @@ typedef struct {
     int ch_index[SCENE_MAX_CHANNELS];   /* their index in the scene */
     char name[SCENE_MAX_CHANNELS][SCENE_NAME_MAX];    /* and their names */
     dome_response resp[SCENE_MAX_CHANNELS];
+    dome_response_index rix[SCENE_MAX_CHANNELS];  /* a table's segments by cells */
     uint8_t *cover;                     /* per sample: bit c set when channel c covers */
     uint32_t *ent_start;                /* nsamples + 1: sample i's entries */
     uint8_t *ent_ch;                    /* the entry's channel (0..nch-1) */

@@ -2,6 +2,8 @@
  * sim/optics/tune.c — tuning a ramp against the seam deviation over video
  * levels (sim/optics/tune.h; docs/dome-model.md, "Tuning").
  */
+#include "sim/io/jobs.h"
+#include "sim/io/progress.h"
 #include "sim/optics/tune.h"
 
 #include <math.h>
@@ -371,20 +373,55 @@ static int lut_init(lut_state *st, tune_ctx *t, const blend_ramp *start)
     return 0;
 }
 
+/* The touched samples' new deviations, split into parts over the cores
+ * (sim/io/jobs.h): each part its own samples, its own max per level and
+ * whether it holds a level's worst; combined in part order (max and or:
+ * the same for any split). */
+typedef struct {
+    lut_state *st;
+    size_t nt;
+    const size_t *arg;
+    double newmax[JOBS_MAX][DOME_SEAM_MAX_LEVELS];
+    int hit[JOBS_MAX][DOME_SEAM_MAX_LEVELS];
+} recompute_job;
+
+static void recompute_part(void *ctx, int part, int nparts)
+{
+    recompute_job *j = ctx;
+    lut_state *st = j->st;
+    int nl = st->t->lv->n;
+    size_t a = j->nt * (size_t)part / (size_t)nparts, b = j->nt * (size_t)(part + 1) / (size_t)nparts;
+    double mx[DOME_SEAM_MAX_LEVELS] = {0};     /* local: parts share no line */
+    int ht[DOME_SEAM_MAX_LEVELS] = {0};
+    for (size_t k = a; k < b; k++) {
+        uint32_t i = st->touched[k];
+        double *d = &st->dev[(size_t)i * (size_t)nl];
+        dome_seam_sample_dev(st->t->ss, st->t->lv, st->gain, i, d);
+        for (int l = 0; l < nl; l++) {
+            mx[l] = d[l] > mx[l] ? d[l] : mx[l];
+            ht[l] |= i == j->arg[l];
+        }
+    }
+    for (int l = 0; l < nl; l++) {
+        j->newmax[part][l] = mx[l];
+        j->hit[part][l] = ht[l];
+    }
+}
+
+/* Below this many touched samples one thread does them (a thread's start
+ * costs more than a few hundred samples). */
+#define RECOMPUTE_SPLIT 4096
+
 /* Recomputes the samples that read the bytes lo..hi (their gains
  * changed): their old deviations saved in old[], the new in dev[], the
  * trees not yet updated. Returns how many; newmax[] their new max per
  * level, hit[] 1 where a level's worst sample is among them. */
 static size_t lut_recompute(lut_state *st, int lo, int hi, double *newmax, int *hit)
 {
-    const dome_seam_samples *ss = st->t->ss;
     int nl = st->t->lv->n;
     size_t nt = 0, arg[DOME_SEAM_MAX_LEVELS];
-    for (int l = 0; l < nl; l++) {
-        newmax[l] = 0.0;
-        hit[l] = 0;
+    for (int l = 0; l < nl; l++)
         arg[l] = tree_argmax(&st->tree[l]);
-    }
     st->trial++;
     for (int q = lo; q <= hi; q++)
         for (uint32_t r = st->ref_start[q]; r < st->ref_start[q + 1]; r++) {
@@ -392,16 +429,31 @@ static size_t lut_recompute(lut_state *st, int lo, int hi, double *newmax, int *
             if (st->stamp[i] == st->trial)
                 continue;
             st->stamp[i] = st->trial;
-            double *d = &st->dev[(size_t)i * (size_t)nl];
+            const double *d = &st->dev[(size_t)i * (size_t)nl];
             st->touched[nt] = i;
-            memcpy(&st->old[nt * (size_t)nl], d, (size_t)nl * sizeof *d);
+            for (int l = 0; l < nl; l++)     /* a few doubles: no memcpy call */
+                st->old[nt * (size_t)nl + (size_t)l] = d[l];
             nt++;
-            dome_seam_sample_dev(ss, st->t->lv, st->gain, i, d);
-            for (int l = 0; l < nl; l++) {
-                newmax[l] = d[l] > newmax[l] ? d[l] : newmax[l];
-                hit[l] |= i == arg[l];
-            }
         }
+    static recompute_job j;     /* large; tune runs one search at a time */
+    j.st = st;
+    j.nt = nt;
+    j.arg = arg;
+    int parts = nt < RECOMPUTE_SPLIT ? 1 : JOBS_MAX;
+    for (int p = 0; p < JOBS_MAX; p++)
+        for (int l = 0; l < nl; l++) {
+            j.newmax[p][l] = 0.0;
+            j.hit[p][l] = 0;
+        }
+    jobs_run(parts, recompute_part, &j);
+    for (int l = 0; l < nl; l++) {
+        newmax[l] = 0.0;
+        hit[l] = 0;
+        for (int p = 0; p < JOBS_MAX; p++) {
+            newmax[l] = j.newmax[p][l] > newmax[l] ? j.newmax[p][l] : newmax[l];
+            hit[l] |= j.hit[p][l];
+        }
+    }
     return nt;
 }
 
@@ -413,8 +465,8 @@ static void lut_apply(lut_state *st, size_t nt, int restore)
     for (size_t j = 0; j < nt; j++) {
         uint32_t i = st->touched[j];
         double *d = &st->dev[(size_t)i * (size_t)nl];
-        if (restore)
-            memcpy(d, &st->old[j * (size_t)nl], (size_t)nl * sizeof *d);
+        for (int l = 0; restore && l < nl; l++)
+            d[l] = st->old[j * (size_t)nl + (size_t)l];
         for (int l = 0; l < nl; l++)
             tree_set(&st->tree[l], i, d[l]);
     }
@@ -455,8 +507,9 @@ static int lut_try(lut_state *st, int q, int x)
             lut_apply(st, nt, 1);
     } else {
         for (size_t j = 0; j < nt; j++)
-            memcpy(&st->dev[(size_t)st->touched[j] * (size_t)nl], &st->old[j * (size_t)nl],
-                   (size_t)nl * sizeof(double));
+            for (int l = 0; l < nl; l++)
+                st->dev[(size_t)st->touched[j] * (size_t)nl + (size_t)l] =
+                    st->old[j * (size_t)nl + (size_t)l];
     }
     if (!kept) {
         memcpy(st->lv, old, sizeof old);
@@ -513,6 +566,7 @@ static int tune_lut(tune_ctx *t, const blend_ramp *start, blend_ramp *out)
     lut_worst_bytes(&st, want);
     for (int sweep = 0; sweep < DOME_TUNE_LUT_SWEEPS && trials < DOME_TUNE_LUT_TRIALS; sweep++) {
         int moved = 0;
+        progress_step(-1, NULL);    /* the meter's seconds (sim/io/progress.h) */
         for (int q = 1; q < 255 && trials < DOME_TUNE_LUT_TRIALS; q++)
             for (int dir = 1; dir >= -1; dir -= 2) {
                 int kept = 0;
