@@ -782,6 +782,30 @@ static void test_render_bench_and_report_agree_on_one_geometry(void **state)
         assert_true(field(a, err_keys[k]) == field(rep, err_keys[k]));
     assert_true(field(ra.out, "seam_dev_pct") == field(rep, "seam_dev_pct"));
     cli_check_contains(r.out, "geometry=offset-tilt method=normal raster=128 ");
+    /* The inset domes: error per channel and seam per band, as render
+     * measures them on the same dome. */
+    char ins[600], ins_out[600], ia[4096], ir[4096];
+    gen(t, "ins.scene", ins, sizeof ins, "--inset", "0,45,30", NULL);
+    tmpdir_file(t, "ins-out", ins_out, sizeof ins_out);
+    cli_result ri;
+    CLI_RUN(&ri, "render", ins, "-o", ins_out, "--method", "normal", "--poke", "auto");
+    expect_status(&ri, 0);
+    for (const char *ch = "ABI"; *ch; ch++) {
+        char head[64], rhead[96];
+        snprintf(head, sizeof head, "channel=%c ", *ch);
+        snprintf(rhead, sizeof rhead, "geometry=inset-0,45,30 method=normal raster=128 channel=%c ",
+                 *ch);
+        line_of(ri.out, head, ia, sizeof ia);
+        line_of(r.out, rhead, ir, sizeof ir);
+        assert_true(field(ia, "max_err") == field(ir, "max_err"));
+        assert_true(field(ia, "rms_err") == field(ir, "rms_err"));
+        assert_true(field(ia, "eval_px") == field(ir, "eval_px"));
+    }
+    line_of(r.out, "geometry=inset-0,45,30 method=normal raster=128 seam", ir, sizeof ir);
+    assert_true(field(ri.out, "seam_dev_pct_inset") == field(ir, "seam_dev_pct_inset"));
+    assert_true(field(ri.out, "seam_dev_pct_main") == field(ir, "seam_dev_pct_main"));
+    cli_check_contains(r.out, "geometry=inset-45,0,45 method=quadrant raster=128 channel=B ");
+    cli_result_free(&ri);
     /* The overfill lens puts the band's points off the raster: said once
      * per channel. */
     cli_check_contains(r.err, "domeblend: warning: report: overfill: channel A: the band leaves "

@@ -38,7 +38,9 @@ const opts_spec cmd_report_spec = OPTS_SPEC(
     "measures error against the exact reference, the seam deviation, plan and fill\n"
     "time and bus cost, with memset of the same memory as the floor. Writes\n"
     "DIR/report.csv, DIR/report.md and, where gnuplot is installed, DIR/report.png\n"
-    "(error against run time). DIR defaults to out/report.\n");
+    "(error against run time). Then three inset domes at the first raster (error\n"
+    "per channel, seam per band) and the seam against scene level. DIR defaults to\n"
+    "out/report.\n");
 
 typedef struct {
     const char *name;
@@ -371,6 +373,120 @@ static int seam_levels(const char *dir, int n, char **md)
     return rc;
 }
 
+/* The inset geometries (docs/cli.md, "report"): AZ, EL, FOV of gen
+ * --inset, clear of the equator, wide across it, and on it. */
+static const double inset_geometries[][3] = {{0, 45, 30}, {200, 10, 60}, {45, 0, 45}};
+#define NINSET (sizeof inset_geometries / sizeof inset_geometries[0])
+
+/* One inset geometry with method m at raster n: per channel its error
+ * against the reference and its plan time, per band its seam; a line
+ * each on stdout, a row of *md's table. CLI_EXIT_OK or CLI_EXIT_IO. */
+static int inset_one(const double g[3], int n, blend_method m, FILE *md)
+{
+    dome_gen_opts go;
+    dome_gen_defaults(&go);
+    go.raster = n;
+    go.inset_n = 3;
+    memcpy(go.inset, g, 3 * sizeof *g);
+    scene s;
+    dome_optics op;
+    db_error err;
+    char name[64];
+    snprintf(name, sizeof name, "inset-%g,%g,%g", g[0], g[1], g[2]);
+    if (render_gen_scene(&go, &s, &op, &err) != DB_OK) {
+        cli_error("report: %s: %s", name, err.msg);
+        return CLI_EXIT_IO;
+    }
+    render_rig r;
+    render_opts o = {.poke = DRV_POKE_AUTO, .override_method = 1, .method = m};
+    size_t npx = (size_t)s.w * (size_t)s.h;
+    float *kref = malloc(npx * sizeof *kref);
+    int rc = CLI_EXIT_OK;
+    if (!kref || render_rig_open(&r, &s, &o, &err) != DB_OK) {
+        cli_error("report: %s: %s", name, kref ? err.msg : "out of memory");
+        free(kref);
+        scene_free(&s);
+        return CLI_EXIT_IO;
+    }
+    if (render_blend(&r, &s, &o, 0, &err) != DB_OK) {
+        cli_error("report: %s %s: %s", name, scene_method_name(m), err.msg);
+        rc = CLI_EXIT_IO;
+    }
+    fprintf(md, "| %s | %s |", name, scene_method_name(m));
+    for (int c = 0; c < s.nch && rc == CLI_EXIT_OK; c++) {
+        dome_error e;
+        dome_reference(&s, &op, c, kref);
+        dome_measure_error(r.gc[c].vmem, kref, s.w, s.h, s.kmax, &e);
+        fig_row fr;
+        fig_row_clear(&fr);
+        fig_text(&fr, FIG_GEOMETRY, name);
+        fig_text(&fr, FIG_METHOD, scene_method_name(m));
+        fig_count(&fr, FIG_RASTER, (uint64_t)n);
+        fig_text(&fr, FIG_CHANNEL, s.ch[c].name);
+        fig_real(&fr, FIG_MAX_ERR, e.max_err);
+        fig_real(&fr, FIG_RMS_ERR, e.rms_err);
+        fig_real(&fr, FIG_PLAN_US, r.fig[c].plan_us);
+        fig_count(&fr, FIG_EVAL_PX, r.fig[c].plan.eval_px);
+        fig_print_kv(stdout, &fr, ' ');
+        fprintf(md, " %.3f / %.3f | %.0f |", e.max_err, e.rms_err, r.fig[c].plan_us);
+    }
+    if (rc == CLI_EXIT_OK) {
+        dome_view_input in[SCENE_MAX_CHANNELS];
+        for (int c = 0; c < s.nch; c++)
+            in[c] = (dome_view_input){s.w, s.h, r.gc[c].vmem, r.gc[c].pal};
+        dome_seam_figures sf;
+        if (dome_seams(&s, &op, in, &sf, NULL, NULL, NULL, &err) != DB_OK) {
+            cli_error("report: %s: %s", name, err.msg);
+            rc = CLI_EXIT_IO;
+        } else {
+            fig_row fr;
+            fig_row_clear(&fr);
+            fig_text(&fr, FIG_GEOMETRY, name);
+            fig_text(&fr, FIG_METHOD, scene_method_name(m));
+            fig_count(&fr, FIG_RASTER, (uint64_t)n);
+            fig_real(&fr, FIG_SEAM_DEV_PCT, sf.worst);
+            for (int b = 0; b < sf.n; b++) {
+                char sub[FIG_SUB_MAX];
+                snprintf(sub, sizeof sub, "_%s", sf.name[b]);
+                fig_real_sub(&fr, FIG_SEAM_DEV_PCT, sub, sf.dev_pct[b]);
+                fprintf(md, " %.3f |", sf.dev_pct[b]);
+            }
+            fig_print_kv(stdout, &fr, ' ');
+        }
+    }
+    fprintf(md, "\n");
+    fflush(stdout);
+    render_rig_close(&r);
+    free(kref);
+    scene_free(&s);
+    return rc;
+}
+
+/* Every inset geometry and method at raster n, their table in *md. */
+static int inset_rows(int n, char **md)
+{
+    size_t len = 0;
+    FILE *f = open_memstream(md, &len);
+    if (!f) {
+        cli_error("report: out of memory");
+        return CLI_EXIT_IO;
+    }
+    fprintf(f, "\n#### The inset (gen --inset AZ,EL,FOV), raster %d\n\n"
+               "Per channel max / RMS error (levels) and plan time (us), then the seam of "
+               "each band (%%): the equator's (main) and the inset's ring (inset).\n\n"
+               "| inset | method | A | A plan_us | B | B plan_us | I | I plan_us | seam main "
+               "| seam inset |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n", n);
+    int rc = CLI_EXIT_OK;
+    for (size_t g = 0; g < NINSET && rc == CLI_EXIT_OK; g++)
+        for (int m = BLEND_QUADRANT; m <= BLEND_NORMAL && rc == CLI_EXIT_OK; m++)
+            rc = inset_one(inset_geometries[g], n, (blend_method)m, f);
+    if (fclose(f) != 0 && rc == CLI_EXIT_OK) {
+        cli_error("report: out of memory");
+        rc = CLI_EXIT_IO;
+    }
+    return rc;
+}
+
 int cmd_report(int argc, char **argv)
 {
     static const char default_dir[] = "out/report";
@@ -445,9 +561,26 @@ int cmd_report(int argc, char **argv)
             scene_free(&s);
         }
     }
-    char path[4200], *seam_md = NULL;
+    char path[4200], *seam_md = NULL, *inset_md = NULL;
+    if (rc == CLI_EXIT_OK)
+        rc = inset_rows(rasters[0], &inset_md);
     if (rc == CLI_EXIT_OK)
         rc = seam_levels(dir, rasters[0], &seam_md);
+    if (rc == CLI_EXIT_OK && inset_md && seam_md) {
+        /* report.md: the geometries' tables, the inset's, the seam's. */
+        size_t li = strlen(inset_md), ls = strlen(seam_md);
+        char *both = realloc(inset_md, li + ls + 1);
+        if (!both) {
+            cli_error("report: out of memory");
+            rc = CLI_EXIT_IO;
+        } else {
+            memcpy(both + li, seam_md, ls + 1);
+            free(seam_md);
+            seam_md = both;
+            inset_md = NULL;
+        }
+    }
+    free(inset_md);
     if (rc == CLI_EXIT_OK) {
         snprintf(path, sizeof path, "%s/report.csv", dir);
         if (write_file(path, write_csv, rows, n, NULL) != 0)
