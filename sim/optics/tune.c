@@ -390,7 +390,8 @@ static void recompute_part(void *ctx, int part, int nparts)
     recompute_job *j = ctx;
     lut_state *st = j->st;
     int nl = st->t->lv->n;
-    size_t a = j->nt * (size_t)part / (size_t)nparts, b = j->nt * (size_t)(part + 1) / (size_t)nparts;
+    size_t a = j->nt * (size_t)part / (size_t)nparts,
+           b = j->nt * (size_t)(part + 1) / (size_t)nparts;
     double mx[DOME_SEAM_MAX_LEVELS] = {0};     /* local: parts share no line */
     int ht[DOME_SEAM_MAX_LEVELS] = {0};
     for (size_t k = a; k < b; k++) {
