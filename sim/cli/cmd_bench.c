@@ -223,18 +223,10 @@ int cmd_bench(int argc, char **argv)
     }
     size_t npx = (size_t)s.w * (size_t)s.h;
     /* The warm floor: the best of memsets back to back, right before. */
-    double warm = 0.0;
-    for (int i = 0; i < (n < 9 ? 9 : n); i++) {
-        double t0 = render_now_us();
-        memset(r.direct, i & 0xFF, npx);
-        double t = render_now_us() - t0;
-        warm = i == 0 || t < warm ? t : warm;
-    }
+    double warm = render_memset_warm_us(r.direct, npx, n);
     for (int i = 0; i < n && rc == CLI_EXIT_OK; i++) {
         progress_step(i, "blend");
-        double t0 = render_now_us();
-        memset(r.direct, i & 0xFF, npx);
-        t_memset[i] = render_now_us() - t0;
+        t_memset[i] = render_memset_us(r.direct, npx, i);
         if (apply_once(&r, &one, DRV_POKE_SPAN, &span, &err) != DB_OK) {
             rc = cli_fail("bench", &err);
             break;

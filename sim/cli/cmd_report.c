@@ -93,22 +93,10 @@ typedef struct {
     const char *geom, *method;
     int raster;
     double max_err, rms_err, over1_pct, seam_dev_pct;
-    double plan_us, fill_us, bus_us, memset_us;
+    double plan_us, fill_us, bus_us, memset_us, memset_warm_us;
     unsigned long long bus_writes, band_px, eval_px;
     double isa_ms;
 } report_row;
-
-static double time_memset(uint8_t *buf, size_t n)
-{
-    double best = 1e300;
-    for (int i = 0; i < 3; i++) {
-        double t0 = render_now_us();
-        memset(buf, 0x11 * (i + 1), n);
-        double t = render_now_us() - t0;
-        best = t < best ? t : best;
-    }
-    return best;
-}
 
 /* Blends s with method m and fills row; kref holds both channels' references.
  * fig gets each channel's figures (for the warnings). */
@@ -126,7 +114,12 @@ static db_status measure(const scene *s, const dome_optics *op, blend_method m,
      * (warm, as a driver re-blending after a drift would see them). Each
      * board is reset before it, so that its apply starts where render's
      * does and its bus figures are render's (docs/cli.md, "Figures"). */
+    size_t npx = (size_t)s->w * (size_t)s->h;
     for (int pass = 0; pass < 2 && st == DB_OK; pass++) {
+        /* bench's floors (render_memset_us): one memset between the two
+         * blends, in the cache state the timed blend meets. */
+        if (pass == 1)
+            row->memset_us = render_memset_us(r.direct, npx, pass);
         for (int c = 0; c < s->nch; c++)
             drv_reset(&r.drv[c]);
         st = render_blend(&r, s, &o, 0, err);
@@ -136,8 +129,7 @@ static db_status measure(const scene *s, const dome_optics *op, blend_method m,
         return st;
     }
     memcpy(fig, r.fig, (size_t)s->nch * sizeof *fig);
-    size_t npx = (size_t)s->w * (size_t)s->h;
-    row->memset_us = time_memset(r.direct, npx);
+    row->memset_warm_us = render_memset_warm_us(r.direct, npx, 9);
     row->max_err = row->rms_err = row->over1_pct = 0;
     row->plan_us = row->fill_us = row->bus_us = row->isa_ms = 0;
     uint64_t bus_writes = 0, band_px = 0, eval_px = 0;
@@ -178,12 +170,13 @@ static db_status measure(const scene *s, const dome_optics *op, blend_method m,
 static const fig_key CSV_KEYS[] = {
     FIG_GEOMETRY, FIG_METHOD, FIG_RASTER, FIG_MAX_ERR, FIG_RMS_ERR, FIG_OVER1_PCT,
     FIG_SEAM_DEV_PCT, FIG_PLAN_US, FIG_FILL_US, FIG_BUS_US, FIG_MEMSET_US,
-    FIG_DIRECT_OVER_MEMSET, FIG_BAND_PX, FIG_EVAL_PX, FIG_BUS_WRITES, FIG_ISA_MS,
+    FIG_DIRECT_OVER_MEMSET, FIG_MEMSET_WARM_US, FIG_DIRECT_OVER_MEMSET_WARM, FIG_BAND_PX, FIG_EVAL_PX, FIG_BUS_WRITES, FIG_ISA_MS,
 };
 #define NCSV ((int)(sizeof CSV_KEYS / sizeof CSV_KEYS[0]))
 static const fig_key LINE_KEYS[] = {
     FIG_GEOMETRY, FIG_METHOD, FIG_RASTER, FIG_MAX_ERR, FIG_RMS_ERR, FIG_OVER1_PCT,
-    FIG_SEAM_DEV_PCT, FIG_PLAN_US, FIG_FILL_US, FIG_MEMSET_US, FIG_BUS_WRITES, FIG_ISA_MS,
+    FIG_SEAM_DEV_PCT, FIG_PLAN_US, FIG_FILL_US, FIG_MEMSET_US, FIG_MEMSET_WARM_US,
+    FIG_BUS_WRITES, FIG_ISA_MS,
 };
 
 /* Every figure of r, as a row of figures. */
@@ -203,6 +196,9 @@ static void row_figures(const report_row *r, fig_row *fr)
     fig_real(fr, FIG_MEMSET_US, r->memset_us);
     fig_real(fr, FIG_DIRECT_OVER_MEMSET,
              (r->plan_us + r->fill_us) / (r->memset_us > 0 ? r->memset_us : 1));
+    fig_real(fr, FIG_MEMSET_WARM_US, r->memset_warm_us);
+    fig_real(fr, FIG_DIRECT_OVER_MEMSET_WARM,
+             (r->plan_us + r->fill_us) / (r->memset_warm_us > 0 ? r->memset_warm_us : 1));
     fig_count(fr, FIG_BAND_PX, r->band_px);
     fig_count(fr, FIG_EVAL_PX, r->eval_px);
     fig_count(fr, FIG_BUS_WRITES, r->bus_writes);

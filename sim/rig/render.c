@@ -328,3 +328,20 @@ db_status render_gen_scene(const dome_gen_opts *g, scene *s, dome_optics *o, db_
     free(buf);
     return st;
 }
+
+double render_memset_us(uint8_t *buf, size_t n, int value)
+{
+    double t0 = render_now_us();
+    memset(buf, value & 0xFF, n);
+    return render_now_us() - t0;
+}
+
+double render_memset_warm_us(uint8_t *buf, size_t n, int reps)
+{
+    double warm = 0.0;
+    for (int i = 0; i < (reps < 9 ? 9 : reps); i++) {
+        double t = render_memset_us(buf, n, i);
+        warm = i == 0 || t < warm ? t : warm;
+    }
+    return warm;
+}

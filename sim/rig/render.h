@@ -133,6 +133,13 @@ db_status render_gen_scene(const dome_gen_opts *g, scene *s, dome_optics *o, db_
  * bus_us. */
 void render_apply_figures(const render_figures *f, fig_row *row);
 
+/* The two memset floors of bench and report (docs/cli.md, "bench"): one
+ * memset of n bytes of buf, timed (the in-process floor, taken between
+ * two blends: the cache state the blend meets), and the best of max(reps,
+ * 9) back to back (the warm floor). */
+double render_memset_us(uint8_t *buf, size_t n, int value);
+double render_memset_warm_us(uint8_t *buf, size_t n, int reps);
+
 /* Microseconds of a monotonic clock. */
 double render_now_us(void);
 
