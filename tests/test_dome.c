@@ -15,6 +15,7 @@
 
 #include <cmocka.h>
 
+#include "sim/io/jobs.h"
 #include "sim/io/file.h"
 #include "sim/cli/cmd.h"
 #include "sim/optics/projector.h"
@@ -849,6 +850,47 @@ static void reference_equals_the_brute_force_on_inset_domes(void **state)
     }
 }
 
+/* The reference and the error in one pass (no W x H floats) give the
+ * figures of the reference and dome_measure_error apart, on blends of
+ * inset domes with a few levels off, for 1 and 2 jobs. */
+static void reference_measure_equals_reference_then_error(void **state)
+{
+    (void)state;
+    static const double insets[][3] = {{20, 30, 45}, {45, 0, 45}};
+    for (size_t g = 0; g < sizeof insets / sizeof insets[0]; g++) {
+        dome_gen_opts o;
+        inset_opts(&o, 256, insets[g][0], insets[g][1], insets[g][2]);
+        scene s;
+        dome_optics op;
+        gen_scene(&o, &s, &op);
+        size_t npx = (size_t)s.w * (size_t)s.h;
+        float *kref = malloc(npx * sizeof *kref);
+        uint8_t *vmem = malloc(npx), lut[256];
+        assert_non_null(kref);
+        assert_non_null(vmem);
+        for (int q = 0; q < 256; q++)
+            lut[q] = (uint8_t)q;
+        for (int c = 0; c < s.nch; c++) {
+            assert_int_equal(dome_reference(&s, &op, c, kref), 0);
+            for (size_t p = 0; p < npx; p++)    /* the reference, rounded, some off */
+                vmem[p] = (uint8_t)fminf(255.0f, floorf(kref[p] + 0.5f) + (p % 97 == 0));
+            dome_error want, got;
+            dome_measure_error(vmem, kref, s.w, s.h, s.kmax, &want);
+            for (int jobs = 1; jobs <= 2; jobs++) {
+                jobs_set(jobs);
+                assert_int_equal(dome_reference_measure(&s, &op, c, vmem, lut, &got), 0);
+                assert_true(got.max_err == want.max_err && got.band_px == want.band_px &&
+                            got.over1_pct == want.over1_pct);
+                assert_true(fabs(got.rms_err - want.rms_err) <= 1e-12 * want.rms_err);
+            }
+            jobs_set(0);
+        }
+        free(kref);
+        free(vmem);
+        scene_free(&s);
+    }
+}
+
 /* A perfect blend of an inset dome (video memory = the rounded reference):
  * one seam figure per band, the worst of them the whole, the ring's within
  * the bilinear floor of its band (docs/dome-model.md), and seam-I.png. */
@@ -1057,6 +1099,7 @@ int main(void)
         cmocka_unit_test(gen_inset_across_the_equator_holes_both_hemispheres),
         cmocka_unit_test(reference_is_the_product_of_the_band_gains),
         cmocka_unit_test(reference_equals_the_brute_force_on_inset_domes),
+        cmocka_unit_test(reference_measure_equals_reference_then_error),
         cmocka_unit_test(inset_seams_are_measured_per_band),
         cmocka_unit_test(gen_refuses_bad_insets),
         cmocka_unit_test(inset_fixture_is_its_gen_scene),

@@ -265,6 +265,18 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
         nproj++;
         if (!want_error)
             continue;
+        snprintf(stage, sizeof stage, "reference %s", s->ch[c].name);
+        progress_step(s->nch + c, stage);
+        if (a->reference == REFERENCE_FAST) {
+            /* The reference and the error in one pass, no W x H floats. */
+            int rr = dome_reference_measure(s, op, c, r->gc[c].vmem, lut, &ref[c].e);
+            if (rr == -2) {
+                cli_error("out of memory for the reference");
+                return CLI_EXIT_IO;
+            }
+            ref[c].has_ref = rr == 0;
+            continue;
+        }
         if (!kref)
             kref = malloc(npx * sizeof *kref);
         if (!levels)
@@ -275,10 +287,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
             cli_error("out of memory for the reference");
             return CLI_EXIT_IO;
         }
-        snprintf(stage, sizeof stage, "reference %s", s->ch[c].name);
-        progress_step(s->nch + c, stage);
-        if ((a->reference == REFERENCE_BRUTE ? dome_reference_brute(s, op, c, kref)
-                                             : dome_reference(s, op, c, kref)) != 0)
+        if (dome_reference_brute(s, op, c, kref) != 0)
             continue;
         for (size_t p = 0; p < npx; p++)
             levels[p] = lut[r->gc[c].vmem[p]];

@@ -7,6 +7,7 @@
 #include "sim/optics/projector.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "sim/io/jobs.h"
@@ -86,7 +87,9 @@ typedef struct {
     const dome_lens *sp;
     ref_bands rb;
     dome_projector p;
-    float *kref;
+    float *kref;            /* pixel (i, j) at kref[(j - oy) * stride + i - ox] */
+    size_t stride;
+    int ox, oy;
     double lx, ly;          /* the lens centre in the raster, after the drift */
     double r2;              /* the lens field's squared radius, px^2 */
     double lip;             /* latitude change per pixel of raster, at most, deg */
@@ -121,11 +124,16 @@ static void block_reach(const ref_ctx *c, int x0, int y0, int x1, int y1, double
     *far2 = fx * fx + fy * fy;
 }
 
+static float *ref_at(const ref_ctx *c, int i, int j)
+{
+    return c->kref + (size_t)(j - c->oy) * c->stride + (size_t)(i - c->ox);
+}
+
 static void block_fill(ref_ctx *c, int x0, int y0, int x1, int y1, float k)
 {
     size_t n = (size_t)(x1 - x0);
     for (int j = y0; j < y1; j++) {
-        float *row = c->kref + (size_t)j * (size_t)c->s->w + (size_t)x0;
+        float *row = ref_at(c, x0, j);
         if (k == 0.0f && !signbit(k))
             memset(row, 0, n * sizeof *row);    /* +0.0f is all zero bits */
         else
@@ -176,8 +184,7 @@ static void ref_block(ref_ctx *c, int x0, int y0, int x1, int y1)
     if (x1 - x0 <= BLOCK_MIN && y1 - y0 <= BLOCK_MIN) {
         for (int j = y0; j < y1; j++)
             for (int i = x0; i < x1; i++)
-                c->kref[(size_t)j * (size_t)c->s->w + (size_t)i] =
-                    point_gain(&c->p, &c->rb, c->s, i + 0.5, j + 0.5);
+                *ref_at(c, i, j) = point_gain(&c->p, &c->rb, c->s, i + 0.5, j + 0.5);
         return;
     }
     int xm = x1 - x0 > BLOCK_MIN ? x0 + (x1 - x0 + 1) / 2 : x1;
@@ -205,18 +212,119 @@ static void ref_part(void *arg, int part, int nparts)
                       y0 + BLOCK_TOP < s->h ? y0 + BLOCK_TOP : s->h);
 }
 
+/* The lens of channel c and the bounds the shortcut uses. 0, or -1. */
+static int ref_init(ref_ctx *x, const scene *s, const dome_optics *o, int c)
+{
+    memset(x, 0, sizeof *x);
+    x->s = s;
+    x->sp = &o->lens[c];
+    if (dome_projector_init(&x->p, x->sp) != 0 ||
+        dome_channel_bands(s, o, c, x->rb.g, &x->rb.nb) != 0)
+        return -1;
+    x->lx = x->p.cx + x->p.dx;
+    x->ly = x->p.cy + x->p.dy;
+    x->r2 = x->p.radius * x->p.radius;
+    x->lip = lip_deg_per_px(&x->p);
+    return 0;
+}
+
 int dome_reference(const scene *s, const dome_optics *o, int c, float *kref)
 {
     if (c < 0 || c >= s->nch)
         return -1;
-    ref_ctx x = {.s = s, .sp = &o->lens[c], .kref = kref};
-    if (dome_projector_init(&x.p, x.sp) != 0 || dome_channel_bands(s, o, c, x.rb.g, &x.rb.nb) != 0)
+    ref_ctx x;
+    if (ref_init(&x, s, o, c) != 0)
         return -1;
-    x.lx = x.p.cx + x.p.dx;
-    x.ly = x.p.cy + x.p.dy;
-    x.r2 = x.p.radius * x.p.radius;
-    x.lip = lip_deg_per_px(&x.p);
+    x.kref = kref;
+    x.stride = (size_t)s->w;
     jobs_run((s->h + BLOCK_TOP - 1) / BLOCK_TOP, ref_part, &x);
+    return 0;
+}
+
+/* ---- the reference and the error in one pass, no W x H floats
+ * (dome_reference_measure): each top block's reference into a buffer of
+ * its own, its error summed per row of top blocks, the rows added in
+ * order (the same figures for any number of jobs). */
+
+typedef struct {
+    double max, sum2;
+    uint64_t n, over1;
+} err_sum;
+
+/* The error of levels against kref over the pixels [x0, x1) x [y0, y1) of
+ * a block whose reference is at kref (stride BLOCK_TOP), into *e. */
+static void block_error(const uint8_t *vmem, const uint8_t lut[256], int w, int kmax,
+                        const float *kref, int x0, int y0, int x1, int y1, err_sum *e)
+{
+    for (int j = y0; j < y1; j++)
+        for (int i = x0; i < x1; i++) {
+            double k = lut[vmem[(size_t)j * (size_t)w + (size_t)i]];
+            double r = kref[(size_t)(j - y0) * BLOCK_TOP + (size_t)(i - x0)];
+            if (!((k > 0.0 && k < kmax) || (r > 0.0 && r < kmax)))
+                continue;
+            double d = fabs(k - r);
+            if (d > e->max)
+                e->max = d;
+            e->sum2 += d * d;
+            e->over1 += d > 1.0;
+            e->n++;
+        }
+}
+
+typedef struct {
+    const ref_ctx *base;
+    const uint8_t *vmem, *lut;
+    err_sum *rows;          /* per row of top blocks */
+} measure_job;
+
+static void measure_part(void *arg, int part, int nparts)
+{
+    measure_job *m = arg;
+    const scene *s = m->base->s;
+    float buf[BLOCK_TOP * BLOCK_TOP];
+    ref_ctx x = *m->base;
+    x.kref = buf;
+    x.stride = BLOCK_TOP;
+    for (int by = part; by * BLOCK_TOP < s->h; by += nparts) {
+        int y0 = by * BLOCK_TOP, y1 = y0 + BLOCK_TOP < s->h ? y0 + BLOCK_TOP : s->h;
+        err_sum e = {0};
+        for (int x0 = 0; x0 < s->w; x0 += BLOCK_TOP) {
+            int x1 = x0 + BLOCK_TOP < s->w ? x0 + BLOCK_TOP : s->w;
+            x.ox = x0;
+            x.oy = y0;
+            ref_block(&x, x0, y0, x1, y1);
+            block_error(m->vmem, m->lut, s->w, s->kmax, buf, x0, y0, x1, y1, &e);
+        }
+        m->rows[by] = e;
+    }
+}
+
+int dome_reference_measure(const scene *s, const dome_optics *o, int c, const uint8_t *vmem,
+                           const uint8_t lut[256], dome_error *e)
+{
+    if (c < 0 || c >= s->nch)
+        return -1;
+    ref_ctx x;
+    if (ref_init(&x, s, o, c) != 0)
+        return -1;
+    int nby = (s->h + BLOCK_TOP - 1) / BLOCK_TOP;
+    err_sum *rows = calloc((size_t)nby, sizeof *rows);
+    if (!rows)
+        return -2;
+    measure_job m = {&x, vmem, lut, rows};
+    jobs_run(nby, measure_part, &m);
+    err_sum t = {0};
+    for (int by = 0; by < nby; by++) {
+        t.max = rows[by].max > t.max ? rows[by].max : t.max;
+        t.sum2 += rows[by].sum2;
+        t.n += rows[by].n;
+        t.over1 += rows[by].over1;
+    }
+    free(rows);
+    e->band_px = t.n;
+    e->max_err = t.max;
+    e->rms_err = t.n ? sqrt(t.sum2 / (double)t.n) : 0.0;
+    e->over1_pct = t.n ? 100.0 * (double)t.over1 / (double)t.n : 0.0;
     return 0;
 }
 

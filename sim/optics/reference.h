@@ -33,4 +33,14 @@ typedef struct {
  * (the band as either side sees it). All zero when no pixel counts. */
 void dome_measure_error(const uint8_t *levels, const float *kref, int w, int h,
                         int kmax, dome_error *e);
+
+/* The reference of channel c (dome_reference's floats) and the error of
+ * the board's video memory vmem (w*h stored bytes, lut[] their gain
+ * levels) against it, in one pass and without the W x H floats: block by
+ * block, on every core (sim/io/jobs.h), the sums added per row of blocks
+ * in order, so the figures are the same for any number of jobs (and
+ * dome_measure_error's but for the rounding of the RMS's sum). 0; -1 when
+ * c has no projector; -2 out of memory. */
+int dome_reference_measure(const scene *s, const dome_optics *o, int c, const uint8_t *vmem,
+                           const uint8_t lut[256], dome_error *e);
 #endif
