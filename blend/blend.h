@@ -73,6 +73,10 @@ typedef struct {
     int center_auto;        /* 1: the origin is the centroid of the loop on
                              * the masked side of a hole, or of the inner
                              * loop (cx, cy unused) */
+    const blend_pt *mid;    /* NULL, or n points of the band's middle (t =
+                             * 1/2): a hole's normal method then measures
+                             * each half of the band apart (docs/algorithm.md
+                             * section 11) */
 } blend_channel;
 
 /* ---- geometry helpers, exposed for tests (thesis Figures 8, 14, 17) */

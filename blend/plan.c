@@ -48,6 +48,8 @@ typedef struct {
     double orient_o, orient_i;  /* +-1: the loops' turning sense here */
     int nearest;                /* BLEND_PLAN_NEAREST_EDGE (normal only): */
     blend_nearest no, ni;       /* the loops' edges nearest each pixel */
+    int has_mid;                /* and the band's middle loop (ch->mid) */
+    blend_nearest nm;
     int ko_last, ki_last;   /* edges whose local circle is cached: */
     blend_circle co_last, ci_last;  /* consecutive lines share an arc */
 } region_ctx;
@@ -298,6 +300,7 @@ static void region_prepare(region_ctx *r, const blend_region *g,
     r->orient_i = blend_loop_area2(in, n) > 0.0 ? 1.0 : -1.0;
     r->ko_last = r->ki_last = -1;
     r->nearest = 0;
+    r->has_mid = 0;
 }
 
 /* Does the segment a-b meet the box [0, w] x [0, h]? (Liang-Barsky.) */
@@ -738,8 +741,16 @@ static void line_positions_nearest(region_ctx *r, const line_eval *le, double yj
     for (int32_t xs = a; xs < b; xs++) {
         blend_pt q = {xs + 0.5, yj};
         double so = blend_nearest_side(&r->no, q), si = blend_nearest_side(&r->ni, q);
-        double dO = so > 0.0 ? so : 0.0, dI = si < 0.0 ? -si : 0.0;
-        double v = dO / (dO + dI);
+        double dO = so > 0.0 ? so : 0.0, dI = si < 0.0 ? -si : 0.0, v;
+        if (r->has_mid) {
+            /* Each half of the band on its own: outer to middle is t in
+             * [0, 1/2], middle to inner [1/2, 1] (a projection's uneven
+             * scale across the band taken out to second order). */
+            double sm = blend_nearest_side(&r->nm, q);
+            v = sm <= 0.0 ? 0.5 * dO / (dO - sm) : 0.5 + 0.5 * sm / (sm + dI);
+        } else {
+            v = dO / (dO + dI);
+        }
         t[xs - a] = isfinite(v) ? v : ramp_at(le, xs);
     }
 }
@@ -927,9 +938,11 @@ db_status blend_plan_build_flags(const blend_channel *ch, blend_plan *p, db_erro
      * active lists, the positions of one line. */
     size_t n = (size_t)c.n, longest = (size_t)(c.w > c.h ? c.w : c.h);
     int nearest = c.method == BLEND_NORMAL && (flags & BLEND_PLAN_NEAREST_EDGE);
+    int with_mid = nearest && c.mid;
     void *scratch = malloc(n * (2 * sizeof(blend_pt) + 2 * sizeof(blend_edge) + 2 * sizeof(int)) +
                            longest * (2 * sizeof(double) + 2 * sizeof(int)) +
-                           (nearest ? 2 * n * sizeof(blend_circle) : 0));
+                           (nearest ? 3 * n * sizeof(blend_circle) : 0) +
+                           (with_mid ? n * sizeof(blend_pt) : 0));
     if (!scratch ||
         blend_grow((void **)&p->line_start, &p->cap_lines, p->nlines + 1, sizeof(size_t)) < 0 ||
         blend_grow((void **)&p->runs, &p->cap_runs, 3 * p->nlines + 1, sizeof(blend_run)) < 0) {
@@ -941,6 +954,7 @@ db_status blend_plan_build_flags(const blend_channel *ch, blend_plan *p, db_erro
     double *tbuf = (double *)(eb + 2 * n), *prof = tbuf + longest;
     int *ab = (int *)(prof + longest), *kprof = ab + 2 * n;
     blend_circle *cb = (blend_circle *)(kprof + 2 * longest);
+    blend_pt *mid = (blend_pt *)(cb + 3 * n);
     level_table lt;
     level_table_init(&lt, &c.ramp, c.kmax, max_width);
     size_t line = 0;
@@ -952,6 +966,13 @@ db_status blend_plan_build_flags(const blend_channel *ch, blend_plan *p, db_erro
             r.nearest = 1;
             blend_nearest_init(&r.no, r.out, r.n, cb, r.orient_o);
             blend_nearest_init(&r.ni, r.in, r.n, cb + n, r.orient_i);
+        }
+        if (with_mid) {
+            for (size_t j = 0; j < n; j++)
+                mid[j] = blend_to_standard(&p->region[k], c.w, c.h, c.mid[j]);
+            r.has_mid = 1;
+            blend_nearest_init(&r.nm, mid, r.n, cb + 2 * n,
+                               blend_loop_area2(mid, r.n) > 0.0 ? 1.0 : -1.0);
         }
         rc = region_plan(p, &c, &r, &lt, tbuf, &line);
     }

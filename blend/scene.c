@@ -669,13 +669,19 @@ static int st_indicator(parser *p)
 static int st_boundary(parser *p)
 {
     double az;
-    blend_pt in, out;
+    blend_pt in, out, mid = {0.0, 0.0};
     if (get_real(p, 1, "AZ", &RANGE_AZ, &az) != 0 ||
         get_point(p, 2, "IX", "IY", &in) != 0 ||
-        get_point(p, 4, "OX", "OY", &out) != 0 ||
-        no_more(p, 6) != 0)
+        get_point(p, 4, "OX", "OY", &out) != 0)
         return -1;
-    scene_row r = {.az = az, .inner = in, .outer = out, .kind = SCENE_ROW_BOUNDARY};
+    /* The band's middle, optional (docs/scene-format.md, "boundary"). */
+    int has_mid = p->nf > 6;
+    if (has_mid && get_point(p, 6, "MX", "MY", &mid) != 0)
+        return -1;
+    if (no_more(p, has_mid ? 8 : 6) != 0)
+        return -1;
+    scene_row r = {.az = az, .inner = in, .outer = out, .kind = SCENE_ROW_BOUNDARY, .c = mid,
+                   .has_mid = has_mid};
     return add_row(p, &r);
 }
 
@@ -992,6 +998,17 @@ void scene_free(scene *s)
 int scene_channel_port(const scene *s, int c)
 {
     return s->ch[c].port >= 0 ? s->ch[c].port : PORT_DEFAULT + PORT_STEP * c;
+}
+
+int scene_band_mid(const scene *s, int c, int b, blend_pt *mid)
+{
+    const scene_band *bd = &s->ch[c].band[b];
+    for (int i = 0; i < bd->nrows; i++)
+        if (bd->rows[i].kind != SCENE_ROW_BOUNDARY || !bd->rows[i].has_mid)
+            return 0;
+    for (int i = 0; i < bd->nrows; i++)
+        mid[i] = bd->rows[i].c;
+    return 1;
 }
 
 int scene_channel_rows(const scene *s, int c)

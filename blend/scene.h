@@ -32,7 +32,9 @@ typedef struct {
     blend_pt inner, outer;
     int line;               /* source line */
     scene_row_kind kind;
-    blend_pt c;             /* an indicator row's centerline point C */
+    blend_pt c;             /* an indicator row's centerline point C; a
+                             * boundary row's band middle, if given */
+    int has_mid;            /* a boundary row gave its band middle MX MY */
 } scene_row;
 
 /* How the scene completes an indicator row (docs/scene-format.md,
@@ -155,6 +157,11 @@ int scene_channel_rows(const scene *s, int c);
  * raster's; for another band without one, center_auto (the planner takes
  * its loop's centroid). */
 void scene_band_input(const scene *s, int c, int b, blend_pt *pts, blend_channel *ch);
+
+/* The band's middle loop, when every boundary row of band b of channel c
+ * gave one (boundary AZ IX IY OX OY MX MY): 1 with mid[0..nrows) filled,
+ * else 0. ch->mid may point there (blend/blend.h). */
+int scene_band_mid(const scene *s, int c, int b, blend_pt *mid);
 
 /* The keywords of the methods and ramps (docs/scene-format.md), indexed by
  * value, NULL after the last: the one table of these names that scene

@@ -240,6 +240,27 @@ static void test_only_band_pixels_are_evaluated(void **state)
     }
 }
 
+/* A hole with its band's middle loop (blend_channel.mid): the normal
+ * method measures each half apart, so t = 1/2 on the middle and each half
+ * linear in distance, wherever the middle lies between the loops. */
+static void test_a_hole_middle_loop_halves_the_band(void **state)
+{
+    (void)state;
+    test_band h;
+    band_init(&h, 100, 80, 20, 36, 1, BLEND_NORMAL);    /* masked 20, display 36 */
+    blend_pt mid[NPTS];
+    circle(mid, 100, 80, 24);                            /* t = 1/2 at d = 24, not 28 */
+    h.ch.mid = mid;
+    uint8_t *m = plan_bands(&h.ch, 1, NULL);
+    /* Row 80 to the right of the centre: pixel i has d = i + 0.5 - 100. */
+    int at22 = m[80 * W + 121], at24 = m[80 * W + 123], at30 = m[80 * W + 129];
+    print_message("d 21.5: %d, 23.5: %d, 29.5: %d\n", at22, at24, at30);
+    assert_true(abs(at22 - (int)lround(255 * 0.5 * 1.5 / 4)) <= 2);     /* 0.1875 */
+    assert_true(abs(at24 - (int)lround(255 * 0.5 * 3.5 / 4)) <= 2);     /* 0.4375 */
+    assert_true(abs(at30 - (int)lround(255 * (0.5 + 0.5 * 5.5 / 12))) <= 2);
+    free(m);
+}
+
 /* ---- through the board: span, pixel and auto equal the direct fill */
 
 static void test_span_pixel_and_auto_paths_equal_the_direct_fill(void **state)
@@ -411,6 +432,7 @@ int main(void)
         cmocka_unit_test(test_band_off_the_raster_changes_nothing),
         cmocka_unit_test(test_levels_are_the_product_of_the_gains),
         cmocka_unit_test(test_only_band_pixels_are_evaluated),
+        cmocka_unit_test(test_a_hole_middle_loop_halves_the_band),
         cmocka_unit_test(test_span_pixel_and_auto_paths_equal_the_direct_fill),
         cmocka_unit_test(test_bands_must_share_method_and_ramp),
         cmocka_unit_test(test_a_bad_band_is_named_by_number),

@@ -291,14 +291,23 @@ static void gen_ring_band(const dome_gen_opts *o, FILE *f, const dome_projector 
         fprintf(f, " center %.6f %.6f", c[0], c[1]);
     fputc('\n', f);
     for (int k = 0; k < GEN_INSET_ROWS; k++) {
-        double phi = k * 360.0 / GEN_INSET_ROWS, vi[3], vo[3], p[4];
+        double phi = k * 360.0 / GEN_INSET_ROWS, vi[3], vo[3], vm[3], p[6];
         ring_point(in, hole ? rim : edge, phi, vi);
         ring_point(in, hole ? edge : rim, phi, vo);
         (void)dome_dome_to_raster(meas, vi, &p[0], &p[1]);
         (void)dome_dome_to_raster(meas, vo, &p[2], &p[3]);
         fputs("boundary ", f);
         put_num(f, phi);
-        fprintf(f, " %.6f %.6f %.6f %.6f\n", p[0], p[1], p[2], p[3]);
+        fprintf(f, " %.6f %.6f %.6f %.6f", p[0], p[1], p[2], p[3]);
+        if (hole) {
+            /* The ring's middle as the hemisphere sees it: its lens maps
+             * angle to raster unevenly across the band (docs/dome-model.md,
+             * "The inset"), so the hole's planner measures each half apart. */
+            ring_point(in, 0.5 * (rim + edge), phi, vm);
+            (void)dome_dome_to_raster(meas, vm, &p[4], &p[5]);
+            fprintf(f, " %.6f %.6f", p[4], p[5]);
+        }
+        fputc('\n', f);
     }
 }
 

@@ -122,15 +122,20 @@ void render_rig_close(render_rig *r)
 static int channel_input(const scene *s, int c, const render_opts *o, blend_pt **pts,
                          blend_channel *band, int *nb)
 {
-    *pts = malloc(2 * (size_t)scene_channel_rows(s, c) * sizeof **pts);
+    size_t rows = (size_t)scene_channel_rows(s, c);
+    *pts = malloc(3 * rows * sizeof **pts);     /* the loops, then the middles */
     if (!*pts)
         return -1;
     *nb = s->ch[c].nbands;
-    blend_pt *at = *pts;
+    blend_pt *at = *pts, *mid = *pts + 2 * rows;
     for (int b = 0; b < *nb; b++) {
         blend_channel *ch = &band[b];
         scene_band_input(s, c, b, at, ch);
         at += 2 * ch->n;
+        if (scene_band_mid(s, c, b, mid)) {
+            ch->mid = mid;
+            mid += ch->n;
+        }
         if (o->override_method)
             ch->method = o->method;
         if (o->gain == GAIN_IN_PALETTE) {
