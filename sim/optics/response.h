@@ -35,16 +35,34 @@ typedef struct {
 /* ix for r (a table; for a model nothing to index). */
 void dome_response_index_init(const dome_response *r, dome_response_index *ix);
 
-/* dome_response_eval(r, v), bit for bit, through ix. */
-double dome_response_eval_indexed(const dome_response *r, const dome_response_index *ix,
-                                  double v);
+/* v clamped to [0, 1], NaN to 0: what the valve takes. */
+static inline double dome_response_clamp(double v)
+{
+    return !(v > 0.0) ? 0.0 : v > 1.0 ? 1.0 : v;
+}
 
-/* The same for a table (r->table set), inline for tune's inner loop: the
- * one definition dome_response_eval_indexed calls. */
+/* The segment of a table holding v (in [0, 1]) from segment lo on: the
+ * last lo <= n - 2 with v[lo] <= v (v[0] = 0 and v[n-1] = 1 bound every v). */
+static inline int dome_response_segment_from(const dome_response *r, int lo, double v)
+{
+    while (lo < r->n - 2 && r->v[lo + 1] <= v)
+        lo++;
+    return lo;
+}
+
+/* The light of v on segment lo of a table: the one formula. */
+static inline double dome_response_on_segment(const dome_response *r, int lo, double v)
+{
+    double f = (v - r->v[lo]) / (r->v[lo + 1] - r->v[lo]);
+    return r->l[lo] + f * (r->l[lo + 1] - r->l[lo]);
+}
+
+/* dome_response_eval(r, v) of a table (r->table set), bit for bit, through
+ * ix: inline for tune's inner loop. */
 static inline double dome_response_table_at(const dome_response *r,
                                             const dome_response_index *ix, double v)
 {
-    v = !(v > 0.0) ? 0.0 : v > 1.0 ? 1.0 : v;
+    v = dome_response_clamp(v);
     int k = (int)(v * DOME_RESPONSE_CELLS);
     k = k > DOME_RESPONSE_CELLS ? DOME_RESPONSE_CELLS : k;
     /* first[k] holds k / CELLS <= v; a rounding in v * CELLS can only put
@@ -52,10 +70,7 @@ static inline double dome_response_table_at(const dome_response *r,
     int lo = ix->first[k];
     while (lo > 0 && r->v[lo] > v)
         lo--;
-    while (lo < r->n - 2 && r->v[lo + 1] <= v)
-        lo++;
-    double f = (v - r->v[lo]) / (r->v[lo + 1] - r->v[lo]);
-    return r->l[lo] + f * (r->l[lo + 1] - r->l[lo]);
+    return dome_response_on_segment(r, dome_response_segment_from(r, lo, v), v);
 }
 
 /* Light at v = 0: what the valve shows at gain 0 (its black level). */
