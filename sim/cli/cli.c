@@ -389,3 +389,17 @@ void cli_progress(int progress, int quiet)
 {
     progress_set(quiet ? PROGRESS_OFF : progress ? PROGRESS_ON : PROGRESS_AUTO);
 }
+
+int cli_plot_finish(plot_job *p, const char *cmd, const char *png)
+{
+    db_error err;
+    if (plot_run(p, PLOT_TIMEOUT_S, &err) != DB_OK) {
+        cli_error("warning: %s: %s; %s not written", cmd, err.msg, png);
+        plot_log_tail(p, stderr, "domeblend: gnuplot: ", 5);
+        plot_close(p);
+        return CLI_EXIT_OK;
+    }
+    int rc = plot_commit(p, png, &err) == DB_OK ? CLI_EXIT_OK : cli_fail(NULL, &err);
+    plot_close(p);
+    return rc;
+}

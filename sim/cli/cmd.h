@@ -9,6 +9,7 @@
 
 #include "blend/scene.h"
 #include "sim/optics/optics.h"
+#include "sim/io/plot.h"
 #include "sim/cli/opts.h"
 #include "sim/rig/render.h"
 
@@ -125,6 +126,12 @@ int cli_parse_wxh(const char *cmd, const char *opt, const char *text, int *w, in
                      "boards: emu (default), unix:PATH, tcp:HOST:PORT, devport:PATH")},     \
     {OPTS_DOUBLE_OPT("--timeout", "SEC", T, timeout, 0.01, 3600,                            \
                      "longest wait for a board, seconds (default 5)")}
+
+/* Runs the plot p (its script written) and commits it to png, then closes
+ * p: CLI_EXIT_OK, also when gnuplot is missing or fails (then "warning:
+ * CMD: ...; PNG not written" and the tail of its log: the plot is
+ * optional), or a message and CLI_EXIT_IO when png cannot be written. */
+int cli_plot_finish(plot_job *p, const char *cmd, const char *png);
 
 /* --progress and --quiet of a command that can work long (int members
  * progress, quiet of T; cli_progress sets the meter from them). */

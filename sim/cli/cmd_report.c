@@ -315,15 +315,7 @@ static int write_plot(const char *dir, const report_row *rows, int n)
         fprintf(f, "\n");
     }
     fprintf(f, "unset multiplot\n");
-    if (plot_run(&p, PLOT_TIMEOUT_S, &err) != DB_OK) {
-        cli_error("warning: report: %s; %s not written", err.msg, png);
-        plot_log_tail(&p, stderr, "domeblend: gnuplot: ", 5);
-        plot_close(&p);
-        return CLI_EXIT_OK;
-    }
-    int rc = plot_commit(&p, png, &err) == DB_OK ? CLI_EXIT_OK : cli_fail(NULL, &err);
-    plot_close(&p);
-    return rc;
+    return cli_plot_finish(&p, "report", png);
 }
 
 static int write_file(const char *path, int (*fn)(FILE *, const report_row *, int),

@@ -257,15 +257,7 @@ static int write_plot(const char *png, const char *title, const dome_seam_sample
     fprintf(f, "'" PLOT_DATA "' using 1:%d with lines dt 2 lw 2 lc 'black' title ", nrows + 2);
     plot_string(f, "floor (the other channel's black)");
     fprintf(f, "\n");
-    if (plot_run(&p, PLOT_TIMEOUT_S, &err) != DB_OK) {
-        cli_error("warning: tune: %s; %s not written", err.msg, png);
-        plot_log_tail(&p, stderr, "domeblend: gnuplot: ", 5);
-        plot_close(&p);
-        return CLI_EXIT_OK;
-    }
-    int rc = plot_commit(&p, png, &err) == DB_OK ? CLI_EXIT_OK : cli_fail(NULL, &err);
-    plot_close(&p);
-    return rc;
+    return cli_plot_finish(&p, "tune", png);
 }
 
 /* ---- the command */
