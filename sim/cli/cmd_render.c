@@ -299,8 +299,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
     *has_dome = 0;
     if (nproj >= 2 && want_seam) {
         dome_view_input in[SCENE_MAX_CHANNELS];
-        for (int c = 0; c < s->nch; c++)
-            in[c] = (dome_view_input){s->w, s->h, r->gc[c].vmem, r->gc[c].pal};
+        render_view_inputs(r, s, in);
         char dome_png[4096], seam_png[4096], ring_png[4096], ring[SCENE_NAME_MAX + 16];
         snprintf(dome_png, sizeof dome_png, "%s/dome.png", dir);
         snprintf(seam_png, sizeof seam_png, "%s/seam.png", dir);

@@ -159,8 +159,7 @@ static db_status measure(const scene *s, const dome_optics *op, blend_method m,
     row->rms_err = n > 0 ? sqrt(sq / n) : 0;
     row->over1_pct = n > 0 ? over / n : 0;
     dome_view_input in[SCENE_MAX_CHANNELS];
-    for (int c = 0; c < s->nch; c++)
-        in[c] = (dome_view_input){s->w, s->h, r.gc[c].vmem, r.gc[c].pal};
+    render_view_inputs(&r, s, in);
     st = dome_seam(s, op, in, &row->seam_dev_pct, NULL, NULL, err);
     render_rig_close(&r);
     return st;
@@ -388,15 +387,14 @@ static int inset_one(const double g[3], int n, blend_method m, FILE *md)
     }
     render_rig r;
     render_opts o = {.poke = DRV_POKE_AUTO, .override_method = 1, .method = m};
-    size_t npx = (size_t)s.w * (size_t)s.h;
-    float *kref = malloc(npx * sizeof *kref);
     int rc = CLI_EXIT_OK;
-    if (!kref || render_rig_open(&r, &s, &o, &err) != DB_OK) {
-        cli_error("report: %s: %s", name, kref ? err.msg : "out of memory");
-        free(kref);
+    if (render_rig_open(&r, &s, &o, &err) != DB_OK) {
+        cli_error("report: %s: %s", name, err.msg);
         scene_free(&s);
         return CLI_EXIT_IO;
     }
+    uint8_t lut[256];
+    render_gain_lut(&s, &o, lut);
     if (render_blend(&r, &s, &o, 0, &err) != DB_OK) {
         cli_error("report: %s %s: %s", name, scene_method_name(m), err.msg);
         rc = CLI_EXIT_IO;
@@ -404,8 +402,12 @@ static int inset_one(const double g[3], int n, blend_method m, FILE *md)
     fprintf(md, "| %s | %s |", name, scene_method_name(m));
     for (int c = 0; c < s.nch && rc == CLI_EXIT_OK; c++) {
         dome_error e;
-        dome_reference(&s, &op, c, kref);
-        dome_measure_error(r.gc[c].vmem, kref, s.w, s.h, s.kmax, &e);
+        /* As render measures it: the reference and the error in one pass. */
+        if (dome_reference_measure(&s, &op, c, r.gc[c].vmem, lut, &e) != 0) {
+            cli_error("report: %s: channel %s: out of memory", name, s.ch[c].name);
+            rc = CLI_EXIT_IO;
+            break;
+        }
         fig_row fr;
         fig_row_clear(&fr);
         fig_text(&fr, FIG_GEOMETRY, name);
@@ -421,8 +423,7 @@ static int inset_one(const double g[3], int n, blend_method m, FILE *md)
     }
     if (rc == CLI_EXIT_OK) {
         dome_view_input in[SCENE_MAX_CHANNELS];
-        for (int c = 0; c < s.nch; c++)
-            in[c] = (dome_view_input){s.w, s.h, r.gc[c].vmem, r.gc[c].pal};
+        render_view_inputs(&r, &s, in);
         dome_seam_figures sf;
         if (dome_seams(&s, &op, in, &sf, NULL, NULL, NULL, &err) != DB_OK) {
             cli_error("report: %s: %s", name, err.msg);
@@ -446,7 +447,6 @@ static int inset_one(const double g[3], int n, blend_method m, FILE *md)
     fprintf(md, "\n");
     fflush(stdout);
     render_rig_close(&r);
-    free(kref);
     scene_free(&s);
     return rc;
 }

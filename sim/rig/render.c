@@ -350,3 +350,9 @@ double render_memset_warm_us(uint8_t *buf, size_t n, int reps)
     }
     return warm;
 }
+
+void render_view_inputs(const render_rig *r, const scene *s, dome_view_input *in)
+{
+    for (int c = 0; c < s->nch; c++)
+        in[c] = (dome_view_input){s->w, s->h, r->gc[c].vmem, r->gc[c].pal};
+}

@@ -16,6 +16,7 @@
 #include "sim/optics/optics.h"
 #include "hw/trace.h"
 #include "sim/optics/scenegen.h"
+#include "sim/optics/seam.h"
 #include "sim/rig/boards.h"
 #include "sim/rig/figures.h"
 
@@ -139,6 +140,10 @@ void render_apply_figures(const render_figures *f, fig_row *row);
  * 9) back to back (the warm floor). */
 double render_memset_us(uint8_t *buf, size_t n, int value);
 double render_memset_warm_us(uint8_t *buf, size_t n, int reps);
+
+/* What the dome view sees of each channel of s: the rig's boards' video
+ * memory and palettes (in[0..nch)). */
+void render_view_inputs(const render_rig *r, const scene *s, dome_view_input *in);
 
 /* Microseconds of a monotonic clock. */
 double render_now_us(void);
