@@ -436,7 +436,7 @@ static size_t lut_recompute(lut_state *st, int lo, int hi, double *newmax, int *
                 st->old[nt * (size_t)nl + (size_t)l] = d[l];
             nt++;
         }
-    static recompute_job j;     /* large; tune runs one search at a time */
+    recompute_job j;            /* about 12 KiB: on the stack, no shared state */
     j.st = st;
     j.nt = nt;
     j.arg = arg;
