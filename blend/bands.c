@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/bigmem.h"
 #include "blend/internal.h"
 
 /* How a hole is planned (docs/algorithm.md section 11). */
@@ -353,7 +354,7 @@ static db_status combine(const blend_channel *band, int nb, band_rows *br, blend
         stats_add(&p->stats, &br[b].plan.stats);
         if (has_transposed(&br[b].plan)) {
             size_t npx = (size_t)c0->w * (size_t)c0->h;
-            br[b].raster = malloc(npx);
+            br[b].raster = db_malloc_big(npx);
             if (!br[b].raster)
                 return db_fail(err, DB_ERR_NOMEM, 0, "plan", "out of memory");
             blend_plan_rasterize(&br[b].plan, br[b].raster);

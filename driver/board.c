@@ -4,11 +4,21 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/bigmem.h"
 #include "driver/port.h"
 
 void drv_cost_clear(drv_cost *c)
 {
     memset(c, 0, sizeof *c);
+}
+
+/* RESET, and the registers' power-on values (docs/registers.md): 0, as
+ * memory is; the caller clears the shadow. */
+static void reset_board(drv_board *d)
+{
+    drv_out(d, GC_REG_CTRL, GC_CTRL_RESET);
+    d->reg_x = d->reg_y = d->reg_xend = 0;
+    drv_update_time(d);
 }
 
 db_status drv_open(drv_board *d, isa_bus *bus, uint16_t base, int w, int h, db_error *err)
@@ -28,10 +38,10 @@ db_status drv_open(drv_board *d, isa_bus *bus, uint16_t base, int w, int h, db_e
         return db_fail(err, DB_ERR_IO, 0, NULL,
                        "no blend board at port 0x%03X (ID reads 0x%02X, want 0x%02X)", base, id,
                        GC_ID_VALUE);
-    d->shadow = calloc((size_t)w, (size_t)h);
+    d->shadow = db_calloc_big((size_t)w * (size_t)h);
     if (!d->shadow)
         return db_fail(err, DB_ERR_NOMEM, 0, NULL, "out of memory for the %dx%d shadow", w, h);
-    drv_reset(d);
+    reset_board(d); /* the shadow is calloc's zeroes, untouched until used */
     return DB_OK;
 }
 
@@ -43,11 +53,8 @@ void drv_close(drv_board *d)
 
 void drv_reset(drv_board *d)
 {
-    drv_out(d, GC_REG_CTRL, GC_CTRL_RESET);
-    /* Power-on values are documented: registers 0, memory 0. */
-    d->reg_x = d->reg_y = d->reg_xend = 0;
+    reset_board(d);
     memset(d->shadow, 0, (size_t)d->w * (size_t)d->h);
-    drv_update_time(d);
 }
 
 uint8_t drv_status(drv_board *d)

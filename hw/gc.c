@@ -14,10 +14,14 @@
  */
 #include "hw/gc.h"
 
+#include "base/bigmem.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+static void reset_registers(gc_board *gc);
 
 db_status gc_init(gc_board *gc, int w, int h, db_error *err)
 {
@@ -25,13 +29,13 @@ db_status gc_init(gc_board *gc, int w, int h, db_error *err)
     if (w < 1 || w > GC_MAX_DIM || h < 1 || h > GC_MAX_DIM)
         return db_fail(err, DB_ERR_INPUT, 0, NULL, "raster %dx%d out of range 1..%d", w, h,
                        GC_MAX_DIM);
-    uint8_t *vmem = calloc((size_t)w * (size_t)h, 1);
+    uint8_t *vmem = db_calloc_big((size_t)w * (size_t)h);
     if (!vmem)
         return db_fail(err, DB_ERR_NOMEM, 0, NULL, "out of memory for %dx%d video memory", w, h);
     gc->w = w;
     gc->h = h;
     gc->vmem = vmem;
-    gc_reset(gc);
+    reset_registers(gc); /* video memory is calloc's zeroes: cleared once, untouched */
     return DB_OK;
 }
 
@@ -42,7 +46,7 @@ void gc_free(gc_board *gc)
     gc->w = gc->h = 0;
 }
 
-void gc_reset(gc_board *gc)
+static void reset_registers(gc_board *gc)
 {
     gc->x = gc->y = gc->xend = 0;
     gc->fill_latch = 0;
@@ -50,12 +54,32 @@ void gc_reset(gc_board *gc)
     memset(gc->pal_latch, 0, sizeof gc->pal_latch);
     gc->status = 0;
     gc->errcnt = 0;
-    if (gc->vmem)
-        memset(gc->vmem, 0, (size_t)gc->w * (size_t)gc->h);
     /* Grey ramp: index i is gain i/255 on every channel, so a fresh board
      * already multiplies video by what video memory holds. */
     for (int i = 0; i < 256; i++)
         gc->pal[i] = (gc_rgb){(uint8_t)i, (uint8_t)i, (uint8_t)i};
+}
+
+/* Clears video memory, writing only the blocks that are not already 0: a
+ * board fresh from gc_init is calloc's untouched zeroes, and reading them
+ * costs no page of memory, where writing them costs every one. */
+static void clear_vmem(gc_board *gc)
+{
+    enum { BLOCK = 4096 };
+    static const uint8_t zero[BLOCK];
+    size_t n = (size_t)gc->w * (size_t)gc->h;
+    for (size_t at = 0; at < n; at += BLOCK) {
+        size_t len = n - at < BLOCK ? n - at : BLOCK;
+        if (memcmp(gc->vmem + at, zero, len) != 0)
+            memset(gc->vmem + at, 0, len);
+    }
+}
+
+void gc_reset(gc_board *gc)
+{
+    reset_registers(gc);
+    if (gc->vmem)
+        clear_vmem(gc);
 }
 
 void gc_set_fault(gc_board *gc, const gc_fault *f)

@@ -213,6 +213,27 @@ static int output_error(const render_args *a, const char *stage, const char *wha
 
 /* Writes every output into dir (the staging folder) and measures the
  * reference figures. input: the user image, or NULL for the pattern. */
+/* Video memory as DIR/NAME.png, channels part, part + nparts, ... */
+typedef struct {
+    const char *dir;
+    const scene *s;
+    const render_rig *r;
+    const pngio_meta *meta;
+    db_error err[SCENE_MAX_CHANNELS];
+    db_status st[SCENE_MAX_CHANNELS];
+} vmem_pngs;
+
+static void vmem_png_part(void *ctx, int part, int nparts)
+{
+    vmem_pngs *v = ctx;
+    char path[4096];
+    for (int c = part; c < v->s->nch; c += nparts) {
+        snprintf(path, sizeof path, "%s/%s.png", v->dir, v->s->ch[c].name);
+        v->st[c] = pngio_write_indexed(path, v->s->w, v->s->h, v->r->gc[c].vmem,
+                                       v->r->gc[c].pal, v->meta, &v->err[c]);
+    }
+}
+
 static int write_outputs(const render_args *a, const char *dir, const uint8_t *input,
                          const scene *s, const dome_optics *op, render_rig *r, channel_ref *ref,
                          int *has_dome, seam_levels *seam, out_files *files)
@@ -221,12 +242,15 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
     db_error err;
     size_t npx = (size_t)s->w * (size_t)s->h;
     pngio_meta meta = png_meta(a);
+    /* The channels' PNGs at once, one a job; errors in channel order. */
+    vmem_pngs vp = {.dir = dir, .s = s, .r = r, .meta = &meta};
+    jobs_run(s->nch, vmem_png_part, &vp);
     for (int c = 0; c < s->nch; c++) {
-        snprintf(path, sizeof path, "%s/%s.png", dir, s->ch[c].name);
-        if (pngio_write_indexed(path, s->w, s->h, r->gc[c].vmem, r->gc[c].pal, &meta, &err) !=
-            DB_OK)
-            return output_error(a, dir, "", &err);
-        out_files_add(files, strrchr(path, '/') + 1);
+        if (vp.st[c] != DB_OK)
+            return output_error(a, dir, "", &vp.err[c]);
+        char name[SCENE_NAME_MAX + 8];
+        snprintf(name, sizeof name, "%s.png", s->ch[c].name);
+        out_files_add(files, name);
     }
     if (a->input) {
         uint8_t *rgb = malloc(npx * 3);

@@ -19,6 +19,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,27 +42,36 @@ static struct {
     char *path;
 } reg[REG_SLOTS];
 
+/* Files are written from several threads at once (render's channels, on
+ * --jobs): the registry's changes hold this lock. The signal handler only
+ * reads, and never waits for it. */
+static pthread_mutex_t reg_lock = PTHREAD_MUTEX_INITIALIZER;
+
 static void reg_add(const char *path, int is_dir)
 {
+    pthread_mutex_lock(&reg_lock);
     for (int i = 0; i < REG_SLOTS; i++)
         if (!reg[i].used) {
             free(reg[i].path);
             /* Out of memory: the path is not removed on a signal, nothing
              * worse; the run itself goes on. */
             if (!(reg[i].path = malloc(strlen(path) + 1)))
-                return;
+                break;
             strcpy(reg[i].path, path);
             reg[i].is_dir = (char)is_dir;
             reg[i].used = 1;
-            return;
+            break;
         }
+    pthread_mutex_unlock(&reg_lock);
 }
 
 static void reg_remove(const char *path)
 {
+    pthread_mutex_lock(&reg_lock);
     for (int i = 0; i < REG_SLOTS; i++)
         if (reg[i].used && strcmp(reg[i].path, path) == 0)
             reg[i].used = 0;
+    pthread_mutex_unlock(&reg_lock);
 }
 
 void atomic_track(const char *path, int is_dir)
@@ -81,11 +91,13 @@ static int reg_in_stage(const char *path)
     if (!slash)
         return 0;
     size_t n = (size_t)(slash - path);
-    for (int i = 0; i < REG_SLOTS; i++)
-        if (reg[i].used && reg[i].is_dir && strlen(reg[i].path) == n &&
-            memcmp(reg[i].path, path, n) == 0)
-            return 1;
-    return 0;
+    int in = 0;
+    pthread_mutex_lock(&reg_lock);
+    for (int i = 0; i < REG_SLOTS && !in; i++)
+        in = reg[i].used && reg[i].is_dir && strlen(reg[i].path) == n &&
+             memcmp(reg[i].path, path, n) == 0;
+    pthread_mutex_unlock(&reg_lock);
+    return in;
 }
 
 /* Async-signal-safe: unlink, rmdir, signal, raise. Files first, then the

@@ -21,6 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/bigmem.h"
 #include "sim/io/atomic.h"
 
 #define PNG_DIM_MAX 16384  /* the largest raster the boards hold (GC_MAX_DIM) */
@@ -31,17 +32,30 @@ _Static_assert(PNG_DIM_MAX == GC_MAX_DIM, "a PNG must hold any video memory");
 typedef struct {
     db_error *err;
     const char *path;
+    int writing;            /* 1 when encoding */
 } png_errctx;
+
+/* 1 when libpng's message means a failed allocation. It says "Out of
+ * memory" for its own, "text chunk: out of memory" for the text array's,
+ * and passes on zlib's "insufficient memory" (Z_MEM_ERROR); writing, its
+ * "too many text chunks" is one too, as we never set more than
+ * PNGIO_META_MAX chunks. */
+static int png_out_of_memory(const png_errctx *c, const char *msg)
+{
+    static const char tail[] = "out of memory";
+    size_t n = strlen(msg), t = sizeof tail - 1;
+    return !strcmp(msg, "Out of memory") || !strcmp(msg, "insufficient memory") ||
+           (n >= t && !strcmp(msg + n - t, tail)) ||
+           (c->writing && !strcmp(msg, "too many text chunks"));
+}
 
 static void png_on_error(png_structp png, png_const_charp msg)
 {
     png_errctx *c = png_get_error_ptr(png);
-    /* libpng says "Out of memory" for its own allocations and passes on
-     * zlib's "insufficient memory" (Z_MEM_ERROR); the user sees one wording
-     * for a failed allocation everywhere (docs/errors.md). */
+    /* The user sees one wording for a failed allocation everywhere
+     * (docs/errors.md). */
     db_status st = DB_ERR_INPUT;
-    if (!strcmp(msg, "Out of memory") || !strcmp(msg, "insufficient memory") ||
-        !strcmp(msg, "out of memory")) {
+    if (png_out_of_memory(c, msg)) {
         msg = "out of memory";
         st = DB_ERR_NOMEM;
     }
@@ -162,7 +176,7 @@ static db_status png_write_job(const char *path, const png_wjob *job, db_error *
     if (st != DB_OK)
         return st;
     db_error local;
-    png_errctx ec = {err ? err : &local, path};
+    png_errctx ec = {err ? err : &local, path, 1};
     db_error_clear(ec.err);
     st = png_encode(a.f, job, &ec);
     if (st != DB_OK) {
@@ -194,7 +208,7 @@ db_status pngio_encode_grey(FILE *f, const char *name, int w, int h, int depth,
                        name, w, h, depth);
     png_wjob job = {w, h, PNG_COLOR_TYPE_GRAY, depth / 8, px, NULL, NULL, depth};
     db_error local;
-    png_errctx ec = {err ? err : &local, name};
+    png_errctx ec = {err ? err : &local, name, 1};
     db_error_clear(ec.err);
     return png_encode(f, &job, &ec);
 }
@@ -346,7 +360,7 @@ static int png_decode(png_reader *r, pngio_image *img)
     }
     int outch = palette ? 1 : 3;
     size_t stride = (size_t)w * (size_t)outch;
-    r->out = malloc(npx * (size_t)outch);
+    r->out = db_malloc_big(npx * (size_t)outch);
     if (!r->out)
         png_error(png, "out of memory");
     if (channels == outch) {

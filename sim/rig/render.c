@@ -1,6 +1,7 @@
 /* sim/rig/render.c — one blend of a scene into emulated boards (sim/render.h). */
 #include "sim/rig/render.h"
 
+#include "base/bigmem.h"
 #include "base/names.h"
 #include "hw/trace.h"
 
@@ -51,7 +52,7 @@ db_status render_rig_open(render_rig *r, const scene *s, const render_opts *o, d
     memset(r, 0, sizeof *r);
     isa_bus_init(&r->bus);
     blend_plan_init(&r->plan);
-    r->direct = malloc((size_t)s->w * (size_t)s->h);
+    r->direct = db_malloc_big((size_t)s->w * (size_t)s->h);
     if (!r->direct)
         return db_fail(err, DB_ERR_NOMEM, 0, NULL, "out of memory for a %dx%d raster", s->w,
                        s->h);
