@@ -11,6 +11,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "sim/io/jobs.h"
 #include "sim/io/progress.h"
 
 const char *const render_gain_names[] = {
@@ -51,7 +52,8 @@ db_status render_rig_open(render_rig *r, const scene *s, const render_opts *o, d
 {
     memset(r, 0, sizeof *r);
     isa_bus_init(&r->bus);
-    blend_plan_init(&r->plan);
+    for (int c = 0; c < SCENE_MAX_CHANNELS; c++)
+        blend_plan_init(&r->plan[c]);
     r->direct = db_malloc_big((size_t)s->w * (size_t)s->h);
     if (!r->direct)
         return db_fail(err, DB_ERR_NOMEM, 0, NULL, "out of memory for a %dx%d raster", s->w,
@@ -113,7 +115,8 @@ void render_rig_close(render_rig *r)
         gc_free(&r->gc[c]);
     }
     r->nboards = 0;
-    blend_plan_free(&r->plan);
+    for (int c = 0; c < SCENE_MAX_CHANNELS; c++)
+        blend_plan_free(&r->plan[c]);
     free(r->direct);
     r->direct = NULL;
 }
@@ -232,24 +235,50 @@ db_status render_plan_channel(const scene *s, int c, const render_opts *o, blend
     return DB_OK;
 }
 
+/* The channels' plans, channel part, part + nparts, ... on each job. */
+typedef struct {
+    const scene *s;
+    const render_opts *o;
+    render_rig *r;
+    db_status st[SCENE_MAX_CHANNELS];
+    db_error err[SCENE_MAX_CHANNELS];
+} plan_jobs;
+
+static void plan_part(void *ctx, int part, int nparts)
+{
+    plan_jobs *j = ctx;
+    for (int c = part; c < j->s->nch; c += nparts)
+        j->st[c] = render_plan_channel(j->s, c, j->o, &j->r->plan[c], &j->r->fig[c], &j->err[c]);
+}
+
 db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
                        db_error *err)
 {
     size_t npx = (size_t)s->w * (size_t)s->h;
+    /* The plans at once, one channel a job (docs/cli.md, "--jobs"); the
+     * first channel whose plan fails is the error, as one by one. */
+    progress_step(-1, "plan");
+    plan_jobs pj = {.s = s, .o = o, .r = r};
+    jobs_run(s->nch, plan_part, &pj);
+    for (int c = 0; c < s->nch; c++)
+        if (pj.st[c] != DB_OK) {
+            if (err)
+                *err = pj.err[c];
+            return pj.st[c];
+        }
+    /* Then through the bus one board after the other, as a driver would. */
     for (int c = 0; c < s->nch; c++) {
         render_figures *f = &r->fig[c];
+        const blend_plan *plan = &r->plan[c];
         char stage[48];
         snprintf(stage, sizeof stage, "blend %s", s->ch[c].name);
         progress_step(-1, stage);
-        db_status st = render_plan_channel(s, c, o, &r->plan, f, err);
-        if (st != DB_OK)
-            return st;
         double t1 = render_now_us();
-        blend_plan_rasterize(&r->plan, r->direct);
+        blend_plan_rasterize(plan, r->direct);
         double t2 = render_now_us();
         drv_board *d = &r->drv[c];
         d->incremental = incremental;
-        if (drv_apply_plan(d, &r->plan, o->poke, &f->cost, NULL) != DB_OK)
+        if (drv_apply_plan(d, plan, o->poke, &f->cost, NULL) != DB_OK)
             return db_fail(err, DB_ERR_IO, 0, NULL,
                            "channel %s: plan raster differs from the board", s->ch[c].name);
         if (rig_boards_sync(&r->boards, err) != DB_OK)

@@ -57,7 +57,7 @@ typedef struct {
     gc_board gc[SCENE_MAX_CHANNELS];
     drv_board drv[SCENE_MAX_CHANNELS];
     render_figures fig[SCENE_MAX_CHANNELS];
-    blend_plan plan;        /* scratch, reused between channels */
+    blend_plan plan[SCENE_MAX_CHANNELS]; /* each channel's, kept for the next blend */
     uint8_t *direct;        /* scratch w*h: the direct-fill oracle */
     trace_writer trace;     /* with opts.trace: the bus trace and its error comments */
     rig_boards boards;      /* where the boards are; gc[] are their twins when outside */
