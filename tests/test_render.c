@@ -602,6 +602,43 @@ static void test_render_progress_goes_to_stderr_only_when_asked(void **state)
     cli_result_free(&c);
 }
 
+/* gen's and report's meters: on stderr with --progress only; stdout (the
+ * scene, report's lines) the same either way. */
+static void test_gen_and_report_progress_go_to_stderr_only_when_asked(void **state)
+{
+    tmpdir *t = *state;
+    char dir[600];
+    cli_result a, b, c;
+    CLI_RUN(&a, "gen", "--raster", "64", "--progress");
+    CLI_RUN(&b, "gen", "--raster", "64");
+    CLI_RUN(&c, "gen", "--raster", "64", "--progress", "--quiet");
+    expect_status(&a, 0);
+    expect_status(&b, 0);
+    expect_status(&c, 0);
+    assert_non_null(strstr(a.err, "\rdomeblend gen: plan A"));
+    assert_true(a.err[a.errlen - 1] == '\r');
+    assert_int_equal(b.errlen, 0);
+    assert_int_equal(c.errlen, 0);
+    assert_string_equal(a.out, b.out);
+    cli_result_free(&a);
+    cli_result_free(&b);
+    cli_result_free(&c);
+    tmpdir_file(t, "rp-out", dir, sizeof dir);
+    CLI_RUN(&a, "report", "-o", dir, "--rasters", "64", "--progress");
+    CLI_RUN(&b, "report", "-o", dir, "--rasters", "64", "--quiet");
+    expect_status(&a, 0);
+    expect_status(&b, 0);
+    assert_non_null(strstr(a.err, "\rdomeblend report: "));
+    assert_null(strstr(b.err, "\r"));
+    /* A warning takes the meter's line: it starts a line of its own. */
+    const char *w = strstr(a.err, "domeblend: warning:");
+    assert_non_null(w);
+    assert_true(w > a.err && w[-1] == '\r');
+    assert_null(strstr(a.out, "\r"));
+    cli_result_free(&a);
+    cli_result_free(&b);
+}
+
 /* --measure leaves out what the user does not need; --reference brute is
  * the oracle the fast reference equals bit for bit. */
 static void test_render_measures_only_what_is_asked(void **state)
@@ -904,6 +941,7 @@ int main(void)
         T(test_render_measures_the_seam_at_each_level),
         T(test_render_measures_only_what_is_asked),
         T(test_render_is_the_same_for_any_number_of_jobs),
+        T(test_gen_and_report_progress_go_to_stderr_only_when_asked),
         T(test_render_progress_goes_to_stderr_only_when_asked),
         T(test_bench_prints_its_figures),
         T(test_render_bench_and_report_agree_on_one_geometry),

@@ -27,6 +27,7 @@ void cli_error(const char *fmt, ...)
     for (unsigned char *c = (unsigned char *)msg; *c; c++)
         if (*c < 0x20 || *c == 0x7F)
             *c = '?';
+    progress_clear(); /* a meter's line is not left under the message */
     fprintf(stderr, "domeblend: %s\n", msg);
 }
 

@@ -5,11 +5,13 @@
 
 #include "sim/cli/cmd.h"
 #include "sim/io/atomic.h"
+#include "sim/io/progress.h"
 #include "sim/optics/scenegen.h"
 
 typedef struct {
     dome_gen_opts o;
     const char *out;        /* -o SCENE; NULL: stdout */
+    int progress, quiet;    /* the meter (sim/io/progress.h) */
 } gen_args;
 
 /* The ranges keep each value where the model is defined: a lens field
@@ -40,6 +42,7 @@ static const opts_opt gen_opts_table[] = {
                      "the inset's rim band width (default 4)")},
     {OPTS_STRING_OPT("-o", "SCENE", gen_args, out,
                      "write SCENE (whole or not at all); default stdout")},
+    CLI_PROGRESS_OPTS(gen_args),
 };
 
 const opts_spec cmd_gen_spec = OPTS_SPEC(
@@ -68,7 +71,11 @@ static int check_plans(const dome_gen_opts *o)
     memset(f, 0, sizeof f);
     render_opts ro = {.poke = DRV_POKE_SPAN};
     int rc = CLI_EXIT_OK;
+    progress_begin("gen", s.nch);
     for (int c = 0; c < s.nch && rc == CLI_EXIT_OK; c++) {
+        char stage[48];
+        snprintf(stage, sizeof stage, "plan %s", s.ch[c].name);
+        progress_step(c, stage);
         if (render_plan_channel(&s, c, &ro, &p, &f[c], &e) != DB_OK)
             rc = cli_fail("gen", &e);
         else if (render_band_off_raster(&f[c])) {
@@ -78,6 +85,7 @@ static int check_plans(const dome_gen_opts *o)
             rc = CLI_EXIT_BAD_INPUT;
         }
     }
+    progress_end();
     if (rc == CLI_EXIT_OK)
         cli_warn_channels("gen", &s, f, 0, s.nch);
     blend_plan_free(&p);
@@ -93,6 +101,7 @@ int cmd_gen(int argc, char **argv)
     int rc = opts_parse(&cmd_gen_spec, argc, argv, &a);
     if (rc != OPTS_GO_ON)
         return rc;
+    cli_progress(a.progress, a.quiet);
     const dome_gen_opts o = a.o;
     const char *out = a.out;
     /* Option values that pass one by one may still fail together (|offset|,

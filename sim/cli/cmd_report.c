@@ -12,6 +12,7 @@
 
 #include "sim/io/atomic.h"
 #include "sim/io/plot.h"
+#include "sim/io/progress.h"
 #include "sim/cli/cmd.h"
 #include "sim/optics/reference.h"
 #include "sim/optics/seam.h"
@@ -23,12 +24,14 @@ typedef struct {
     const char *dir;
     int rasters[8];
     int nr;                 /* rasters in use */
+    int progress, quiet;    /* the meter (sim/io/progress.h) */
 } report_args;
 
 static const opts_opt report_opts_table[] = {
     {OPTS_STRING_OPT("-o", "DIR", report_args, dir, "output folder (default out/report)")},
     {OPTS_INTS_OPT("--rasters", "N,N,...", report_args, rasters, nr, 64, 16384,
                    "the rasters, 64..16384 each (default 1024,2048,4096)")},
+    CLI_PROGRESS_OPTS(report_args),
 };
 
 const opts_spec cmd_report_spec = OPTS_SPEC(
@@ -452,7 +455,7 @@ static int inset_one(const double g[3], int n, blend_method m, FILE *md)
 }
 
 /* Every inset geometry and method at raster n, their table in *md. */
-static int inset_rows(int n, char **md)
+static int inset_rows(int n, char **md, long *done)
 {
     size_t len = 0;
     FILE *f = open_memstream(md, &len);
@@ -467,8 +470,15 @@ static int inset_rows(int n, char **md)
                "| seam inset |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n", n);
     int rc = CLI_EXIT_OK;
     for (size_t g = 0; g < NINSET && rc == CLI_EXIT_OK; g++)
-        for (int m = BLEND_QUADRANT; m <= BLEND_NORMAL && rc == CLI_EXIT_OK; m++)
+        for (int m = BLEND_QUADRANT; m <= BLEND_NORMAL && rc == CLI_EXIT_OK; m++) {
+            char stage[80];
+            snprintf(stage, sizeof stage, "inset %g,%g,%g %s", inset_geometries[g][0],
+                     inset_geometries[g][1], inset_geometries[g][2],
+                     scene_method_name((blend_method)m));
+            progress_step(*done, stage);
             rc = inset_one(inset_geometries[g], n, (blend_method)m, f);
+            ++*done;
+        }
     if (fclose(f) != 0 && rc == CLI_EXIT_OK) {
         cli_error("report: out of memory");
         rc = CLI_EXIT_IO;
@@ -483,6 +493,7 @@ int cmd_report(int argc, char **argv)
     int prc = opts_parse(&cmd_report_spec, argc, argv, &a);
     if (prc != OPTS_GO_ON)
         return prc;
+    cli_progress(a.progress, a.quiet);
     const char *dir = a.dir;
     const int *rasters = a.rasters;
     int nr = a.nr;
@@ -495,6 +506,9 @@ int cmd_report(int argc, char **argv)
     }
     int n = 0, rc = CLI_EXIT_OK;
     db_error err;
+    /* The meter's steps: each row, each inset row, the seam against level. */
+    long done = 0;
+    progress_begin("report", (long)nr * NGEOM * 3 + NINSET * 3 + 1);
     for (int ri = 0; ri < nr && rc == CLI_EXIT_OK; ri++) {
         for (size_t g = 0; g < NGEOM && rc == CLI_EXIT_OK; g++) {
             const geometry *geo = &geometries[g];
@@ -520,6 +534,7 @@ int cmd_report(int argc, char **argv)
                 cli_error("report: out of memory");
                 rc = CLI_EXIT_IO;
             }
+            progress_step(done, "reference");
             for (int c = 0; c < 2 && rc == CLI_EXIT_OK; c++)
                 dome_reference(&s, &op, c, kref[c]);
             for (int m = BLEND_QUADRANT; m <= BLEND_NORMAL && rc == CLI_EXIT_OK; m++) {
@@ -528,6 +543,9 @@ int cmd_report(int argc, char **argv)
                 row->method = scene_method_name((blend_method)m);
                 row->raster = rasters[ri];
                 render_figures fig[SCENE_MAX_CHANNELS];
+                char stage[80];
+                snprintf(stage, sizeof stage, "%s %s %d", geo->name, row->method, rasters[ri]);
+                progress_step(done++, stage);
                 if (measure(&s, &op, (blend_method)m, kref, row, fig, &err) != DB_OK) {
                     cli_error("report: %s %s %d: %s", geo->name, row->method, rasters[ri],
                               err.msg);
@@ -552,9 +570,11 @@ int cmd_report(int argc, char **argv)
     }
     char path[4200], *seam_md = NULL, *inset_md = NULL;
     if (rc == CLI_EXIT_OK)
-        rc = inset_rows(rasters[0], &inset_md);
+        rc = inset_rows(rasters[0], &inset_md, &done);
+    progress_step(done, "seam against level");
     if (rc == CLI_EXIT_OK)
         rc = seam_levels(dir, rasters[0], &seam_md);
+    progress_end();
     if (rc == CLI_EXIT_OK && inset_md && seam_md) {
         /* report.md: the geometries' tables, the inset's, the seam's. */
         size_t li = strlen(inset_md), ls = strlen(seam_md);

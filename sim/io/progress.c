@@ -77,12 +77,17 @@ void progress_step(long done, const char *stage)
     pg.shown = 1;
 }
 
-void progress_end(void)
+void progress_clear(void)
 {
     if (pg.shown) {
         fprintf(stderr, "\r%-72s\r", "");
         fflush(stderr);
     }
     pg.shown = 0;
+}
+
+void progress_end(void)
+{
+    progress_clear();
     pg.active = 0;
 }

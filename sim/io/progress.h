@@ -22,6 +22,10 @@ void progress_begin(const char *what, long total);
  * the first second, with --progress (PROGRESS_ON) from the start. */
 void progress_step(long done, const char *stage);
 
+/* Erases the line if one is shown, so that a message can take it (the
+ * next step shows it again). */
+void progress_clear(void);
+
 /* The work ended: the line is erased if one was shown. */
 void progress_end(void);
 
