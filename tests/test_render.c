@@ -615,7 +615,7 @@ static void test_gen_and_report_progress_go_to_stderr_only_when_asked(void **sta
     expect_status(&a, 0);
     expect_status(&b, 0);
     expect_status(&c, 0);
-    assert_non_null(strstr(a.err, "\rdomeblend gen: plan A"));
+    assert_non_null(strstr(a.err, "\rdomeblend gen: plan"));
     assert_true(a.err[a.errlen - 1] == '\r');
     assert_int_equal(b.errlen, 0);
     assert_int_equal(c.errlen, 0);

@@ -65,30 +65,29 @@ static int check_plans(const dome_gen_opts *o)
     db_error e;
     if (render_gen_scene(o, &s, &op, &e) != DB_OK)
         return cli_fail("gen", &e);
-    blend_plan p;
-    blend_plan_init(&p);
+    blend_plan p[SCENE_MAX_CHANNELS];
+    for (int c = 0; c < SCENE_MAX_CHANNELS; c++)
+        blend_plan_init(&p[c]);
     render_figures f[SCENE_MAX_CHANNELS];
     memset(f, 0, sizeof f);
     render_opts ro = {.poke = DRV_POKE_SPAN};
     int rc = CLI_EXIT_OK;
-    progress_begin("gen", s.nch);
-    for (int c = 0; c < s.nch && rc == CLI_EXIT_OK; c++) {
-        char stage[48];
-        snprintf(stage, sizeof stage, "plan %s", s.ch[c].name);
-        progress_step(c, stage);
-        if (render_plan_channel(&s, c, &ro, &p, &f[c], &e) != DB_OK)
-            rc = cli_fail("gen", &e);
-        else if (render_band_off_raster(&f[c])) {
+    progress_begin("gen", 1);
+    progress_step(0, "plan");
+    if (render_plan_channels(&s, &ro, p, f, &e) != DB_OK)
+        rc = cli_fail("gen", &e);
+    for (int c = 0; c < s.nch && rc == CLI_EXIT_OK; c++)
+        if (render_band_off_raster(&f[c])) {
             cli_error("gen: channel %s: the band lies wholly off the %dx%d raster (all %u "
                       "boundary points and every band pixel outside it): nothing to blend",
                       s.ch[c].name, s.w, s.h, f[c].points);
             rc = CLI_EXIT_BAD_INPUT;
         }
-    }
     progress_end();
     if (rc == CLI_EXIT_OK)
         cli_warn_channels("gen", &s, f, 0, s.nch);
-    blend_plan_free(&p);
+    for (int c = 0; c < SCENE_MAX_CHANNELS; c++)
+        blend_plan_free(&p[c]);
     scene_free(&s);
     return rc;
 }

@@ -239,7 +239,8 @@ db_status render_plan_channel(const scene *s, int c, const render_opts *o, blend
 typedef struct {
     const scene *s;
     const render_opts *o;
-    render_rig *r;
+    blend_plan *p;
+    render_figures *f;
     db_status st[SCENE_MAX_CHANNELS];
     db_error err[SCENE_MAX_CHANNELS];
 } plan_jobs;
@@ -248,17 +249,13 @@ static void plan_part(void *ctx, int part, int nparts)
 {
     plan_jobs *j = ctx;
     for (int c = part; c < j->s->nch; c += nparts)
-        j->st[c] = render_plan_channel(j->s, c, j->o, &j->r->plan[c], &j->r->fig[c], &j->err[c]);
+        j->st[c] = render_plan_channel(j->s, c, j->o, &j->p[c], &j->f[c], &j->err[c]);
 }
 
-db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
-                       db_error *err)
+db_status render_plan_channels(const scene *s, const render_opts *o, blend_plan *p,
+                               render_figures *f, db_error *err)
 {
-    size_t npx = (size_t)s->w * (size_t)s->h;
-    /* The plans at once, one channel a job (docs/cli.md, "--jobs"); the
-     * first channel whose plan fails is the error, as one by one. */
-    progress_step(-1, "plan");
-    plan_jobs pj = {.s = s, .o = o, .r = r};
+    plan_jobs pj = {.s = s, .o = o, .p = p, .f = f};
     jobs_run(s->nch, plan_part, &pj);
     for (int c = 0; c < s->nch; c++)
         if (pj.st[c] != DB_OK) {
@@ -266,6 +263,17 @@ db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int 
                 *err = pj.err[c];
             return pj.st[c];
         }
+    return DB_OK;
+}
+
+db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int incremental,
+                       db_error *err)
+{
+    size_t npx = (size_t)s->w * (size_t)s->h;
+    progress_step(-1, "plan");
+    db_status st = render_plan_channels(s, o, r->plan, r->fig, err);
+    if (st != DB_OK)
+        return st;
     /* Then through the bus one board after the other, as a driver would. */
     for (int c = 0; c < s->nch; c++) {
         render_figures *f = &r->fig[c];

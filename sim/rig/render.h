@@ -107,6 +107,12 @@ db_status render_plan_channel(const scene *s, int c, const render_opts *o, blend
 #define RENDER_WARN_MAX 4
 #define RENDER_WARN_LEN 256
 
+/* render_plan_channel for every channel of s into p[c] and f[c], the
+ * channels at once, one a job (docs/cli.md, "--jobs"). DB_OK, or the first
+ * failing channel's status and err in scene order, as one by one. */
+db_status render_plan_channels(const scene *s, const render_opts *o, blend_plan *p,
+                               render_figures *f, db_error *err);
+
 /* The warnings about channel c once planned (f from render_plan_channel or
  * render_blend; docs/cli.md, "Warnings"): one per correction the planner
  * made (loops given swapped, an origin outside the inner loop) and one when
