@@ -132,17 +132,20 @@ void atomic_cleanup_on_signals(void)
 
 /* ---- errors and small helpers */
 
-/* "PATH: WHAT: strerror(e)" into err (WHAT may be empty); DB_ERR_IO. A
+/* "PATH: WHAT: strerror(e)" into err (WHAT may be empty); DB_ERR_IO, or
+ * DB_ERR_NOMEM and "out of memory" for ENOMEM. A
  * path too long for the message keeps its head and tail, so the cause
  * always shows. */
 static db_status atomic_fail(db_error *err, const char *path, const char *what, int e)
 {
+    /* ENOMEM is a failed allocation, in the one wording (docs/errors.md). */
+    db_status st = e == ENOMEM ? DB_ERR_NOMEM : DB_ERR_IO;
+    const char *why = e == ENOMEM ? "out of memory" : strerror(e);
     size_t n = strlen(path);
     if (n > 120)
-        return db_fail(err, DB_ERR_IO, 0, NULL, "%.60s...%s: %s%s%s", path, path + n - 50, what,
-                       *what ? ": " : "", strerror(e));
-    return db_fail(err, DB_ERR_IO, 0, NULL, "%s: %s%s%s", path, what, *what ? ": " : "",
-                   strerror(e));
+        return db_fail(err, st, 0, NULL, "%.60s...%s: %s%s%s", path, path + n - 50, what,
+                       *what ? ": " : "", why);
+    return db_fail(err, st, 0, NULL, "%s: %s%s%s", path, what, *what ? ": " : "", why);
 }
 
 /* The permissions a plain fopen(path, "w") would give: 0666 less the umask.

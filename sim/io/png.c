@@ -95,7 +95,11 @@ static void png_write_fn(png_structp png, png_bytep data, size_t len)
     FILE *f = png_get_io_ptr(png);
     if (fwrite(data, 1, len, f) != len) {
         png_errctx *c = png_get_error_ptr(png);
-        db_fail(c->err, DB_ERR_IO, 0, NULL, "%s: %s", c->path, strerror(errno ? errno : EIO));
+        int e = errno ? errno : EIO;
+        /* A buffer the stream could not allocate is a failed allocation,
+         * in the one wording (docs/errors.md). */
+        db_fail(c->err, e == ENOMEM ? DB_ERR_NOMEM : DB_ERR_IO, 0, NULL, "%s: %s", c->path,
+                e == ENOMEM ? "out of memory" : strerror(e));
         png_longjmp(png, 1);
     }
 }
