@@ -144,7 +144,8 @@ static void write_row_run(const blend_plan *p, const blend_region *g,
  * region is cut into tiles of TILE_LINES lines by TILE rows, walked in
  * strips of TILE raster rows. Where every line of a tile holds one constant
  * (most tiles: masked or displayed), the tile is that constant, and runs of
- * such tiles along the strip are filled together, row by row. Only tiles
+ * such tiles along the strip are one rectangle, written row by row with the
+ * row regions' runs of the same raster rows (below). Only tiles
  * the band, or the octant's diagonal, passes are built line by line and
  * transposed (16 x 16 bytes at a time), then copied row by row. Tiles of 32
  * lines: the band crosses fewer rows of each than of 64 (it shifts by up to
@@ -287,21 +288,59 @@ static void tile_mixed(const blend_plan *p, const blend_region *g, uint8_t *vmem
     }
 }
 
+/* ---- one pass in raster order. The constant rectangles of the
+ * transposed regions (runs of one-constant tiles, a mixed tile's head and
+ * tail) are not written where they are found: they are kept for their
+ * strip of TILE raster rows and written row by row together with the row
+ * regions' runs, left to right, so that a constant crossing from one region
+ * into the next (the display through the octant's diagonal, the masked
+ * corners) is one store. Mixed tiles are written as they are built. */
+
+typedef struct {
+    int32_t col, width;     /* raster columns [col, col + width) */
+    int32_t j0, j1;         /* raster rows [j0, j1) */
+    uint8_t value;
+} fill_rect;
+
+#define STRIP_RECTS 1024    /* more in one strip are written at once */
+
+typedef struct {
+    const blend_plan *p;
+    uint8_t *vmem;
+    fill_rect rect[STRIP_RECTS];
+    int n;
+} strip_rects;
+
+/* Standard rows [r0, r1) of columns col .. col+n-1 of g hold v: kept for
+ * the row pass, or written now when the strip holds too many. */
+static void rect_add(strip_rects *sr, const blend_region *g, int32_t r0, int32_t r1, int32_t col,
+                     size_t n, uint8_t v)
+{
+    if (r0 >= r1 || n == 0)
+        return;
+    if (sr->n == STRIP_RECTS) {
+        tile_rect(sr->p, g, sr->vmem, r0, r1, col, n, v);
+        return;
+    }
+    int32_t a = g->oy + g->sy * r0, b = g->oy + g->sy * (r1 - 1);
+    sr->rect[sr->n++] = (fill_rect){col, (int32_t)n, a < b ? a : b, (a < b ? b : a) + 1, v};
+}
+
 /* One tile: rows [s0, s1) of t's lines. */
-static void tile_write(const blend_plan *p, const blend_region *g, uint8_t *vmem,
-                       const tile_column *t, int32_t s0, int32_t s1)
+static void tile_write(strip_rects *sr, const blend_region *g, const tile_column *t, int32_t s0,
+                       int32_t s1)
 {
     int32_t e = s1 < t->end_max ? s1 : t->end_max;
     int32_t h = t->head < s0 ? s0 : t->head > e ? e : t->head;
     int32_t u0 = t->tail < h ? h : t->tail > e ? e : t->tail;
     int32_t u1 = t->end_min < u0 ? u0 : t->end_min > e ? e : t->end_min;
     /* [s0, h) head, [h, u0) mixed, [u0, u1) tail, [u1, e) mixed */
-    tile_rect(p, g, vmem, s0, h, t->col, (size_t)t->nb, t->hv);
+    rect_add(sr, g, s0, h, t->col, (size_t)t->nb, t->hv);
     if (h < u0)
-        tile_mixed(p, g, vmem, t, h, u0);
-    tile_rect(p, g, vmem, u0, u1, t->col, (size_t)t->nb, t->tv);
+        tile_mixed(sr->p, g, sr->vmem, t, h, u0);
+    rect_add(sr, g, u0, u1, t->col, (size_t)t->nb, t->tv);
     if (u1 < e)
-        tile_mixed(p, g, vmem, t, u1, e);
+        tile_mixed(sr->p, g, sr->vmem, t, u1, e);
 }
 
 /* The value of a tile that is one constant, or -1. */
@@ -314,40 +353,59 @@ static int tile_uniform(const tile_column *t, int32_t s0, int32_t s1)
     return -1;
 }
 
-static void write_columns(const blend_plan *p, const blend_region *g, uint8_t *vmem)
+/* A transposed region cut into its tile columns, once per fill. */
+typedef struct {
+    const blend_region *g;
+    tile_column col[(BLEND_MAX_DIM + TILE_LINES - 1) / TILE_LINES];
+    int ncol;
+    int32_t rows;           /* standard rows: the longest line */
+} tile_region;
+
+static void tile_region_of(const blend_plan *p, const blend_region *g, tile_region *tr)
 {
-    tile_column cols[(BLEND_MAX_DIM + TILE_LINES - 1) / TILE_LINES];
-    int ncol = 0;
-    int32_t rows = 0;
-    for (int32_t l0 = 0; l0 < g->nlines; l0 += TILE_LINES, ncol++) {
-        tile_column_of(p, g, l0, g->nlines - l0 < TILE_LINES ? g->nlines - l0 : TILE_LINES,
-                       &cols[ncol]);
-        rows = cols[ncol].end_max > rows ? cols[ncol].end_max : rows;
+    tr->g = g;
+    tr->ncol = 0;
+    tr->rows = 0;
+    for (int32_t l0 = 0; l0 < g->nlines; l0 += TILE_LINES, tr->ncol++) {
+        tile_column *c = &tr->col[tr->ncol];
+        tile_column_of(p, g, l0, g->nlines - l0 < TILE_LINES ? g->nlines - l0 : TILE_LINES, c);
+        tr->rows = c->end_max > tr->rows ? c->end_max : tr->rows;
     }
-    for (int32_t s0 = 0; s0 < rows; s0 += TILE) {
-        int32_t s1 = rows - s0 < TILE ? rows : s0 + TILE;
-        /* runs of tiles of one constant: one stretch per row */
-        int32_t col = 0;
-        size_t width = 0;
-        int run = -1;
-        for (int k = 0; k <= ncol; k++) {
-            int v = k < ncol ? tile_uniform(&cols[k], s0, s1) : -1;
-            if (run >= 0 && v != run) {
-                tile_rect(p, g, vmem, s0, s1, col, width, (uint8_t)run);
-                run = -1;
-            }
-            if (k == ncol)
-                break;
-            if (v < 0) {
-                tile_write(p, g, vmem, &cols[k], s0, s1);
-            } else if (run < 0) {
-                run = v;
-                col = cols[k].col;
-                width = (size_t)cols[k].nb;
-            } else {
-                col = cols[k].col < col ? cols[k].col : col;
-                width += (size_t)cols[k].nb;
-            }
+}
+
+/* The part of tr on raster rows [js, je) (at most TILE of them): runs of
+ * one-constant tiles along the strip kept as one rectangle, the other tiles
+ * written. */
+static void tile_region_strip(strip_rects *sr, const tile_region *tr, int32_t js, int32_t je)
+{
+    const blend_region *g = tr->g;
+    int32_t s0 = g->sy > 0 ? js - g->oy : g->oy - (je - 1);
+    int32_t s1 = g->sy > 0 ? je - g->oy : g->oy - js + 1;
+    s0 = s0 < 0 ? 0 : s0;
+    s1 = s1 > tr->rows ? tr->rows : s1;
+    if (s0 >= s1)
+        return;
+    int32_t col = 0;
+    size_t width = 0;
+    int run = -1;
+    for (int k = 0; k <= tr->ncol; k++) {
+        const tile_column *t = &tr->col[k < tr->ncol ? k : 0];
+        int v = k < tr->ncol ? tile_uniform(t, s0, s1) : -1;
+        if (run >= 0 && v != run) {
+            rect_add(sr, g, s0, s1, col, width, (uint8_t)run);
+            run = -1;
+        }
+        if (k == tr->ncol)
+            break;
+        if (v < 0) {
+            tile_write(sr, g, t, s0, s1);
+        } else if (run < 0) {
+            run = v;
+            col = t->col;
+            width = (size_t)t->nb;
+        } else {
+            col = t->col < col ? t->col : col;
+            width += (size_t)t->nb;
         }
     }
 }
@@ -358,16 +416,41 @@ static int32_t region_left(const blend_region *g)
     return g->sx > 0 ? g->ox : g->ox - (g->width - 1);
 }
 
+/* Leftmost raster column of run r of line ys of row region g. */
+static int32_t run_left(const blend_region *g, int32_t ys, const blend_run *r)
+{
+    int32_t i0, j0;
+    blend_region_to_raster(g, r->x0, ys, &i0, &j0);
+    return g->sx > 0 ? i0 : i0 - (r->x1 - r->x0);
+}
+
+/* The kept rectangles of raster row j from *k on whose columns begin
+ * before x (INT32_MAX: all), in column order. */
+static void rects_before(const strip_rects *sr, int *k, int32_t j, int32_t x, uint8_t *row,
+                         pending_fill *f)
+{
+    for (; *k < sr->n && sr->rect[*k].col < x; ++*k) {
+        const fill_rect *r = &sr->rect[*k];
+        if (j >= r->j0 && j < r->j1)
+            pending_add(f, row + r->col, (size_t)r->width, r->value);
+    }
+}
+
 void blend_plan_rasterize(const blend_plan *p, uint8_t *vmem)
 {
     /* Row regions in raster order along a row: regions sharing a row never
      * overlap (exact cover), so ordering them by their left column orders
-     * their pixels. */
-    int rows[BLEND_MAX_REGIONS], n = 0;
+     * their pixels; the kept rectangles are ordered by theirs. */
+    int rows[BLEND_MAX_REGIONS], n = 0, nt = 0;
+    tile_region tr[BLEND_MAX_REGIONS / 2];
+    strip_rects sr;
+    sr.p = p;
+    sr.vmem = vmem;
     for (int k = 0; k < p->nregions; k++) {
         const blend_region *g = &p->region[k];
         if (g->transposed) {
-            write_columns(p, g, vmem);
+            if (nt < BLEND_MAX_REGIONS / 2)
+                tile_region_of(p, g, &tr[nt++]);
             continue;
         }
         int at = n++;
@@ -377,20 +460,42 @@ void blend_plan_rasterize(const blend_plan *p, uint8_t *vmem)
         }
         rows[at] = k;
     }
-    /* Raster row by raster row, each line's runs left to right. */
     pending_fill f = {NULL, 0, 0, 0};
 #if FILL_WIDE
     f.wide = __builtin_cpu_supports("avx512f") != 0;
 #endif
-    for (int32_t j = 0; j < p->h; j++)
-        for (int q = 0; q < n; q++) {
-            const blend_region *g = &p->region[rows[q]];
-            int32_t ys = (j - g->oy) * g->sy;
-            if (ys < 0 || ys >= g->nlines)
-                continue;
-            size_t L = g->line0 + (size_t)ys, a = p->line_start[L], b = p->line_start[L + 1];
-            for (size_t m = 0; m < b - a; m++)
-                write_row_run(p, g, ys, &p->runs[g->sx > 0 ? a + m : b - 1 - m], vmem, &f);
+    for (int32_t js = 0; js < p->h; js += TILE) {
+        int32_t je = p->h - js < TILE ? p->h : js + TILE;
+        sr.n = 0;
+        for (int t = 0; t < nt; t++)
+            tile_region_strip(&sr, &tr[t], js, je);
+        for (int a = 1; a < sr.n; a++) {
+            fill_rect x = sr.rect[a];
+            int b = a;
+            for (; b > 0 && sr.rect[b - 1].col > x.col; b--)
+                sr.rect[b] = sr.rect[b - 1];
+            sr.rect[b] = x;
         }
+        /* Raster row by raster row: each line's runs and the kept
+         * rectangles, left to right. */
+        for (int32_t j = js; j < je; j++) {
+            uint8_t *row = vmem + (size_t)j * (size_t)p->w;
+            int kr = 0;
+            for (int q = 0; q < n; q++) {
+                const blend_region *g = &p->region[rows[q]];
+                int32_t ys = (j - g->oy) * g->sy;
+                if (ys < 0 || ys >= g->nlines)
+                    continue;
+                size_t L = g->line0 + (size_t)ys, a = p->line_start[L], b = p->line_start[L + 1];
+                for (size_t m = 0; m < b - a; m++) {
+                    const blend_run *r = &p->runs[g->sx > 0 ? a + m : b - 1 - m];
+                    if (kr < sr.n)
+                        rects_before(&sr, &kr, j, run_left(g, ys, r), row, &f);
+                    write_row_run(p, g, ys, r, vmem, &f);
+                }
+            }
+            rects_before(&sr, &kr, j, INT32_MAX, row, &f);
+        }
+    }
     pending_flush(&f);
 }
