@@ -602,8 +602,8 @@ static void test_render_progress_goes_to_stderr_only_when_asked(void **state)
     cli_result_free(&c);
 }
 
-/* gen's and report's meters: on stderr with --progress only; stdout (the
- * scene, report's lines) the same either way. */
+/* gen's and report's meters: on stderr with --progress only; gen's stdout
+ * (the scene) the same either way, report's free of the meter. */
 static void test_gen_and_report_progress_go_to_stderr_only_when_asked(void **state)
 {
     tmpdir *t = *state;
@@ -623,20 +623,18 @@ static void test_gen_and_report_progress_go_to_stderr_only_when_asked(void **sta
     cli_result_free(&a);
     cli_result_free(&b);
     cli_result_free(&c);
+    /* report (one run: it is the slowest command under valgrind; its
+     * --quiet is the same flag as render's, tested above). */
     tmpdir_file(t, "rp-out", dir, sizeof dir);
     CLI_RUN(&a, "report", "-o", dir, "--rasters", "64", "--progress");
-    CLI_RUN(&b, "report", "-o", dir, "--rasters", "64", "--quiet");
     expect_status(&a, 0);
-    expect_status(&b, 0);
     assert_non_null(strstr(a.err, "\rdomeblend report: "));
-    assert_null(strstr(b.err, "\r"));
     /* A warning takes the meter's line: it starts a line of its own. */
     const char *w = strstr(a.err, "domeblend: warning:");
     assert_non_null(w);
     assert_true(w > a.err && w[-1] == '\r');
     assert_null(strstr(a.out, "\r"));
     cli_result_free(&a);
-    cli_result_free(&b);
 }
 
 /* --measure leaves out what the user does not need; --reference brute is
