@@ -31,11 +31,6 @@ void cli_error(const char *fmt, ...)
     fprintf(stderr, "domeblend: %s\n", msg);
 }
 
-const char *cli_errno_text(int e)
-{
-    return e == ENOMEM ? "out of memory" : strerror(e);
-}
-
 int cli_warn_channels(const char *prefix, const scene *s, const render_figures *fig, int c0,
                       int c1)
 {
@@ -96,7 +91,7 @@ int cli_load_scene_text(const char *path, scene *s, dome_optics *o, char **keep,
             cli_error("%s: larger than the %u MiB a scene may have", path,
                       (unsigned)(SCENE_FILE_MAX >> 20));
         else
-            cli_error("%s: %s", path, cli_errno_text(e));
+            cli_error("%s: %s", path, file_errno_text(e));
         return e == ENOENT || e == EFBIG || e == EISDIR ? CLI_EXIT_BAD_INPUT : CLI_EXIT_IO;
     }
     db_error err;

@@ -49,9 +49,6 @@ int cli_seam_against_level(const scene *s, const dome_optics *op, const char *pn
 /* Prints "domeblend: " + message + newline to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
-/* strerror(e), but "out of memory" for ENOMEM: one wording for a failed
- * allocation wherever it happens (docs/errors.md). */
-const char *cli_errno_text(int e);
 /* Prints the warnings of channels c0..c1-1 of a plan or blend of s
  * (render_warnings; docs/cli.md, "Warnings") as "domeblend: warning:
  * PREFIX: channel NAME: ...". Returns how many it printed. */

@@ -14,6 +14,7 @@
 
 #include "base/names.h"
 #include "sim/cli/cmd.h"
+#include "sim/io/file.h"
 #include "sim/io/mpcdi.h"
 #include "sim/optics/projector.h"
 
@@ -70,7 +71,7 @@ static int export_when(const char *scene_path, time_t *when)
     }
     struct stat st;
     if (stat(scene_path, &st) != 0) {
-        cli_error("%s: %s", scene_path, cli_errno_text(errno));
+        cli_error("%s: %s", scene_path, file_errno_text(errno));
         return CLI_EXIT_IO;
     }
     *when = st.st_mtime;

@@ -211,8 +211,6 @@ static int output_error(const render_args *a, const char *stage, const char *wha
     return cli_exit(err->status);
 }
 
-/* Writes every output into dir (the staging folder) and measures the
- * reference figures. input: the user image, or NULL for the pattern. */
 /* Video memory as DIR/NAME.png, channels part, part + nparts, ... */
 typedef struct {
     const char *dir;
@@ -234,6 +232,8 @@ static void vmem_png_part(void *ctx, int part, int nparts)
     }
 }
 
+/* Writes every output into dir (the staging folder) and measures the
+ * reference figures. input: the user image, or NULL for the pattern. */
 static int write_outputs(const render_args *a, const char *dir, const uint8_t *input,
                          const scene *s, const dome_optics *op, render_rig *r, channel_ref *ref,
                          int *has_dome, seam_levels *seam, out_files *files)
@@ -475,7 +475,7 @@ static int write_manifest(const render_args *a, const char *stage, const scene *
 {
     char path[4200], sha[65];
     if (file_sha256_hex(a->scene, sha) != 0) {
-        cli_error("%s: %s", a->scene, cli_errno_text(errno));
+        cli_error("%s: %s", a->scene, file_errno_text(errno));
         return CLI_EXIT_IO;
     }
     snprintf(path, sizeof path, "%s/" RENDER_MANIFEST, stage);

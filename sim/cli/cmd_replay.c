@@ -30,6 +30,7 @@
 
 #include "hw/trace.h"
 #include "sim/io/atomic.h"
+#include "sim/io/file.h"
 #include "sim/io/png.h"
 #include "sim/rig/boards.h"
 #include "sim/io/progress.h"
@@ -121,7 +122,7 @@ static int replay_load(const char *path, trace_replay *r, rig_boards *b)
     FILE *f = is_stdin ? stdin : fopen(path, "r");
     if (!f) {
         int e = errno;
-        cli_error("%s: %s", path, cli_errno_text(e));
+        cli_error("%s: %s", path, file_errno_text(e));
         return e == ENOENT || e == EISDIR ? CLI_EXIT_BAD_INPUT : CLI_EXIT_IO;
     }
     /* fopen takes a folder; its first read would only say "read error". */

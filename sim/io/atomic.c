@@ -15,6 +15,7 @@
  * back, so that the outputs are those of before.
  */
 #include "sim/io/atomic.h"
+#include "sim/io/file.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -140,7 +141,7 @@ static db_status atomic_fail(db_error *err, const char *path, const char *what, 
 {
     /* ENOMEM is a failed allocation, in the one wording (docs/errors.md). */
     db_status st = e == ENOMEM ? DB_ERR_NOMEM : DB_ERR_IO;
-    const char *why = e == ENOMEM ? "out of memory" : strerror(e);
+    const char *why = file_errno_text(e);
     size_t n = strlen(path);
     if (n > 120)
         return db_fail(err, st, 0, NULL, "%.60s...%s: %s%s%s", path, path + n - 50, what,

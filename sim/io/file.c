@@ -1,9 +1,10 @@
-/* sim/io/file.c — reading whole files (sim/io/file.h). */
+/* sim/io/file.c — reading whole files, a system error's words (sim/io/file.h). */
 #include "sim/io/file.h"
 
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <nettle/sha2.h>
 
@@ -80,4 +81,9 @@ int file_sha256_hex(const char *path, char hex[65])
     for (size_t i = 0; i < sizeof digest; i++)
         snprintf(hex + 2 * i, 3, "%02x", digest[i]);
     return 0;
+}
+
+const char *file_errno_text(int e)
+{
+    return e == ENOMEM ? "out of memory" : strerror(e);
 }

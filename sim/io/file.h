@@ -1,6 +1,6 @@
 /*
  * sim/io/file.h — reading a whole input file (a scene, a fuzz input) into
- * memory, bounded.
+ * memory, bounded; a system error's words.
  */
 #ifndef DOMEBLEND_SIM_IO_FILE_H
 #define DOMEBLEND_SIM_IO_FILE_H
@@ -15,5 +15,9 @@ int file_read_all(const char *path, size_t max, char **buf, size_t *len);
 /* The SHA-256 of a file's bytes as 64 lower-case hex digits (nettle). 0, or
  * -1 with errno set. */
 int file_sha256_hex(const char *path, char hex[65]);
+
+/* strerror(e), but "out of memory" for ENOMEM: one wording for a failed
+ * allocation wherever it happens (docs/errors.md). */
+const char *file_errno_text(int e);
 
 #endif

@@ -23,6 +23,7 @@
 
 #include "base/bigmem.h"
 #include "sim/io/atomic.h"
+#include "sim/io/file.h"
 
 #define PNG_DIM_MAX 16384  /* the largest raster the boards hold (GC_MAX_DIM) */
 
@@ -99,7 +100,7 @@ static void png_write_fn(png_structp png, png_bytep data, size_t len)
         /* A buffer the stream could not allocate is a failed allocation,
          * in the one wording (docs/errors.md). */
         db_fail(c->err, e == ENOMEM ? DB_ERR_NOMEM : DB_ERR_IO, 0, NULL, "%s: %s", c->path,
-                e == ENOMEM ? "out of memory" : strerror(e));
+                file_errno_text(e));
         png_longjmp(png, 1);
     }
 }
