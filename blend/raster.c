@@ -388,15 +388,13 @@ static void tile_region_strip(strip_rects *sr, const tile_region *tr, int32_t js
     int32_t col = 0;
     size_t width = 0;
     int run = -1;
-    for (int k = 0; k <= tr->ncol; k++) {
-        const tile_column *t = &tr->col[k < tr->ncol ? k : 0];
-        int v = k < tr->ncol ? tile_uniform(t, s0, s1) : -1;
+    for (int k = 0; k < tr->ncol; k++) {
+        const tile_column *t = &tr->col[k];
+        int v = tile_uniform(t, s0, s1);
         if (run >= 0 && v != run) {
             rect_add(sr, g, s0, s1, col, width, (uint8_t)run);
             run = -1;
         }
-        if (k == tr->ncol)
-            break;
         if (v < 0) {
             tile_write(sr, g, t, s0, s1);
         } else if (run < 0) {
@@ -408,6 +406,8 @@ static void tile_region_strip(strip_rects *sr, const tile_region *tr, int32_t js
             width += (size_t)t->nb;
         }
     }
+    if (run >= 0)
+        rect_add(sr, g, s0, s1, col, width, (uint8_t)run);
 }
 
 /* Leftmost raster column of a row region. */
