@@ -147,7 +147,7 @@ static void write_row_run(const blend_plan *p, const blend_region *g,
  * such tiles along the strip are one rectangle, written row by row with the
  * row regions' runs of the same raster rows (below). Only tiles
  * the band, or the octant's diagonal, passes are built line by line and
- * transposed (16 x 16 bytes at a time), then copied row by row. Tiles of 32
+ * transposed (16 x 16 bytes at a time) into the raster. Tiles of 32
  * lines: the band crosses fewer rows of each than of 64 (it shifts by up to
  * a row per line), and 32 measured 20 % faster than 16 or 64. */
 #define TILE 64             /* rows of a strip */
@@ -213,14 +213,14 @@ static void tile_rect(const blend_plan *p, const blend_region *g, uint8_t *vmem,
 }
 
 /* out[c * ostride + r] = in[r * istride + c] for r, c < 16. */
-static void transpose16(const uint8_t *in, size_t istride, uint8_t *out, size_t ostride)
+static void transpose16(const uint8_t *in, ptrdiff_t istride, uint8_t *out, ptrdiff_t ostride)
 {
 #if FILL_SSE2
     /* Each round interleaves rows k and k + 8, which rotates the 8-bit
      * index (row, column) left by one bit; four rounds swap its halves. */
     __m128i x[16], y[16];
     for (int k = 0; k < 16; k++)
-        x[k] = _mm_loadu_si128((const __m128i *)(const void *)(in + (size_t)k * istride));
+        x[k] = _mm_loadu_si128((const __m128i *)(const void *)(in + k * istride));
     for (int round = 0; round < 4; round++) {
         for (int k = 0; k < 8; k++) {
             y[2 * k] = _mm_unpacklo_epi8(x[k], x[k + 8]);
@@ -229,13 +229,42 @@ static void transpose16(const uint8_t *in, size_t istride, uint8_t *out, size_t 
         memcpy(x, y, sizeof x);
     }
     for (int k = 0; k < 16; k++)
-        _mm_storeu_si128((__m128i *)(void *)(out + (size_t)k * ostride), x[k]);
+        _mm_storeu_si128((__m128i *)(void *)(out + k * ostride), x[k]);
 #else
     for (int r = 0; r < 16; r++)
         for (int c = 0; c < 16; c++)
-            out[(size_t)c * ostride + (size_t)r] = in[(size_t)r * istride + (size_t)c];
+            out[c * ostride + r] = in[r * istride + c];
 #endif
 }
+
+/* dst[0 .. n) = src[0 .. n) for n <= 64, in fixed-size moves the compiler
+ * writes inline (two overlapping ones per size class): a mixed tile's runs
+ * are a few bytes to a line, too short for a call to memcpy to pay. */
+static inline void copy_short(uint8_t *dst, const uint8_t *src, size_t n)
+{
+    if (n >= 32) {
+        memcpy(dst, src, 32);
+        memcpy(dst + n - 32, src + n - 32, 32);
+    } else if (n >= 16) {
+        memcpy(dst, src, 16);
+        memcpy(dst + n - 16, src + n - 16, 16);
+    } else if (n >= 8) {
+        memcpy(dst, src, 8);
+        memcpy(dst + n - 8, src + n - 8, 8);
+    } else if (n >= 4) {
+        memcpy(dst, src, 4);
+        memcpy(dst + n - 4, src + n - 4, 4);
+    } else {
+        for (size_t k = 0; k < n; k++)
+            dst[k] = src[k];
+    }
+}
+
+/* A line of a mixed tile in its buffer: TILE rows and TILE bytes more, so
+ * a constant run is written as one fixed TILE-byte store from its first
+ * row (what it writes past its end, the line's next runs overwrite, or it
+ * lies past the line's end or the tile's rows, never copied out). */
+#define LINE_STRIDE (2 * TILE)
 
 /* Rows [ra, rb) of the lines of t (1 .. TILE rows), built line by line,
  * transposed and copied to the raster; rows past a line's end (by the
@@ -244,7 +273,7 @@ static void tile_mixed(const blend_plan *p, const blend_region *g, uint8_t *vmem
                        const tile_column *t, int32_t ra, int32_t rb)
 {
     /* line (in raster column order) by row, and row by line */
-    uint8_t lines[TILE_LINES * TILE], rows[TILE * TILE_LINES];
+    uint8_t lines[TILE_LINES * LINE_STRIDE], rows[TILE * TILE_LINES];
     int32_t end[TILE_LINES];
     for (int b = 0; b < t->nb; b++) {
         int c = g->sx > 0 ? b : t->nb - 1 - b;
@@ -256,34 +285,46 @@ static void tile_mixed(const blend_plan *p, const blend_region *g, uint8_t *vmem
             end[c] = r->x1 + 1;
             if (lo >= hi)
                 continue;
-            uint8_t *dst = lines + (size_t)c * TILE + (size_t)(lo - ra);
+            uint8_t *dst = lines + (size_t)c * LINE_STRIDE + (size_t)(lo - ra);
             if (r->kind == BLEND_RUN_CONST)
-                memset(dst, r->value, (size_t)(hi - lo));
+                memset(dst, r->value, TILE);
             else
-                memcpy(dst, p->vals + r->vals + (size_t)(lo - r->x0), (size_t)(hi - lo));
+                copy_short(dst, p->vals + r->vals + (size_t)(lo - r->x0), (size_t)(hi - lo));
         }
     }
-    for (int c0 = 0; c0 < t->nb; c0 += 16)
-        for (int32_t r0 = 0; r0 < rb - ra; r0 += 16)
-            transpose16(lines + (size_t)c0 * TILE + (size_t)r0, TILE,
-                        rows + (size_t)r0 * TILE_LINES + (size_t)c0, TILE_LINES);
-    for (int32_t r = ra; r < rb; r++) {
-        uint8_t *dst = tile_row(p, g, vmem, r) + t->col;
-        const uint8_t *src = rows + (size_t)(r - ra) * TILE_LINES;
-        if (r < t->end_min) {
-            memcpy(dst, src, (size_t)t->nb);
-            continue;
+    /* Blocks of 16 rows that every line reaches go straight to the
+     * raster; the others through rows[], line end by line end. */
+    int32_t n = rb - ra;
+    ptrdiff_t rstride = (ptrdiff_t)g->sy * (ptrdiff_t)p->w;
+    for (int32_t r0 = 0; r0 < n; r0 += 16) {
+        int direct = r0 + 16 <= n && ra + r0 + 16 <= t->end_min && t->nb % 16 == 0;
+        for (int c0 = 0; c0 < t->nb; c0 += 16) {
+            const uint8_t *in = lines + (size_t)c0 * LINE_STRIDE + (size_t)r0;
+            if (direct)
+                transpose16(in, LINE_STRIDE, tile_row(p, g, vmem, ra + r0) + t->col + c0,
+                            rstride);
+            else
+                transpose16(in, LINE_STRIDE, rows + (size_t)r0 * TILE_LINES + (size_t)c0,
+                            TILE_LINES);
         }
-        for (int c = 0; c < t->nb;) {      /* the lines that reach row r */
-            if (end[c] <= r) {
-                c++;
+        for (int32_t r = ra + r0; !direct && r < ra + r0 + 16 && r < rb; r++) {
+            uint8_t *dst = tile_row(p, g, vmem, r) + t->col;
+            const uint8_t *src = rows + (size_t)(r - ra) * TILE_LINES;
+            if (r < t->end_min) {
+                memcpy(dst, src, (size_t)t->nb);
                 continue;
             }
-            int e = c + 1;
-            while (e < t->nb && end[e] > r)
-                e++;
-            memcpy(dst + c, src + c, (size_t)(e - c));
-            c = e;
+            for (int c = 0; c < t->nb;) {      /* the lines that reach row r */
+                if (end[c] <= r) {
+                    c++;
+                    continue;
+                }
+                int e = c + 1;
+                while (e < t->nb && end[e] > r)
+                    e++;
+                copy_short(dst + c, src + c, (size_t)(e - c));
+                c = e;
+            }
         }
     }
 }
