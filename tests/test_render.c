@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #ifndef M_PI
@@ -29,6 +30,7 @@
 #include "sim/cli/cmd.h"
 #include "sim/io/file.h"
 #include "sim/io/png.h"
+#include "sim/io/progress.h"
 #include "sim/rig/render.h"
 #include "tests/support/cli_check.h"
 #include "tests/support/tmpdir.h"
@@ -637,6 +639,60 @@ static void test_gen_and_report_progress_go_to_stderr_only_when_asked(void **sta
     cli_result_free(&a);
 }
 
+/* What the meter printed on stderr while f ran (stderr sent to a file). */
+static char *meter_of(const tmpdir *t, void (*f)(void))
+{
+    char path[600];
+    tmpdir_file(t, "meter.txt", path, sizeof path);
+    fflush(stderr);
+    int saved = dup(STDERR_FILENO);
+    FILE *to = fopen(path, "w");
+    assert_true(saved >= 0 && to);
+    assert_true(dup2(fileno(to), STDERR_FILENO) >= 0);
+    fclose(to);
+    f();
+    fflush(stderr);
+    assert_true(dup2(saved, STDERR_FILENO) >= 0);
+    close(saved);
+    size_t len;
+    char *got = tmpdir_slurp(path, &len);
+    assert_non_null(got);
+    return got;
+}
+
+/* Past the meter's 0.1 s between lines, so the next one shows. */
+static void past_throttle(void)
+{
+    struct timespec ts = {0, 120 * 1000 * 1000};
+    nanosleep(&ts, NULL);
+}
+
+static void report_like_steps(void)
+{
+    progress_set(PROGRESS_ON);
+    progress_begin("report", 10);
+    progress_step(3, "centred normal 64");
+    past_throttle();
+    progress_detail("channel A");      /* as render_blend does, inside a row */
+    past_throttle();
+    progress_step(4, "offset quadrant 64");
+    progress_end();
+    progress_set(PROGRESS_AUTO);
+}
+
+/* The rig's blend says what it does after the command's stage, which it
+ * leaves alone (the report row stays on the line); a new stage drops it. */
+static void test_progress_detail_follows_the_stage_it_leaves_alone(void **state)
+{
+    char *got = meter_of(*state, report_like_steps);
+    assert_non_null(strstr(got, "\rdomeblend report: centred normal 64 3/10 (30%)"));
+    assert_non_null(strstr(got, "\rdomeblend report: centred normal 64 (channel A) 3/10 (30%)"));
+    assert_non_null(strstr(got, "\rdomeblend report: offset quadrant 64 4/10 (40%)"));
+    assert_null(strstr(got, "offset quadrant 64 (channel A)"));
+    assert_true(got[strlen(got) - 1] == '\r');       /* erased at the end */
+    free(got);
+}
+
 /* --measure leaves out what the user does not need; --reference brute is
  * the oracle the fast reference equals bit for bit. */
 static void test_render_measures_only_what_is_asked(void **state)
@@ -940,6 +996,7 @@ int main(void)
         T(test_render_measures_only_what_is_asked),
         T(test_render_is_the_same_for_any_number_of_jobs),
         T(test_gen_and_report_progress_go_to_stderr_only_when_asked),
+        T(test_progress_detail_follows_the_stage_it_leaves_alone),
         T(test_render_progress_goes_to_stderr_only_when_asked),
         T(test_bench_prints_its_figures),
         T(test_render_bench_and_report_agree_on_one_geometry),

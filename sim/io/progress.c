@@ -19,6 +19,7 @@ static struct {
     int shown;              /* a line is on the terminal */
     long done;
     char stage[64];
+    char detail[48];        /* after the stage, in parentheses */
     int active;
 } pg;
 
@@ -48,18 +49,14 @@ void progress_begin(const char *what, long total)
     pg.shown = 0;
     pg.done = 0;
     pg.stage[0] = '\0';
+    pg.detail[0] = '\0';
     pg.active = enabled();
 }
 
-void progress_step(long done, const char *stage)
+/* The line, at most every EVERY_S. */
+static void show(void)
 {
-    if (!pg.active)
-        return;
-    if (done >= 0)
-        pg.done = done;
-    if (stage)
-        snprintf(pg.stage, sizeof pg.stage, "%s", stage);
-    done = pg.done;
+    long done = pg.done;
     double t = now_s(), el = t - pg.t0;
     /* --progress shows from the start; a terminal after the first second. */
     if ((pg.mode != PROGRESS_ON && el < SHOW_AFTER_S) || (pg.shown && t - pg.last < EVERY_S))
@@ -67,6 +64,8 @@ void progress_step(long done, const char *stage)
     pg.last = t;
     char line[160];
     int n = snprintf(line, sizeof line, "domeblend %s: %s", pg.what, pg.stage);
+    if (pg.detail[0] && n > 0 && (size_t)n < sizeof line)
+        n += snprintf(line + n, sizeof line - (size_t)n, " (%s)", pg.detail);
     if (pg.total > 0 && n > 0 && (size_t)n < sizeof line)
         n += snprintf(line + n, sizeof line - (size_t)n, " %ld/%ld (%.0f%%)", done, pg.total,
                       100.0 * done / pg.total);
@@ -75,6 +74,27 @@ void progress_step(long done, const char *stage)
     fprintf(stderr, "\r%-72s", line);
     fflush(stderr);
     pg.shown = 1;
+}
+
+void progress_step(long done, const char *stage)
+{
+    if (!pg.active)
+        return;
+    if (done >= 0)
+        pg.done = done;
+    if (stage) {
+        snprintf(pg.stage, sizeof pg.stage, "%s", stage);
+        pg.detail[0] = '\0';
+    }
+    show();
+}
+
+void progress_detail(const char *detail)
+{
+    if (!pg.active)
+        return;
+    snprintf(pg.detail, sizeof pg.detail, "%s", detail ? detail : "");
+    show();
 }
 
 void progress_clear(void)

@@ -17,10 +17,16 @@ void progress_set(progress_mode m);
 void progress_begin(const char *what, long total);
 
 /* Step done of total reached (done < 0: the count as it was), in stage
- * (e.g. "reference B"; NULL: the stage as it was).
- * Prints at most every 0.1 s; on a terminal (PROGRESS_AUTO) only after
- * the first second, with --progress (PROGRESS_ON) from the start. */
+ * (e.g. "reference B"; NULL: the stage as it was; a new stage drops the
+ * detail). Prints at most every 0.1 s; on a terminal (PROGRESS_AUTO) only
+ * after the first second, with --progress (PROGRESS_ON) from the start. */
 void progress_step(long done, const char *stage);
+
+/* What the stage is doing now, shown after it in parentheses ("plan",
+ * "channel A"; NULL or "": nothing): for a part that serves several
+ * commands (the rig's blend), which so leaves the command's stage alone.
+ * Prints as progress_step does. */
+void progress_detail(const char *detail);
 
 /* Erases the line if one is shown, so that a message can take it (the
  * next step shows it again). */

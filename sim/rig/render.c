@@ -270,7 +270,7 @@ db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int 
                        db_error *err)
 {
     size_t npx = (size_t)s->w * (size_t)s->h;
-    progress_step(-1, "plan");
+    progress_detail("plan");
     db_status st = render_plan_channels(s, o, r->plan, r->fig, err);
     if (st != DB_OK)
         return st;
@@ -279,8 +279,8 @@ db_status render_blend(render_rig *r, const scene *s, const render_opts *o, int 
         render_figures *f = &r->fig[c];
         const blend_plan *plan = &r->plan[c];
         char stage[48];
-        snprintf(stage, sizeof stage, "blend %s", s->ch[c].name);
-        progress_step(-1, stage);
+        snprintf(stage, sizeof stage, "channel %s", s->ch[c].name);
+        progress_detail(stage);
         double t1 = render_now_us();
         blend_plan_rasterize(plan, r->direct);
         double t2 = render_now_us();
