@@ -7,6 +7,8 @@
 
 #include <stddef.h>
 
+#include "base/status.h"
+
 /* Reads a whole file into a NUL-terminated buffer (free()). 0, or -1 with
  * errno set (EISDIR for a folder). Refuses files over max bytes (errno
  * EFBIG). */
@@ -19,5 +21,10 @@ int file_sha256_hex(const char *path, char hex[65]);
 /* strerror(e), but "out of memory" for ENOMEM: one wording for a failed
  * allocation wherever it happens (docs/errors.md). */
 const char *file_errno_text(int e);
+
+/* The status of an input that could not be opened or read with errno e:
+ * DB_ERR_INPUT when it is missing or a folder (the user named it wrong,
+ * exit 2), DB_ERR_NOMEM for ENOMEM, else DB_ERR_IO. */
+db_status file_input_errno_status(int e);
 
 #endif

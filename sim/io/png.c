@@ -251,7 +251,7 @@ static void png_read_fn(png_structp png, png_bytep data, size_t len)
     if (from_head == len || fread(data + from_head, 1, len - from_head, r->f) == len - from_head)
         return;
     if (ferror(r->f))
-        png_error(png, strerror(errno ? errno : EIO));
+        png_error(png, file_errno_text(errno ? errno : EIO));
     png_error(png, "truncated");
 }
 
@@ -295,7 +295,9 @@ static int png_check_head(png_reader *r)
 {
     size_t n = fread(r->head, 1, PNG_HEAD_LEN, r->f);
     if (ferror(r->f)) {
-        png_set_err(r->ec.err, DB_ERR_IO, r->ec.path, strerror(errno ? errno : EIO));
+        int e = errno ? errno : EIO;
+        png_set_err(r->ec.err, e == ENOMEM ? DB_ERR_NOMEM : DB_ERR_IO, r->ec.path,
+                    file_errno_text(e));
         return -1;
     }
     if (n < 8 || png_sig_cmp(r->head, 0, 8) != 0) {
@@ -410,9 +412,7 @@ db_status pngio_read(const char *path, const pngio_want *want, pngio_image *img,
     r.f = fopen(path, "rb");
     if (!r.f) {
         int e = errno;
-        return png_set_err(err, e == ENOENT || e == EISDIR || e == ENOTDIR ? DB_ERR_INPUT
-                                                                            : DB_ERR_IO,
-                           path, strerror(e));
+        return png_set_err(err, file_input_errno_status(e), path, file_errno_text(e));
     }
     db_status st = DB_ERR_INPUT;
     if (png_check_head(&r) != 0) {

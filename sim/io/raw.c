@@ -1,5 +1,6 @@
 /* sim/io/raw.c — raw video memory dumps (sim/io/raw.h). */
 #include "sim/io/raw.h"
+#include "sim/io/file.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -38,12 +39,6 @@ int rawio_is_png(const char *path)
     return n == sizeof head && memcmp(head, RAW_PNG_SIG, sizeof head) == 0;
 }
 
-/* An open or read error's status: what the user named wrong is bad input. */
-static db_status raw_errno_status(int e)
-{
-    return e == ENOENT || e == EISDIR || e == ENOTDIR ? DB_ERR_INPUT : DB_ERR_IO;
-}
-
 /* "NAME: N bytes, but WHAT WxH needs M"; more: "more than M". */
 static db_status raw_fail_size(db_error *err, const char *name, size_t n, int more, int w, int h,
                                const char *what, size_t need)
@@ -63,7 +58,8 @@ static db_status raw_read_open(FILE *f, const char *name, int w, int h, const ch
     size_t need = (size_t)w * (size_t)h;
     struct stat st;
     if (fstat(fileno(f), &st) != 0)
-        return db_fail(err, DB_ERR_IO, 0, NULL, "%s: %s", name, strerror(errno));
+        return db_fail(err, file_input_errno_status(errno), 0, NULL, "%s: %s", name,
+                       file_errno_text(errno));
     if (S_ISDIR(st.st_mode))
         return db_fail(err, DB_ERR_INPUT, 0, NULL, "%s: %s", name, strerror(EISDIR));
     /* A regular file is measured before anything is allocated for it (from
@@ -83,7 +79,7 @@ static db_status raw_read_open(FILE *f, const char *name, int w, int h, const ch
     if (ferror(f)) {
         int e = errno ? errno : EIO;
         free(buf);
-        return db_fail(err, raw_errno_status(e), 0, NULL, "%s: %s", name, strerror(e));
+        return db_fail(err, file_input_errno_status(e), 0, NULL, "%s: %s", name, file_errno_text(e));
     }
     if (got != need || more) {
         free(buf);
@@ -104,7 +100,7 @@ db_status rawio_read(const char *path, int w, int h, const char *what, uint8_t *
     FILE *f = raw_is_stdin(path) ? stdin : fopen(path, "rb");
     if (!f) {
         int e = errno;
-        return db_fail(err, raw_errno_status(e), 0, NULL, "%s: %s", name, strerror(e));
+        return db_fail(err, file_input_errno_status(e), 0, NULL, "%s: %s", name, file_errno_text(e));
     }
     db_status st = raw_read_open(f, name, w, h, what, idx, err);
     if (f != stdin)
