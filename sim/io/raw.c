@@ -79,7 +79,8 @@ static db_status raw_read_open(FILE *f, const char *name, int w, int h, const ch
     if (ferror(f)) {
         int e = errno ? errno : EIO;
         free(buf);
-        return db_fail(err, file_input_errno_status(e), 0, NULL, "%s: %s", name, file_errno_text(e));
+        return db_fail(err, file_input_errno_status(e), 0, NULL, "%s: %s", name,
+                       file_errno_text(e));
     }
     if (got != need || more) {
         free(buf);
@@ -100,7 +101,8 @@ db_status rawio_read(const char *path, int w, int h, const char *what, uint8_t *
     FILE *f = raw_is_stdin(path) ? stdin : fopen(path, "rb");
     if (!f) {
         int e = errno;
-        return db_fail(err, file_input_errno_status(e), 0, NULL, "%s: %s", name, file_errno_text(e));
+        return db_fail(err, file_input_errno_status(e), 0, NULL, "%s: %s", name,
+                       file_errno_text(e));
     }
     db_status st = raw_read_open(f, name, w, h, what, idx, err);
     if (f != stdin)
