@@ -140,7 +140,7 @@ void atomic_cleanup_on_signals(void)
 static db_status atomic_fail(db_error *err, const char *path, const char *what, int e)
 {
     /* ENOMEM is a failed allocation, in the one wording (docs/errors.md). */
-    db_status st = e == ENOMEM ? DB_ERR_NOMEM : DB_ERR_IO;
+    db_status st = file_errno_status(e);
     const char *why = file_errno_text(e);
     size_t n = strlen(path);
     if (n > 120)

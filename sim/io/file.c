@@ -88,9 +88,12 @@ const char *file_errno_text(int e)
     return e == ENOMEM ? "out of memory" : strerror(e);
 }
 
+db_status file_errno_status(int e)
+{
+    return e == ENOMEM ? DB_ERR_NOMEM : DB_ERR_IO;
+}
+
 db_status file_input_errno_status(int e)
 {
-    return e == ENOENT || e == EISDIR || e == ENOTDIR ? DB_ERR_INPUT
-           : e == ENOMEM                              ? DB_ERR_NOMEM
-                                                      : DB_ERR_IO;
+    return e == ENOENT || e == EISDIR || e == ENOTDIR ? DB_ERR_INPUT : file_errno_status(e);
 }

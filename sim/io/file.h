@@ -22,9 +22,12 @@ int file_sha256_hex(const char *path, char hex[65]);
  * allocation wherever it happens (docs/errors.md). */
 const char *file_errno_text(int e);
 
-/* The status of an input that could not be opened or read with errno e:
- * DB_ERR_INPUT when it is missing or a folder (the user named it wrong,
- * exit 2), DB_ERR_NOMEM for ENOMEM, else DB_ERR_IO. */
+/* The status of a system call that failed with errno e: DB_ERR_NOMEM for
+ * ENOMEM (a failed allocation, exit 3 as everywhere), else DB_ERR_IO. */
+db_status file_errno_status(int e);
+
+/* The same for an input that could not be opened or read: DB_ERR_INPUT
+ * when it is missing or a folder (the user named it wrong, exit 2). */
 db_status file_input_errno_status(int e);
 
 #endif

@@ -8,6 +8,7 @@
  * "Bob's report" is only ever a C string handed to open(2) and rename(2).
  */
 #include "sim/io/plot.h"
+#include "sim/io/file.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -68,8 +69,8 @@ db_status plot_open(plot_job *p, int width, int height, db_error *err)
     if (!p->script || !p->data) {
         int e = errno;
         plot_close(p);
-        return db_fail(err, e == ENOMEM ? DB_ERR_NOMEM : DB_ERR_IO, 0, NULL,
-                       "temporary plot files: %s", strerror(e));
+        return db_fail(err, file_errno_status(e), 0, NULL, "temporary plot files: %s",
+                       file_errno_text(e));
     }
     fprintf(p->script, "set terminal pngcairo size %d,%d\nset output '" PLOT_PNG "'\n", width,
             height);

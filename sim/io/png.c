@@ -99,8 +99,7 @@ static void png_write_fn(png_structp png, png_bytep data, size_t len)
         int e = errno ? errno : EIO;
         /* A buffer the stream could not allocate is a failed allocation,
          * in the one wording (docs/errors.md). */
-        db_fail(c->err, e == ENOMEM ? DB_ERR_NOMEM : DB_ERR_IO, 0, NULL, "%s: %s", c->path,
-                file_errno_text(e));
+        db_fail(c->err, file_errno_status(e), 0, NULL, "%s: %s", c->path, file_errno_text(e));
         png_longjmp(png, 1);
     }
 }
@@ -296,8 +295,7 @@ static int png_check_head(png_reader *r)
     size_t n = fread(r->head, 1, PNG_HEAD_LEN, r->f);
     if (ferror(r->f)) {
         int e = errno ? errno : EIO;
-        png_set_err(r->ec.err, e == ENOMEM ? DB_ERR_NOMEM : DB_ERR_IO, r->ec.path,
-                    file_errno_text(e));
+        png_set_err(r->ec.err, file_errno_status(e), r->ec.path, file_errno_text(e));
         return -1;
     }
     if (n < 8 || png_sig_cmp(r->head, 0, 8) != 0) {
