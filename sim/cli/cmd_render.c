@@ -211,7 +211,7 @@ static int output_error(const render_args *a, const char *stage, const char *wha
     return cli_exit(err->status);
 }
 
-/* Video memory as DIR/NAME.png, channels part, part + nparts, ... */
+/* Video memory as DIR/NAME.png, a channel an item of jobs_each. */
 typedef struct {
     const char *dir;
     const scene *s;
@@ -221,15 +221,13 @@ typedef struct {
     db_status st[SCENE_MAX_CHANNELS];
 } vmem_pngs;
 
-static void vmem_png_part(void *ctx, int part, int nparts)
+static void vmem_png_one(void *ctx, int c)
 {
     vmem_pngs *v = ctx;
     char path[4096];
-    for (int c = part; c < v->s->nch; c += nparts) {
-        snprintf(path, sizeof path, "%s/%s.png", v->dir, v->s->ch[c].name);
-        v->st[c] = pngio_write_indexed(path, v->s->w, v->s->h, v->r->gc[c].vmem,
-                                       v->r->gc[c].pal, v->meta, &v->err[c]);
-    }
+    snprintf(path, sizeof path, "%s/%s.png", v->dir, v->s->ch[c].name);
+    v->st[c] = pngio_write_indexed(path, v->s->w, v->s->h, v->r->gc[c].vmem, v->r->gc[c].pal,
+                                   v->meta, &v->err[c]);
 }
 
 /* Writes every output into dir (the staging folder) and measures the
@@ -244,7 +242,7 @@ static int write_outputs(const render_args *a, const char *dir, const uint8_t *i
     pngio_meta meta = png_meta(a);
     /* The channels' PNGs at once, one a job; errors in channel order. */
     vmem_pngs vp = {.dir = dir, .s = s, .r = r, .meta = &meta};
-    jobs_run(s->nch, vmem_png_part, &vp);
+    jobs_each(s->nch, vmem_png_one, &vp);
     for (int c = 0; c < s->nch; c++) {
         if (vp.st[c] != DB_OK)
             return output_error(a, dir, "", &vp.err[c]);

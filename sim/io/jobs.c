@@ -56,3 +56,22 @@ void jobs_run(int max_parts, void (*fn)(void *ctx, int part, int nparts), void *
             fn(ctx, k, n);
     }
 }
+
+typedef struct {
+    void (*fn)(void *ctx, int i);
+    void *ctx;
+    int n;
+} each_job;
+
+static void each_part(void *arg, int part, int nparts)
+{
+    const each_job *e = arg;
+    for (int i = part; i < e->n; i += nparts)
+        e->fn(e->ctx, i);
+}
+
+void jobs_each(int n, void (*fn)(void *ctx, int i), void *ctx)
+{
+    each_job e = {fn, ctx, n};
+    jobs_run(n, each_part, &e);
+}

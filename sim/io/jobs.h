@@ -22,4 +22,9 @@ void jobs_set(int n);
  * calling thread: the result is the same. */
 void jobs_run(int max_parts, void (*fn)(void *ctx, int part, int nparts), void *ctx);
 
+/* Runs fn(ctx, i) for i = 0 .. n-1 through jobs_run, the items dealt out
+ * in turn (part k takes k, k + nparts, ...): for items that each write
+ * their own outputs (a channel, a row of a figure). */
+void jobs_each(int n, void (*fn)(void *ctx, int i), void *ctx);
+
 #endif

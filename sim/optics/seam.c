@@ -165,40 +165,35 @@ static canvas_colour seam_colour(double dev_pct)
 
 /* dome.png: equirectangular, azimuth 0..360 left to right, latitude +90 at
  * the top to -90 at the bottom. */
-/* A figure's rows drawn in parts (each row's pixels its own: the same
- * picture for any split). */
+/* A figure's rows drawn a row an item of jobs_each (each row's pixels its
+ * own: the same picture for any split). */
 typedef struct {
     const seam_view *sv;
     const seam_strip *strip;    /* NULL: dome.png */
     canvas *cv;
-    int rows;
 } draw_job;
 
-static void dome_rows(void *arg, int part, int nparts)
+static void dome_row(void *arg, int j)
 {
     draw_job *d = arg;
-    for (int j = part; j < d->rows; j += nparts) {
-        double lat = 90.0 - (j + 0.5) * 180.0 / DOME_FIG_H;
-        for (int i = 0; i < DOME_FIG_W; i++) {
-            double l, lref;
-            int n;
-            light_at(d->sv, lat, (i + 0.5) * 360.0 / DOME_FIG_W, &l, &lref, &n);
-            canvas_put(d->cv, i, j, n ? dome_colour(l / lref) : C_NONE);
-        }
+    double lat = 90.0 - (j + 0.5) * 180.0 / DOME_FIG_H;
+    for (int i = 0; i < DOME_FIG_W; i++) {
+        double l, lref;
+        int n;
+        light_at(d->sv, lat, (i + 0.5) * 360.0 / DOME_FIG_W, &l, &lref, &n);
+        canvas_put(d->cv, i, j, n ? dome_colour(l / lref) : C_NONE);
     }
 }
 
-static void seam_rows(void *arg, int part, int nparts)
+static void seam_row(void *arg, int j)
 {
     draw_job *d = arg;
     double band = d->strip->band, span = band > 0.0 ? band : 1.0;
-    for (int j = part; j < d->rows; j += nparts) {
-        double x = span - (j + 0.5) * 2.0 * span / SEAM_FIG_H;
-        for (int i = 0; i < DOME_FIG_W; i++) {
-            int n;
-            double dv = deviation_at(d->sv, d->strip, (i + 0.5) * 360.0 / DOME_FIG_W, x, &n);
-            canvas_put(d->cv, i, j, n ? seam_colour(dv) : C_NONE);
-        }
+    double x = span - (j + 0.5) * 2.0 * span / SEAM_FIG_H;
+    for (int i = 0; i < DOME_FIG_W; i++) {
+        int n;
+        double dv = deviation_at(d->sv, d->strip, (i + 0.5) * 360.0 / DOME_FIG_W, x, &n);
+        canvas_put(d->cv, i, j, n ? seam_colour(dv) : C_NONE);
     }
 }
 
@@ -208,8 +203,8 @@ static db_status write_dome_png(const seam_view *sv, double dev, const char *pat
     db_status st = canvas_new(&cv, DOME_FIG_W, DOME_FIG_H + LEGEND_H, C_BG, err);
     if (st != DB_OK)
         return st;
-    draw_job dj = {sv, NULL, &cv, DOME_FIG_H};
-    jobs_run(DOME_FIG_H, dome_rows, &dj);
+    draw_job dj = {sv, NULL, &cv};
+    jobs_each(DOME_FIG_H, dome_row, &dj);
     /* Faint graticule every 30 degrees for orientation, kept off the band. */
     for (int g = 1; g < 6; g++)
         if (g != 3)
@@ -246,8 +241,8 @@ static db_status write_seam_png(const seam_view *sv, const seam_strip *strip, do
     if (st != DB_OK)
         return st;
     double band = strip->band, span = band > 0.0 ? band : 1.0;
-    draw_job dj = {sv, strip, &cv, SEAM_FIG_H};
-    jobs_run(SEAM_FIG_H, seam_rows, &dj);
+    draw_job dj = {sv, strip, &cv};
+    jobs_each(SEAM_FIG_H, seam_row, &dj);
     for (int e = 0; e < 2; e++) {
         int row = (int)lround((span - (e ? -0.5 : 0.5) * band) / (2.0 * span) * SEAM_FIG_H);
         for (int i = 0; i < DOME_FIG_W; i += 16)

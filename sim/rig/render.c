@@ -235,7 +235,7 @@ db_status render_plan_channel(const scene *s, int c, const render_opts *o, blend
     return DB_OK;
 }
 
-/* The channels' plans, channel part, part + nparts, ... on each job. */
+/* The channels' plans, a channel an item of jobs_each. */
 typedef struct {
     const scene *s;
     const render_opts *o;
@@ -245,18 +245,17 @@ typedef struct {
     db_error err[SCENE_MAX_CHANNELS];
 } plan_jobs;
 
-static void plan_part(void *ctx, int part, int nparts)
+static void plan_one(void *ctx, int c)
 {
     plan_jobs *j = ctx;
-    for (int c = part; c < j->s->nch; c += nparts)
-        j->st[c] = render_plan_channel(j->s, c, j->o, &j->p[c], &j->f[c], &j->err[c]);
+    j->st[c] = render_plan_channel(j->s, c, j->o, &j->p[c], &j->f[c], &j->err[c]);
 }
 
 db_status render_plan_channels(const scene *s, const render_opts *o, blend_plan *p,
                                render_figures *f, db_error *err)
 {
     plan_jobs pj = {.s = s, .o = o, .p = p, .f = f};
-    jobs_run(s->nch, plan_part, &pj);
+    jobs_each(s->nch, plan_one, &pj);
     for (int c = 0; c < s->nch; c++)
         if (pj.st[c] != DB_OK) {
             if (err)
