@@ -162,7 +162,12 @@ static void test_conform_passes_on_two_simulated_boards(void **state)
     cli_check_contains(r.out, "conform: 44 passed, 0 failed, 0 skipped\n");
     cli_result_free(&r);
     char *log = stop_rtl(state, &b);
-    cli_check_contains(log, "rtl board=B port=0x310 ");
+    /* Each board ran every cycle (B on its own thread), and answered only
+     * its own ports. */
+    const char *logb = strstr(log, "rtl board=B port=0x310 ");
+    assert_non_null(logb);
+    assert_int_equal(figure(log, "conflicts"), 0);
+    assert_int_equal(figure(logb, "conflicts"), 0);
     free(log);
 }
 

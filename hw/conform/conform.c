@@ -50,12 +50,12 @@ typedef struct {
 
 /* ---- bus access, counted, and the first difference ---------------------- */
 
-/* A read of the flow control (hw/model/flow.h): a step of the check like any. */
-static uint8_t conform_flow_in(void *ctx, uint16_t reg)
+/* Reads of the flow control (hw/model/flow.h): steps of the check like any. */
+static void conform_flow_in(void *ctx, uint16_t reg, uint8_t *buf, size_t n)
 {
     conform_ctx *c = ctx;
-    c->step++;
-    return isa_inb(c->bus, (uint16_t)(c->base + reg));
+    c->step += (long)n;
+    isa_insb(c->bus, (uint16_t)(c->base + reg), buf, n);
 }
 
 /* The posted writes of the current board. */
@@ -1156,7 +1156,7 @@ static void conform_open_flows(conform_ctx *c)
         c->qrest[i] = c->flow[i].qfree;
         if (!c->flow[i].unlimited) {
             (void)gc_flow_drain(&c->flow[i]);
-            c->qrest[i] = conform_flow_in(c, GC_REG_QFREE);
+            conform_flow_in(c, GC_REG_QFREE, &c->qrest[i], 1);
         }
     }
     conform_use(c, o->base, o->w, o->h);

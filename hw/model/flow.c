@@ -9,8 +9,14 @@
 
 #include "hw/model/gc.h"
 
-/* Waits look at the clock once per this many reads. */
-#define GC_FLOW_CLOCK_EVERY 32
+/* A wait reads in bursts that double from one read to GC_FLOW_BURST_MAX
+ * (docs/registers.md, "Posted writes"): a short wait costs a read or two,
+ * a long one (a reset clearing 1 MiB) a few hundred bursts, each one
+ * round trip to a board behind a socket, not one round trip a read.
+ * Reading QFREE or STATUS changes nothing on a board, so the reads of a
+ * burst past the end of the wait cost only their bus time: less than the
+ * wait itself, and at most one burst (192 us at 0.75 us a read). */
+#define GC_FLOW_BURST_MAX 256
 
 static double gc_flow_now(void)
 {
@@ -19,14 +25,18 @@ static double gc_flow_now(void)
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
-static uint8_t gc_flow_read(const gc_flow *f, uint16_t reg)
+/* n reads of reg into buf. */
+static void gc_flow_read(const gc_flow *f, uint16_t reg, uint8_t *buf, size_t n)
 {
-    return f->in ? f->in(f->ctx, reg) : isa_inb(f->bus, (uint16_t)(f->base + reg));
+    if (f->in)
+        f->in(f->ctx, reg, buf, n);
+    else
+        isa_insb(f->bus, (uint16_t)(f->base + reg), buf, n);
 }
 
 static void gc_flow_start(gc_flow *f)
 {
-    f->qfree = gc_flow_read(f, GC_REG_QFREE);
+    gc_flow_read(f, GC_REG_QFREE, &f->qfree, 1);
     f->unlimited = f->qfree == GC_QFREE_UNLIMITED;
     f->credit = f->qfree;
 }
@@ -43,27 +53,32 @@ void gc_flow_open_bus(gc_flow *f, isa_bus *bus, uint16_t base)
     gc_flow_start(f);
 }
 
-/* Reads reg until done(value) says so, or until GC_FLOW_WAIT_S has passed
- * and GC_FLOW_POLLS_MIN reads were made; the last value read. */
+/* Reads reg in bursts until done(the burst's last value) says so, or until
+ * GC_FLOW_WAIT_S has passed and GC_FLOW_POLLS_MIN reads were made; the
+ * last value read. Nothing is written while a wait lasts, so what a board
+ * answers only moves one way (room in the queue, BUSY dropping): the last
+ * value of a burst is the one that counts. */
 static uint8_t gc_flow_wait(gc_flow *f, uint16_t reg, int (*done)(uint8_t v))
 {
+    uint8_t buf[GC_FLOW_BURST_MAX];
     double end = 0;
-    for (unsigned n = 0;; n++) {
-        uint8_t v = gc_flow_read(f, reg);
-        f->polls++;
+    uint64_t reads = 0;
+    for (size_t n = 1;; n = n < GC_FLOW_BURST_MAX ? 2 * n : n) {
+        gc_flow_read(f, reg, buf, n);
+        reads += n;
+        f->polls += n;
+        uint8_t v = buf[n - 1];
         if (done(v))
             return v;
-        if (n % GC_FLOW_CLOCK_EVERY == 0) {
-            double now = gc_flow_now();
-            if (end == 0)
-                end = now + GC_FLOW_WAIT_S;
-            else if (now > end && n >= GC_FLOW_POLLS_MIN) {
-                /* A board that never drains: flow control is given up, so
-                 * it costs one wait, not one per access. */
-                f->timeouts++;
-                f->unlimited = 1;
-                return v;
-            }
+        double now = gc_flow_now();
+        if (end == 0)
+            end = now + GC_FLOW_WAIT_S;
+        else if (now > end && reads >= GC_FLOW_POLLS_MIN) {
+            /* A board that never drains: flow control is given up, so it
+             * costs one wait, not one per access. */
+            f->timeouts++;
+            f->unlimited = 1;
+            return v;
         }
     }
 }

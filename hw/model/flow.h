@@ -23,6 +23,7 @@
 #ifndef DOMEBLEND_HW_FLOW_H
 #define DOMEBLEND_HW_FLOW_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "hw/model/isa.h"
@@ -38,8 +39,9 @@
  * clearing. */
 #define GC_FLOW_POLLS_MIN (1u << 20)
 
-/* Reads the board's register at offset (GC_REG_QFREE or GC_REG_STATUS). */
-typedef uint8_t (*gc_flow_in_fn)(void *ctx, uint16_t offset);
+/* Reads the board's register at offset (GC_REG_QFREE or GC_REG_STATUS) n
+ * times into buf, as isa_insb does. */
+typedef void (*gc_flow_in_fn)(void *ctx, uint16_t offset, uint8_t *buf, size_t n);
 
 typedef struct {
     gc_flow_in_fn in;   /* NULL: isa_inb of bus at base + offset */

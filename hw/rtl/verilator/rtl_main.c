@@ -41,10 +41,11 @@ typedef struct {
     gc_flow flow;
 } rtl_dev;
 
-static uint8_t rtl_dev_flow_in(void *ctx, uint16_t reg)
+static void rtl_dev_flow_in(void *ctx, uint16_t reg, uint8_t *buf, size_t n)
 {
     rtl_dev *d = ctx;
-    return rtl_sim_inb(d->sim, (uint16_t)(d->base + reg));
+    for (size_t i = 0; i < n; i++)
+        buf[i] = rtl_sim_inb(d->sim, (uint16_t)(d->base + reg));
 }
 
 static uint8_t rtl_dev_read(void *dev, uint16_t off)
@@ -136,13 +137,13 @@ static void rtl_rig_report(const rtl_rig *r, FILE *f)
         fprintf(f,
                 "rtl board=%s port=0x%03X accesses=%llu reads=%llu writes=%llu bclk=%llu "
                 "waits=%llu long_waits=%llu bus_us=%.1f model_us=%.1f pixels_filled=%llu "
-                "frames=%llu\n",
+                "frames=%llu conflicts=%llu\n",
                 r->decl[i].name, (unsigned)r->decl[i].base, (unsigned long long)st.accesses,
                 (unsigned long long)st.reads, (unsigned long long)st.writes,
                 (unsigned long long)st.bclk, (unsigned long long)st.waits,
                 (unsigned long long)st.long_waits, (double)st.bclk * RTL_SIM_BCLK_NS / 1000.0,
                 gc_modeled_us(g, NULL), (unsigned long long)g->span_pixels,
-                (unsigned long long)st.frames);
+                (unsigned long long)st.frames, (unsigned long long)st.conflicts);
     }
     double wall = rtl_now() - r->t0;
     uint64_t cyc = rtl_sim_clk_cycles(r->sim);

@@ -15,9 +15,13 @@
 
 #include <cstdio>
 #include <cstring>
+#include <condition_variable>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <string>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include "verilated.h"
@@ -35,6 +39,14 @@ struct Bus {
 
 struct Board {
     virtual ~Board() {}
+    int index = 0;              // board i, at RTL_SIM_BASE + 0x10 i
+    // Its own place on the bus's timeline (docs/rtl.md, "The simulated
+    // board": each board runs the bus's cycles on its own thread).
+    uint64_t t = 0;             // ns: the next BCLK tick is at t
+    uint64_t next_edge = 0;     // ns of the next clock edge
+    int next_rising = 1;
+    uint64_t clk_cycles = 0;
+
     // Sets the bus pins (board-relative SA) and evaluates the logic
     // without a clock edge (SD's output enable is combinational).
     virtual void bus(const Bus &b) = 0;
@@ -56,6 +68,30 @@ struct Board {
     size_t vout_n = 0;
     int last_vsync = 0;
     rtl_sim_stats st{};
+
+    // Runs every clock edge up to (not including) time `until`.
+    void run_to(uint64_t until)
+    {
+        while (next_edge < until) {
+            edge(next_rising, next_edge);
+            clk_cycles += (uint64_t)next_rising;
+            next_rising ^= 1;
+            next_edge += RTL_SIM_CLK_NS / 2;
+        }
+    }
+    // Moves to the next BCLK tick, running the clocks on the way.
+    void tick()
+    {
+        t += RTL_SIM_BCLK_NS;
+        run_to(t);
+    }
+    // The bus pins as they are from now (SA as this board decodes it).
+    void drive(const Bus &pins)
+    {
+        Bus b = pins;
+        b.sa = (uint16_t)(pins.sa - 0x10u * (unsigned)index);
+        bus(b);
+    }
 };
 
 template <class M>
@@ -222,42 +258,165 @@ std::string variant_names()
     return s;
 }
 
+// One bus access, as every board sees it: the port, the value written
+// (reads: 0xFF on SD), and the wait states it had.
+struct Access {
+    uint16_t port;
+    uint8_t write, v;
+    uint32_t waits;
+};
+
+// ISA cycle 'a' on the boards of bs (all on one timeline), docs/rtl.md
+// "ISA cycle": SA and AEN at tick 0, the strobe from tick 1 for 4 BCLK,
+// then one wait state per BCLK IOCHRDY is held low (at most 4 times the
+// AT's limit), the strobe raised a tick. fixed_waits < 0: the waits are
+// what the boards hold IOCHRDY for, and the cycle's are returned in
+// a->waits; otherwise the cycle has exactly a->waits, as its owner gave
+// it, and a board here that drives SD or pulls IOCHRDY (it answers
+// another board's port) counts a bus conflict. Returns the byte read
+// (0xFF with nobody driving SD).
+uint8_t run_cycle(Board *const *bs, size_t n, Access *a, bool fixed)
+{
+    Bus pins;
+    pins.sa = a->port;
+    pins.aen = 0;
+    pins.sd = a->write ? a->v : 0xFF;
+    for (size_t i = 0; i < n; i++) {
+        bs[i]->drive(pins);
+        bs[i]->tick();                                  // tick 1
+    }
+    (a->write ? pins.iow_n : pins.ior_n) = 0;
+    for (size_t i = 0; i < n; i++) {
+        bs[i]->drive(pins);
+        for (int k = 0; k < 4; k++)                     // the 4-BCLK strobe
+            bs[i]->tick();
+    }
+    uint32_t waits = 0;
+    for (;;) {                                          // tick 5 on: IOCHRDY
+        int low = 0;
+        for (size_t i = 0; i < n; i++) {
+            bs[i]->drive(pins);
+            int l = bs[i]->iochrdy_low();
+            if (fixed && l)
+                bs[i]->st.conflicts++;
+            low |= l;
+        }
+        // A board that holds the bus past the AT's limit is broken; the
+        // cycle is ended at 4 times the limit, and counted.
+        if (fixed ? waits == a->waits : (!low || waits >= 4 * RTL_SIM_WAIT_LIMIT))
+            break;
+        waits++;
+        for (size_t i = 0; i < n; i++)
+            bs[i]->tick();
+    }
+    uint8_t got = 0xFF;
+    if (!a->write)
+        for (size_t i = 0; i < n; i++)
+            if (bs[i]->sd_oe()) {
+                if (fixed)
+                    bs[i]->st.conflicts++;
+                else
+                    got = bs[i]->sd_out();
+            }
+    pins.ior_n = pins.iow_n = 1;
+    for (size_t i = 0; i < n; i++) {
+        bs[i]->drive(pins);
+        bs[i]->tick();                                  // the strobe high a tick
+    }
+    a->waits = waits;
+    return got;
+}
+
+// A board's thread: it runs the cycles of the other boards' accesses (the
+// bus's timeline between the accesses its owner ran) while the caller's
+// thread runs the owner's. A board is only ever run by one thread: its
+// lane's while the lane has work, the caller's once the lane is idle.
+struct Lane {
+    Board *board = nullptr;
+    std::thread th;
+    std::mutex mu;
+    std::condition_variable work, idle;
+    std::vector<Access> queue;      // handed over, not yet run (under mu)
+    std::vector<Access> batch;      // the caller's, not yet handed over
+    bool running = false, stop = false;
+
+    void loop()
+    {
+        std::vector<Access> mine;
+        std::unique_lock<std::mutex> lk(mu);
+        for (;;) {
+            while (queue.empty() && !stop)
+                work.wait(lk);
+            if (queue.empty())
+                return;
+            mine.swap(queue);
+            running = true;
+            lk.unlock();
+            for (Access &a : mine)
+                (void)run_cycle(&board, 1, &a, true);
+            mine.clear();
+            lk.lock();
+            running = false;
+            if (queue.empty())
+                idle.notify_all();
+        }
+    }
+    // Hands the caller's batch to the thread.
+    void flush()
+    {
+        if (batch.empty())
+            return;
+        std::unique_lock<std::mutex> lk(mu);
+        bool wake = queue.empty() && !running;
+        if (queue.empty())
+            queue.swap(batch);
+        else
+            queue.insert(queue.end(), batch.begin(), batch.end());
+        batch.clear();
+        lk.unlock();
+        if (wake)
+            work.notify_one();
+    }
+    // Until the board has run every access before now.
+    void wait()
+    {
+        flush();
+        std::unique_lock<std::mutex> lk(mu);
+        while (!queue.empty() || running)
+            idle.wait(lk);
+    }
+    void end()
+    {
+        if (!th.joinable())
+            return;
+        wait();
+        {
+            std::lock_guard<std::mutex> lk(mu);
+            stop = true;
+        }
+        work.notify_one();
+        th.join();
+    }
+};
+
+// Accesses a lane takes at once; and the most it may lag behind the bus
+// (then the caller waits for it: the queue's memory stays bounded).
+constexpr size_t LANE_BATCH = 256;
+constexpr size_t LANE_LAG = 1u << 20;
+
 } // namespace
 
 struct rtl_sim {
-    std::unique_ptr<VerilatedContext> ctx;
+    std::vector<std::unique_ptr<VerilatedContext>> ctxs;  // one per board: its own thread
     std::vector<std::unique_ptr<Board>> boards;
-    uint64_t t = 0;             // ns: the next BCLK tick is at t
-    uint64_t next_edge = 0;     // ns of the next clock edge
-    int next_rising = 1;
-    uint64_t clk_cycles = 0;
-    Bus pins;
+    std::vector<std::unique_ptr<Lane>> lanes;  // one per board; none for one board
+    std::vector<size_t> lag;                   // accesses handed to lane i, not waited for
+    uint64_t t = 0;             // ns: the bus's next BCLK tick
 
-    // Runs every clock edge up to (not including) time `until`.
-    void run_to(uint64_t until)
+    ~rtl_sim()
     {
-        while (next_edge < until) {
-            for (auto &b : boards)
-                b->edge(next_rising, next_edge);
-            clk_cycles += (uint64_t)next_rising;
-            next_rising ^= 1;
-            next_edge += RTL_SIM_CLK_NS / 2;
-        }
-    }
-    // The pins as they are from now, on every board (SA relative to it).
-    void drive()
-    {
-        for (size_t i = 0; i < boards.size(); i++) {
-            Bus b = pins;
-            b.sa = (uint16_t)(pins.sa - 0x10u * i);
-            boards[i]->bus(b);
-        }
-    }
-    // Moves to the next BCLK tick, running the clocks on the way.
-    void tick()
-    {
-        t += RTL_SIM_BCLK_NS;
-        run_to(t);
+        for (auto &l : lanes)
+            l->end();
     }
     int owner(uint16_t port) const
     {
@@ -265,51 +424,70 @@ struct rtl_sim {
         unsigned i = off / 0x10u;
         return i < boards.size() ? (int)i : -1;
     }
+    // Board i has run every access so far (its lane idle).
+    void catch_up(size_t i)
+    {
+        if (!lanes.empty() && lag[i] > 0) {
+            lanes[i]->wait();
+            lag[i] = 0;
+        }
+    }
+    void catch_up_all()
+    {
+        for (size_t i = 0; i < boards.size(); i++)
+            catch_up(i);
+    }
+    // Access a, run by its owner, for board i to run on its own.
+    void hand(size_t i, const Access &a)
+    {
+        Lane &l = *lanes[i];
+        l.batch.push_back(a);
+        if (l.batch.size() >= LANE_BATCH)
+            l.flush();
+        if (++lag[i] >= LANE_LAG)
+            catch_up(i);
+    }
 
     // One ISA cycle; the byte read (0xFF nobody answering) for a read.
+    // The owner runs it here; the others run it on their lanes, with the
+    // owner's wait states. A port no board owns runs on all boards at
+    // once, here.
     uint8_t cycle(uint16_t port, int write, uint8_t v)
     {
-        pins.sa = port;
-        pins.aen = 0;
-        pins.sd = write ? v : 0xFF;
-        drive();
-        tick();                                         // tick 1
-        (write ? pins.iow_n : pins.ior_n) = 0;
-        drive();
-        for (int k = 0; k < 4; k++)                     // the 4-BCLK strobe
-            tick();
-        uint64_t waits = 0;
-        for (;;) {                                      // tick 5 on: IOCHRDY
-            drive();
-            int low = 0;
-            for (auto &b : boards)
-                low |= b->iochrdy_low();
-            // A board that holds the bus past the AT's limit is broken;
-            // the cycle is ended at 4 times the limit, and counted.
-            if (!low || waits >= 4 * RTL_SIM_WAIT_LIMIT)
-                break;
-            waits++;
-            tick();
-        }
-        uint8_t got = 0xFF;
-        if (!write)
-            for (auto &b : boards)
-                if (b->sd_oe())
-                    got = b->sd_out();
-        pins.ior_n = pins.iow_n = 1;
-        drive();
-        tick();                                         // the strobe high a tick
-        pins.aen = 1;
+        Access a{port, (uint8_t)(write ? 1 : 0), v, 0};
         int i = owner(port);
+        uint8_t got;
+        if (i < 0 || lanes.empty()) {
+            catch_up_all();
+            std::vector<Board *> all;
+            for (auto &b : boards)
+                all.push_back(b.get());
+            got = run_cycle(all.data(), all.size(), &a, false);
+        } else {
+            catch_up((size_t)i);
+            Board *b = boards[(size_t)i].get();
+            got = run_cycle(&b, 1, &a, false);
+            for (size_t k = 0; k < boards.size(); k++)
+                if (k != (size_t)i)
+                    hand(k, a);
+        }
+        t += (RTL_SIM_CYCLE_BCLK + a.waits) * (uint64_t)RTL_SIM_BCLK_NS;
         if (i >= 0) {
             rtl_sim_stats &st = boards[(size_t)i]->st;
             st.accesses++;
             (write ? st.writes : st.reads)++;
-            st.bclk += RTL_SIM_CYCLE_BCLK + waits;
-            st.waits += waits;
-            st.long_waits += waits > RTL_SIM_WAIT_LIMIT;
+            st.bclk += RTL_SIM_CYCLE_BCLK + a.waits;
+            st.waits += a.waits;
+            st.long_waits += a.waits > RTL_SIM_WAIT_LIMIT;
         }
         return got;
+    }
+    // One BCLK tick of every board, the bus idle (every lane caught up).
+    void tick_all()
+    {
+        for (auto &b : boards)
+            b->tick();
+        t += RTL_SIM_BCLK_NS;
     }
 };
 
@@ -342,24 +520,47 @@ rtl_sim *rtl_sim_new(int w, int h, int n, db_error *err)
         return NULL;
     }
     try {
-        s->ctx.reset(new VerilatedContext);
-        s->ctx->timeunit(-9);
-        s->ctx->timeprecision(-9);
-        for (int i = 0; i < n; i++)
-            s->boards.emplace_back(v->make(s->ctx.get(), w, h, 0x5eed1988u + (uint32_t)i));
+        for (int i = 0; i < n; i++) {
+            s->ctxs.emplace_back(new VerilatedContext);
+            VerilatedContext *c = s->ctxs.back().get();
+            c->timeunit(-9);
+            c->timeprecision(-9);
+            s->boards.emplace_back(v->make(c, w, h, 0x5eed1988u + (uint32_t)i));
+            s->boards.back()->index = i;
+        }
     } catch (const std::bad_alloc &) {
         delete s;
         db_fail(err, DB_ERR_NOMEM, 0, NULL, "out of memory for the simulated boards");
         return NULL;
     }
     // RESET DRV for 8 board clocks (docs/rtl.md: at least 4 of each clock).
-    s->run_to(8 * RTL_SIM_CLK_NS);
-    for (auto &b : s->boards)
+    uint64_t t0 = 8 * RTL_SIM_CLK_NS;
+    uint64_t t1 = t0 + RTL_SIM_BCLK_NS - t0 % RTL_SIM_BCLK_NS; // a BCLK tick
+    for (auto &b : s->boards) {
+        b->run_to(t0);
         b->reset_drv(0);
-    s->t = 8 * RTL_SIM_CLK_NS;
-    s->t += RTL_SIM_BCLK_NS - s->t % RTL_SIM_BCLK_NS; // a BCLK tick
-    s->run_to(s->t);
-    s->drive();
+        b->t = t1;
+        b->run_to(t1);
+        b->drive(Bus());
+    }
+    s->t = t1;
+    // A thread per board where there are two or more; without threads
+    // (none to be had) every board runs every cycle on the caller's.
+    if (n > 1) {
+        try {
+            for (auto &b : s->boards) {
+                s->lanes.emplace_back(new Lane);
+                Lane *l = s->lanes.back().get();
+                l->board = b.get();
+                l->th = std::thread([l] { l->loop(); });
+            }
+            s->lag.assign((size_t)n, 0);
+        } catch (const std::exception &) {
+            for (auto &l : s->lanes)
+                l->end();
+            s->lanes.clear();
+        }
+    }
     return s;
 }
 
@@ -373,6 +574,7 @@ db_status rtl_sim_vcd(rtl_sim *s, int board, const char *path, uint64_t from_ns,
 {
     if (board < 0 || (size_t)board >= s->boards.size())
         return db_fail(err, DB_ERR_INPUT, 0, NULL, "no board %d to trace", board);
+    s->catch_up((size_t)board);
     if (!s->boards[(size_t)board]->vcd(path, from_ns, to_ns))
         return db_fail(err, DB_ERR_IO, 0, NULL, "%s: cannot write the waveform", path);
     return DB_OK;
@@ -390,6 +592,7 @@ void rtl_sim_outb(rtl_sim *s, uint16_t port, uint8_t v)
 
 db_status rtl_sim_frame(rtl_sim *s, const uint8_t *const *in, uint8_t *const *out, db_error *err)
 {
+    s->catch_up_all();
     for (size_t i = 0; i < s->boards.size(); i++) {
         Board &b = *s->boards[i];
         b.vin = in ? in[i] : nullptr;
@@ -413,15 +616,16 @@ db_status rtl_sim_frame(rtl_sim *s, const uint8_t *const *in, uint8_t *const *ou
             return db_fail(err, DB_ERR_IO, 0, NULL, "no frame scanned out within %llu us",
                            (unsigned long long)(limit / 1000));
         }
-        s->tick();
+        s->tick_all();
     }
     for (auto &b : s->boards)
         b->vin = nullptr, b->vout = nullptr;
     return DB_OK;
 }
 
-void rtl_sim_get_stats(const rtl_sim *s, int board, rtl_sim_stats *st)
+void rtl_sim_get_stats(rtl_sim *s, int board, rtl_sim_stats *st)
 {
+    s->catch_up((size_t)board);
     *st = s->boards[(size_t)board]->st;
 }
 
@@ -430,9 +634,10 @@ uint64_t rtl_sim_time_ns(const rtl_sim *s)
     return s->t;
 }
 
-uint64_t rtl_sim_clk_cycles(const rtl_sim *s)
+uint64_t rtl_sim_clk_cycles(rtl_sim *s)
 {
-    return s->clk_cycles;
+    s->catch_up(0);
+    return s->boards[0]->clk_cycles;
 }
 
 } // extern "C"

@@ -16,6 +16,14 @@
  * Each board is the one model compiled at BASE 0x300 for its raster; board
  * i is given SA - 0x10 i, which is what a board built at 0x300 + 0x10 i
  * decodes of the same cycle (the decoder compares SA - BASE < 16).
+ *
+ * With two boards or more each has a thread: the caller's thread runs an
+ * access on the board that owns its port, the wait states its IOCHRDY
+ * asks for, and hands the cycle, with those wait states, to every other
+ * board's thread, which runs it on its own pins a little later. So every
+ * board still sees every cycle, on one timeline. A board that answers a
+ * cycle not its own (drives SD, pulls IOCHRDY) counts a conflict and does
+ * not change the cycle; a port no board owns runs on all boards at once.
  */
 #ifndef DOMEBLEND_HW_RTL_VERILATOR_RTL_SIM_H
 #define DOMEBLEND_HW_RTL_VERILATOR_RTL_SIM_H
@@ -47,6 +55,9 @@ typedef struct {
     uint64_t long_waits;        /* cycles that held IOCHRDY past RTL_SIM_WAIT_LIMIT (the
                                    bus ends such a cycle after 4 times the limit) */
     uint64_t frames;            /* vsync pulses: frames scanned out */
+    uint64_t conflicts;         /* BCLK it pulled IOCHRDY low, and reads it drove SD, in
+                                   another board's cycle (a board that answers a port
+                                   not its own) */
 } rtl_sim_stats;
 
 /* The rasters this build has a model of, as "1024x1024 256x16". */
@@ -77,11 +88,12 @@ void rtl_sim_outb(rtl_sim *s, uint16_t port, uint8_t v);
 db_status rtl_sim_frame(rtl_sim *s, const uint8_t *const *in, uint8_t *const *out,
                         db_error *err);
 
-void rtl_sim_get_stats(const rtl_sim *s, int board, rtl_sim_stats *st);
+/* Board `board`'s figures so far (waits for its thread, if it has one). */
+void rtl_sim_get_stats(rtl_sim *s, int board, rtl_sim_stats *st);
 
 /* Simulated time (ns) and board clock cycles so far (per board). */
 uint64_t rtl_sim_time_ns(const rtl_sim *s);
-uint64_t rtl_sim_clk_cycles(const rtl_sim *s);
+uint64_t rtl_sim_clk_cycles(rtl_sim *s);
 
 #ifdef __cplusplus
 }
