@@ -329,11 +329,14 @@ typedef struct {
     gc_board gc;
     unsigned depth, drain, queued;
     unsigned long over, polls;
+    unsigned long clear, hold;  /* accesses a reset keeps it BUSY; left of them */
+    unsigned long bursts, status_reads;
 } queued_board;
 
 static void queued_tick(queued_board *q)
 {
     q->queued -= q->queued < q->drain ? q->queued : q->drain;
+    q->hold -= q->hold > 0;
 }
 
 static uint8_t queued_read(void *dev, uint16_t off)
@@ -344,8 +347,10 @@ static uint8_t queued_read(void *dev, uint16_t off)
         q->polls++;
         return (uint8_t)(q->depth - q->queued);
     }
-    if (off == GC_REG_STATUS)
-        return (uint8_t)(gc_io_read(&q->gc, off) | (q->queued ? GC_ST_BUSY : 0));
+    if (off == GC_REG_STATUS) {
+        q->status_reads++;
+        return (uint8_t)(gc_io_read(&q->gc, off) | (q->queued || q->hold ? GC_ST_BUSY : 0));
+    }
     if (off == GC_REG_DATA && q->queued) {
         q->over++;
         return 0xFF;
@@ -364,12 +369,57 @@ static void queued_write(void *dev, uint16_t off, uint8_t v)
         }
         q->queued++;
     }
+    if (off == GC_REG_CTRL && v == GC_CTRL_RESET)
+        q->hold = q->clear;
     gc_io_write(&q->gc, off, v);
+}
+
+/* rep insb: one call for a burst of reads. */
+static void queued_insb(void *dev, uint16_t off, uint8_t *buf, size_t n)
+{
+    queued_board *q = dev;
+    q->bursts++;
+    for (size_t i = 0; i < n; i++)
+        buf[i] = queued_read(dev, off);
 }
 
 /* The driver follows the credit rule: a board with a queue of 4 that
  * drains one entry per bus access never refuses a write, and every path
  * leaves the memory the golden model has. */
+/* A long wait (a reset's clear, 100 000 accesses BUSY) reads in bursts
+ * of up to 256 (hw/model/flow.c): about 400 of them, not 100 000 single
+ * reads, each a round trip to a board behind a socket; and it reads at
+ * most one burst past the clear's end. */
+static void test_a_long_wait_reads_in_bursts(void **state)
+{
+    (void)state;
+    queued_board *q = calloc(1, sizeof *q);
+    assert_non_null(q);
+    q->depth = 4;
+    q->drain = 1;
+    q->clear = 100000;
+    isa_bus bus;
+    isa_bus_init(&bus);
+    assert_int_equal(gc_init(&q->gc, 16, 4, NULL), DB_OK);
+    const isa_ops ops = {queued_read, queued_write, queued_insb, NULL};
+    assert_int_equal(isa_bus_map_ops(&bus, 0x300, GC_PORT_COUNT, &ops, q, "A", NULL), DB_OK);
+    drv_board d;
+    assert_int_equal(drv_open(&d, &bus, 0x300, 16, 4, NULL), DB_OK);
+    unsigned long bursts = q->bursts;
+    assert_int_equal(drv_verify(&d), 0);
+    assert_int_equal(q->hold, 0);
+    assert_int_equal(q->over, 0);
+    unsigned long waits = q->bursts - bursts;
+    assert_true(waits >= 100000 / 256);
+    assert_true(waits <= 9 + 100000 / 256 + 1);
+    assert_true(q->status_reads >= 100000);
+    assert_true(q->status_reads < 100000 + 256);
+    assert_int_equal(d.flow.timeouts, 0);
+    drv_close(&d);
+    gc_free(&q->gc);
+    free(q);
+}
+
 static void test_driver_never_overfills_a_board_that_posts_writes(void **state)
 {
     (void)state;
@@ -589,6 +639,7 @@ int main(void)
         cmocka_unit_test(test_driver_uses_only_port_io),
         cmocka_unit_test(test_open_reads_qfree_once_after_id),
         cmocka_unit_test(test_driver_never_overfills_a_board_that_posts_writes),
+        cmocka_unit_test(test_a_long_wait_reads_in_bursts),
         cmocka_unit_test(test_incremental_reblend_writes_only_changes),
         cmocka_unit_test(test_open_refuses_missing_board),
         cmocka_unit_test(test_apply_refuses_other_raster),
