@@ -40,6 +40,11 @@ typedef struct {
     size_t nseg, cap_seg;
     size_t at;              /* the stretch being merged */
     uint8_t *q;             /* the current row's positions, w of them */
+    float *fine;            /* w x h: the band pixels' unquantised
+                             * positions as planned (t'; a hole's
+                             * reversed on reading) */
+    const float *fine_row;  /* the current row's */
+    int reversed;           /* a hole: t = 1 - t' */
 } band_rows;
 
 /* The position of a pixel to the channel's level: lvl[q] when it is the
@@ -71,41 +76,23 @@ static uint8_t level_of(const level_map *m, const uint8_t *q, int nb)
     return (uint8_t)(k < 0.0 ? 0.0 : k > m->kmax ? m->kmax : k);
 }
 
-/* Band b's position at pixel i of the row, 255 t, from the positions q[]
- * round it: each q is round(255 t), so the position lies within half a
- * step of q[i]; along a row t is smooth, and the least-squares line
- * through the positions strictly inside the band at i - 2 .. i + 2, kept
- * within that half step, recovers most of what the rounding lost. */
-#define FIT_REACH 2
-static double fine_position(const uint8_t *q, int32_t i, int32_t w)
+/* Band r's position at pixel i of the current row, 255 t: as its planner
+ * computed it before the 8-bit rounding (blend_plan_build_fine), kept
+ * within half a step of q[i] (where the running maximum of section 8 moved
+ * q, the position q stands for). */
+static double fine_position(const band_rows *r, int32_t i)
 {
-    double sk = 0.0, sq = 0.0, skk = 0.0, skq = 0.0;
-    int n = 0;
-    for (int32_t k = i - FIT_REACH; k <= i + FIT_REACH; k++) {
-        if (k < 0 || k >= w || q[k] == 0 || q[k] == 255)
-            continue;
-        double d = (double)(k - i);
-        sk += d;
-        sq += q[k];
-        skk += d * d;
-        skq += d * q[k];
-        n++;
-    }
-    double c = q[i];
-    if (n >= 3) {
-        double det = n * skk - sk * sk;
-        if (det > 0.0) {
-            double slope = (n * skq - sk * sq) / det;
-            c = (sq - slope * sk) / n;      /* the line at i */
-        }
-    }
-    return c < q[i] - 0.5 ? q[i] - 0.5 : c > q[i] + 0.5 ? q[i] + 0.5 : c;
+    double q = r->q[i], f = r->fine_row[i];
+    if (isnan(f))
+        return q;   /* not a pixel the planner evaluated */
+    double c = 255.0 * (r->reversed ? 1.0 - f : f);
+    return c < q - 0.5 ? q - 0.5 : c > q + 0.5 ? q + 0.5 : c;
 }
 
 /* level_of at pixel i of the row, where two or more bands are not wholly
  * displayed: the product of the bands' gains at their fine positions
  * (fine_position), rounded once. */
-static uint8_t level_at(const level_map *m, band_rows *br, int nb, int32_t i, int32_t w)
+static uint8_t level_at(const level_map *m, const band_rows *br, int nb, int32_t i)
 {
     uint8_t q[BLEND_MAX_BANDS];
     int partial = 0;
@@ -121,7 +108,7 @@ static uint8_t level_at(const level_map *m, band_rows *br, int nb, int32_t i, in
             x *= m->f[q[b]] / m->kmax;
             continue;
         }
-        double t = fine_position(br[b].q, i, w) / 255.0;
+        double t = fine_position(&br[b], i) / 255.0;
         x *= blend_ramp_eval(m->ramp, m->kmax, t) / m->kmax;
     }
     double k = floor(x + 0.5);
@@ -292,6 +279,7 @@ static int band_row(band_rows *r, int32_t j)
     r->nseg = 0;
     r->at = 0;
     const blend_plan *p = &r->plan;
+    r->fine_row = r->fine + (size_t)j * (size_t)p->w;
     int rc = r->raster ? row_from_raster(r, r->raster + (size_t)j * (size_t)p->w, p->w)
                        : row_from_plan(r, j);
     for (size_t k = 0; rc == 0 && k < r->nseg; k++) {
@@ -351,7 +339,7 @@ static int combine_row(blend_plan *p, band_rows *br, int nb, const level_map *m,
             if (blend_grow((void **)&p->vals, &p->cap_vals, p->nvals + len, 1) < 0)
                 return -1;
             for (int32_t i = x; i < e; i++)
-                p->vals[p->nvals + (size_t)(i - x)] = level_at(m, br, nb, i, p->w);
+                p->vals[p->nvals + (size_t)(i - x)] = level_at(m, br, nb, i);
             blend_run u = {x, e - 1, BLEND_RUN_RAMP, 0, p->nvals};
             p->nvals += len;
             if (push_run(p, row_first, u) < 0)
@@ -384,6 +372,7 @@ static void bands_free(band_rows *br, int nb)
     for (int b = 0; b < nb; b++) {
         blend_plan_free(&br[b].plan);
         free(br[b].raster);
+        free(br[b].fine);
         free(br[b].seg);
         free(br[b].q);
     }
@@ -483,11 +472,21 @@ db_status blend_plan_bands(const blend_channel *band, int nb, blend_plan *p, db_
     }
     band_rows br[BLEND_MAX_BANDS];
     memset(br, 0, sizeof br);
+    size_t npx = (size_t)band[0].w * (size_t)band[0].h;
     for (int b = 0; b < nb; b++) {
         blend_channel c = band_as_channel(&band[b], 1);
         blend_plan_init(&br[b].plan);
-        st = blend_plan_build_flags(&c, &br[b].plan, &be, BLEND_BAND_WIDEST,
-                                    band[b].outside ? HOLE_FLAGS : 0);
+        br[b].fine = db_malloc_big(npx * sizeof *br[b].fine);
+        if (!br[b].fine) {
+            bands_free(br, nb);
+            blend_plan_free(p);
+            return db_fail(err, DB_ERR_NOMEM, 0, "plan", "out of memory");
+        }
+        for (size_t k = 0; k < npx; k++)
+            br[b].fine[k] = NAN;
+        br[b].reversed = band[b].outside;
+        st = blend_plan_build_fine(&c, &br[b].plan, &be, BLEND_BAND_WIDEST,
+                                   band[b].outside ? HOLE_FLAGS : 0, br[b].fine);
         if (st == DB_OK)
             st = star_check(&c, &br[b].plan, &be);
         if (st != DB_OK) {

@@ -75,9 +75,9 @@ typedef struct {
                              * the masked side of a hole, or of the inner
                              * loop (cx, cy unused) */
     const blend_pt *mid;    /* NULL, or n points of the band's middle (t =
-                             * 1/2): a hole's normal method then measures
-                             * each half of the band apart (docs/algorithm.md
-                             * section 11) */
+                             * 1/2): a hole's normal method then takes t
+                             * on the parabola through its three loops
+                             * (docs/algorithm.md section 11) */
 } blend_channel;
 
 /* ---- standard space (thesis Figures 11, 12) */

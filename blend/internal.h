@@ -262,4 +262,14 @@ double blend_nearest_side(blend_nearest *s, blend_pt q);
 db_status blend_plan_build_flags(const blend_channel *ch, blend_plan *p, db_error *err,
                                  int max_width, int flags);
 
+/* blend_plan_build_flags that also writes, when fine is not NULL, each band
+ * pixel's position t before its 8-bit rounding (in [0, 1]; 0 outer, 1
+ * inner, as the plan's q = round(255 t) before the running maximum and the
+ * table) into fine[j * w + i] at its raster pixel (i, j); the other pixels
+ * of the w x h fine are left as they were. The plan is the same bits
+ * either way (docs/algorithm.md section 11, "Fine positions where bands
+ * overlap"). */
+db_status blend_plan_build_fine(const blend_channel *ch, blend_plan *p, db_error *err,
+                                int max_width, int flags, float *fine);
+
 #endif

@@ -1,12 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * blend/nearest.c — the normal method's distances to the boundary nearest
- * each pixel (docs/algorithm.md section 11, "Holes and the normal
- * method"): the signed distance to the local circle of the loop's edge
- * closest to the pixel, rather than of the edge its line crosses. A hole's
- * ring seen obliquely by a hemisphere is two non-concentric ovals: a line
- * crosses them at points far along the ring from the pixel, where the
- * local circles no longer fit the boundary the pixel is near.
+ * each pixel (docs/algorithm.md section 11, "How a hole is planned:
+ * octants, and the nearest edges"): the signed distance to the local
+ * circle of the loop's edge closest to the pixel, rather than of the edge
+ * its line crosses. A hole's ring seen obliquely by a hemisphere is two
+ * non-concentric ovals: a line crosses them at points far along the ring
+ * from the pixel, where the local circles no longer fit the boundary the
+ * pixel is near.
  */
 #include <math.h>
 

@@ -53,6 +53,8 @@ typedef struct {
     blend_nearest no, ni;       /* the loops' edges nearest each pixel */
     int has_mid;                /* and the band's middle loop (ch->mid) */
     blend_nearest nm;
+    float *fine;                /* w x h unquantised positions, or NULL */
+    int32_t w;                  /* the raster's width (fine's rows) */
     int ko_last, ki_last;   /* edges whose local circle is cached: */
     blend_circle co_last, ci_last;  /* consecutive lines share an arc */
 } region_ctx;
@@ -709,6 +711,29 @@ static void line_positions_normal(const blend_band_kernels *k, const line_eval *
         }
 }
 
+/* The position of a pixel dO from the outer loop and dI from the inner
+ * (both >= 0) and sm from the middle loop (> 0 past it), where t is 0, 1
+ * and 1/2 (docs/algorithm.md section 11, "The middle of a hole's band"):
+ * along the pixel's normal the loops lie at 0, pM = dO - sm and
+ * pI = dO + dI, and t is the parabola through (0, 0), (pM, 1/2), (pI, 1),
+ * which follows a scale that changes across the band. That parabola is
+ * monotone over the band while r = pM / pI is within [1/4, 3/4]; toward
+ * those ends it fades into each half's own ratio (linear in distance from
+ * its two loops), which is monotone wherever the middle lies. */
+#define MIDDLE_QUAD_FULL 0.15   /* |r - 1/2| up to this: the parabola */
+#define MIDDLE_QUAD_NONE 0.25   /* from this on: the halves */
+static double middle_position(double dO, double sm, double dI)
+{
+    double halves = sm <= 0.0 ? 0.5 * dO / (dO - sm) : 0.5 + 0.5 * sm / (sm + dI);
+    double pI = dO + dI, r = (dO - sm) / pI;
+    double w = (MIDDLE_QUAD_NONE - fabs(r - 0.5)) / (MIDDLE_QUAD_NONE - MIDDLE_QUAD_FULL);
+    if (!(w > 0.0))
+        return halves;      /* also r not finite */
+    double u = dO / pI;
+    double quad = u * ((u - 1.0) / (2.0 * r * (r - 1.0)) + (u - r) / (1.0 - r));
+    return w >= 1.0 ? quad : halves + w * (quad - halves);
+}
+
 /* BLEND_PLAN_NEAREST_EDGE: the distance ratio of the band pixels a..b-1
  * into t[], each distance to the local circle of the loop's edge nearest
  * the pixel (blend/nearest.c); where it is not finite, the linear ramp. */
@@ -720,15 +745,26 @@ static void line_positions_nearest(region_ctx *r, const line_eval *le, double yj
         double so = blend_nearest_side(&r->no, q), si = blend_nearest_side(&r->ni, q);
         double dO = so > 0.0 ? so : 0.0, dI = si < 0.0 ? -si : 0.0, v;
         if (r->has_mid) {
-            /* Each half of the band on its own: outer to middle is t in
-             * [0, 1/2], middle to inner [1/2, 1] (a projection's uneven
-             * scale across the band taken out to second order). */
-            double sm = blend_nearest_side(&r->nm, q);
-            v = sm <= 0.0 ? 0.5 * dO / (dO - sm) : 0.5 + 0.5 * sm / (sm + dI);
+            /* t = 1/2 on the middle loop, a projection's uneven scale
+             * across the band followed through it. */
+            v = middle_position(dO, blend_nearest_side(&r->nm, q), dI);
         } else {
             v = dO / (dO + dI);
         }
         t[xs - a] = isfinite(v) ? v : ramp_at(le, xs);
+    }
+}
+
+/* The unquantised positions t[0 .. b-a) of the band pixels a..b-1 of line
+ * ys into r->fine at their raster pixels, clamped to [0, 1]. */
+static void fine_store(const region_ctx *r, int32_t ys, int32_t a, int32_t b, const double *t)
+{
+    for (int32_t xs = a; xs < b; xs++) {
+        int32_t i, j;
+        blend_region_to_raster(r->g, xs, ys, &i, &j);
+        double v = t[xs - a];
+        r->fine[(size_t)j * (size_t)r->w + (size_t)i] =
+            (float)(v > 0.0 ? v < 1.0 ? v : 1.0 : 0.0);   /* NaN to 0 */
     }
 }
 
@@ -752,16 +788,28 @@ static int line_emit(blend_plan *p, const blend_channel *ch,
         if (blend_grow((void **)&p->vals, &p->cap_vals, p->nvals + len + BLEND_BAND_SLACK, 1) < 0)
             return -1;
         uint8_t *v = p->vals + p->nvals;
+        int have_t = 0;     /* tbuf holds the line's positions */
         if (ch->method == BLEND_NORMAL && r->nearest) {
             line_positions_nearest(r, le, yj, a, b, tbuf);
             lt->k.quantise(tbuf, len, v, 0);
+            have_t = 1;
         } else if (ch->method == BLEND_NORMAL && has_normal_bounds(le)) {
-            if (!line_levels_normal(&lt->k, le, yj, a, b, v)) {
+            /* The one-pass loop where it gives the levels; the positions
+             * themselves where it cannot, or where they are wanted. */
+            int done = line_levels_normal(&lt->k, le, yj, a, b, v);
+            if (!done || r->fine) {
                 line_positions_normal(&lt->k, le, yj, a, b, tbuf);
-                lt->k.quantise(tbuf, len, v, 0);
+                have_t = 1;
             }
+            if (!done)
+                lt->k.quantise(tbuf, len, v, 0);
         } else {
             line_ramp_q(&lt->k, le, a, b, v);
+        }
+        if (r->fine) {
+            for (int32_t xs = a; !have_t && xs < b; xs++)
+                tbuf[xs - a] = ramp_at(le, xs);
+            fine_store(r, (int32_t)yj, a, b, tbuf);
         }
         for (size_t k = 0; !lt->identity && k < len; k++)
             v[k] = lt->lut[v[k]];
@@ -862,6 +910,12 @@ db_status blend_plan_build_with(const blend_channel *ch, blend_plan *p, db_error
 db_status blend_plan_build_flags(const blend_channel *ch, blend_plan *p, db_error *err,
                                  int max_width, int flags)
 {
+    return blend_plan_build_fine(ch, p, err, max_width, flags, NULL);
+}
+
+db_status blend_plan_build_fine(const blend_channel *ch, blend_plan *p, db_error *err,
+                                int max_width, int flags, float *fine)
+{
     if (!ch || !p)
         return db_fail(err, DB_ERR_INPUT, 0, "channel", "no channel or plan");
     plan_clear(p);      /* until it succeeds: never a stale earlier plan */
@@ -921,6 +975,8 @@ db_status blend_plan_build_flags(const blend_channel *ch, blend_plan *p, db_erro
     for (int k = 0; k < p->nregions && rc == 0; k++) {
         region_ctx r;
         region_prepare(&r, &p->region[k], &c, out, in, eb, ab, prof, kprof);
+        r.fine = fine;
+        r.w = c.w;
         if (nearest) {
             r.nearest = 1;
             blend_nearest_init(&r.no, r.out, r.n, cb, r.orient_o);

@@ -271,6 +271,90 @@ static void test_a_hole_middle_loop_halves_the_band(void **state)
     free(m);
 }
 
+/* With the middle halfway or so between the loops the position is the
+ * parabola through t = 0, 1/2 and 1 at the three loops (a scale that
+ * changes across the band), not each half linear in distance. */
+static void test_a_hole_middle_loop_near_halfway_is_the_parabola(void **state)
+{
+    (void)state;
+    test_band h;
+    band_init(&h, 100, 80, 20, 36, 1, BLEND_NORMAL);    /* masked 20, display 36 */
+    blend_pt mid[NPTS];
+    circle(mid, 100, 80, 27);                            /* r = 9 / 16 from the display */
+    h.ch.mid = mid;
+    uint8_t *m = plan_bands(&h.ch, 1, NULL);
+    int differs = 0;
+    for (int i = 121; i < 136; i++) {
+        double d = i + 0.5 - 100;   /* row 80, right of the centre */
+        double want = 0.5 * (d - 20) * (d - 36) / ((27.0 - 20) * (27.0 - 36)) +
+                      (d - 20) * (d - 27) / ((36.0 - 20) * (36.0 - 27));
+        double halves = d < 27 ? 0.5 * (d - 20) / 7 : 0.5 + 0.5 * (d - 27) / 9;
+        int got = m[80 * W + i];
+        if (fabs(got - 255 * want) > 1.0)
+            fail_msg("d %.1f: %d, want %.2f (the halves: %.2f)", d, got, 255 * want,
+                     255 * halves);
+        differs |= fabs(255 * (want - halves)) > 2.0;
+    }
+    assert_true(differs);   /* the halves would have failed */
+    free(m);
+}
+
+/* blend_plan_build_fine plans the same bits as blend_plan_build_flags and
+ * writes each band pixel's position before its rounding, which q rounds
+ * (within half a step but where the running maximum moved q). */
+static void test_fine_positions_are_what_q_rounds(void **state)
+{
+    (void)state;
+    for (int m = 0; m < 3; m++)
+        for (int hole = 0; hole < 2; hole++) {
+            test_band b;
+            band_init(&b, 100, 80, 30, 52, hole, methods[m]);
+            if (hole) {     /* a hole as bands.c plans it: its loops exchanged */
+                b.ch.inner = b.out;
+                b.ch.outer = b.in;
+                b.ch.outside = 0;
+            }
+            int flags = hole ? BLEND_PLAN_OCTANT_LAYOUT | BLEND_PLAN_NEAREST_EDGE : 0;
+            blend_plan p, q;
+            blend_plan_init(&p);
+            blend_plan_init(&q);
+            float *fine = malloc((size_t)W * H * sizeof *fine);
+            assert_non_null(fine);
+            for (size_t k = 0; k < (size_t)W * H; k++)
+                fine[k] = NAN;
+            assert_int_equal(blend_plan_build_flags(&b.ch, &p, NULL, BLEND_BAND_WIDEST, flags),
+                             DB_OK);
+            assert_int_equal(blend_plan_build_fine(&b.ch, &q, NULL, BLEND_BAND_WIDEST, flags,
+                                                   fine), DB_OK);
+            assert_int_equal(p.nruns, q.nruns);
+            for (size_t k = 0; k < p.nruns; k++) {
+                const blend_run *u = &p.runs[k], *v = &q.runs[k];
+                assert_true(u->x0 == v->x0 && u->x1 == v->x1 && u->kind == v->kind &&
+                            u->value == v->value && u->vals == v->vals);
+            }
+            assert_int_equal(p.nvals, q.nvals);
+            assert_memory_equal(p.vals, q.vals, p.nvals);
+            uint8_t *r = raster_of(&q);
+            size_t ramp = 0, near = 0;
+            for (size_t k = 0; k < (size_t)W * H; k++) {
+                if (r[k] == 0 || r[k] == 255)
+                    continue;
+                ramp++;
+                if (!(fine[k] >= 0.0f && fine[k] <= 1.0f))
+                    fail_msg("%s hole %d: pixel %zu: q %d, no fine position",
+                             scene_method_name(methods[m]), hole, k, r[k]);
+                near += fabs(255.0 * fine[k] - r[k]) <= 0.5 + 1e-4;
+            }
+            print_message("%s hole %d: %zu ramp pixels, %zu within half a step\n",
+                          scene_method_name(methods[m]), hole, ramp, near);
+            assert_true(ramp > 1000 && near >= ramp - ramp / 100);
+            free(r);
+            free(fine);
+            blend_plan_free(&p);
+            blend_plan_free(&q);
+        }
+}
+
 /* ---- through the board: span, pixel and auto equal the direct fill */
 
 static void test_span_pixel_and_auto_paths_equal_the_direct_fill(void **state)
@@ -443,6 +527,8 @@ int main(void)
         cmocka_unit_test(test_levels_are_the_product_of_the_gains),
         cmocka_unit_test(test_only_band_pixels_are_evaluated),
         cmocka_unit_test(test_a_hole_middle_loop_halves_the_band),
+        cmocka_unit_test(test_a_hole_middle_loop_near_halfway_is_the_parabola),
+        cmocka_unit_test(test_fine_positions_are_what_q_rounds),
         cmocka_unit_test(test_span_pixel_and_auto_paths_equal_the_direct_fill),
         cmocka_unit_test(test_bands_must_share_method_and_ramp),
         cmocka_unit_test(test_a_bad_band_is_named_by_number),

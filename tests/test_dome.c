@@ -906,12 +906,17 @@ static void reference_measure_equals_reference_then_error(void **state)
 /* Where an inset's ring crosses the equator band, a hemisphere's level is
  * the product of two bands' gains: from positions rounded once each it
  * missed the exact product by up to 1.15 levels (gen --inset 20,0,45 and
- * 20,0,60, normal); from the bands' fine positions (docs/algorithm.md
- * section 11, "Combining the plans") within a level. */
+ * 20,0,60, normal), and from positions fitted to the rounded ones, with
+ * each half of the hole's band linear in distance, by up to 1.17 (20,0,30
+ * and 20,10,30..60, where the ring meets the equator near the lens rim);
+ * from the planners' own unrounded positions and the parabola through the
+ * hole's three loops (docs/algorithm.md section 11, "The middle of a
+ * hole's band", "Fine positions where bands overlap") within a level. */
 static void inset_on_the_equator_is_within_a_level(void **state)
 {
     (void)state;
-    static const double insets[][3] = {{20, 0, 45}, {20, 0, 60}};
+    static const double insets[][3] = {{20, 0, 45}, {20, 0, 60}, {20, 0, 30},
+                                       {20, 10, 30}, {20, 10, 45}, {20, 10, 60}};
     for (size_t g = 0; g < sizeof insets / sizeof insets[0]; g++) {
         scene s;
         dome_optics op;

@@ -305,7 +305,7 @@ static void gen_ring_band(const dome_gen_opts *o, FILE *f, const dome_projector 
         if (hole) {
             /* The ring's middle as the hemisphere sees it: its lens maps
              * angle to raster unevenly across the band (docs/dome-model.md,
-             * "The inset"), so the hole's planner measures each half apart. */
+             * "The inset"), which the hole's planner follows through it. */
             ring_point(in, 0.5 * (rim + edge), phi, vm);
             (void)dome_dome_to_raster(meas, vm, &p[4], &p[5]);
             fprintf(f, " %.6f %.6f", p[4], p[5]);
