@@ -201,6 +201,13 @@ module gc_tb;
     endtask
 
     // ---- vectors ------------------------------------------------------------
+    // In file order, or with +interleave (docs/rtl.md, "The Icarus
+    // testbench"): each board's vectors (and the unmapped ports') are a
+    // stream kept in file order, and the bus serves the stream whose next
+    // vector comes first in the file among those that can go at once
+    // (anything but a posted write to a board with no credit); when none
+    // can, it reads QFREE of each board waiting for a credit.
+    parameter VMAX = 1 << 20;   // vectors +interleave holds
     integer fd, rc, nvec, nread, bad, b;
     reg [8*256:1] line;
     reg [8*512:1] path;
@@ -210,6 +217,131 @@ module gc_tb;
     reg [3:0]  off;
     reg        ok;
     reg        quiet;
+    reg        got_vec;
+
+    // The next vector of fd into vec; got_vec = 0 at the end marker or the
+    // file's end.
+    task read_vector;
+        begin
+            got_vec = 1'b0;
+            while (!got_vec && vec != 28'hFFFFFFF && !$feof(fd)) begin
+                line = 0;
+                rc = $fgets(line, fd);
+                if (rc > 0 && line[8*256 -: 16] != "//" && $sscanf(line, "%h", vec) == 1
+                    && vec != 28'hFFFFFFF)
+                    got_vec = 1'b1;
+            end
+        end
+    endtask
+
+    // One vector on the bus: the credit rule, the cycle, the comparison.
+    task do_vector;
+        input [27:0] v;
+        begin
+            port = v[23:8];
+            val  = v[7:0];
+            b    = board_of(port);
+            off  = port[3:0] - BASE[3:0];
+            if (b >= 0 && v[24] == 1'b0 && (off == 4'h4 || off == 4'h7))
+                need_credit(b);
+            if (b >= 0 && v[24] == 1'b1 && off == 4'h4)
+                wait_idle(b);
+            isa_cycle(!v[24], port, val);
+            stat((b >= 0 ? off : 16) + (v[24] ? 17 : 0));
+            nvec = nvec + 1;
+            if (v[24]) begin
+                nread = nread + 1;
+                exp_v = val;
+                if (b >= 0 && off == 4'hB)
+                    ok = (rd_val & 8'h7F) == (exp_v & 8'h7F);
+                else if (b >= 0 && off == 4'hF && exp_v == 8'hFF)
+                    ok = rd_val <= QDEPTH;
+                else
+                    ok = rd_val == exp_v;
+                if (!ok) begin
+                    if (bad < 10)
+                        $display("gc_tb: vector %0d: r %04x returned %02x, expected %02x",
+                                 nvec, port, rd_val, exp_v);
+                    bad = bad + 1;
+                end
+            end
+            if (!quiet && nvec % 10000 == 0)
+                $display("gc_tb: %0d vectors at %t ns", nvec, $time);
+        end
+    endtask
+
+    // +interleave: the vectors, each one's successor in its stream, the
+    // head of each stream (NB: the unmapped ports).
+    reg [27:0] vv [0:VMAX-1];
+    integer    vnext [0:VMAX-1];
+    integer    head [0:NB];
+    integer    starve [0:NB-1];
+    integer    nv, iv, si, pick;
+    function integer stream_of;
+        input [27:0] v;
+        begin
+            stream_of = board_of(v[23:8]);
+            if (stream_of < 0)
+                stream_of = NB;
+        end
+    endfunction
+    function needs_credit;      // a posted write
+        input [27:0] v;
+        reg [3:0] o;
+        begin
+            o = v[11:8] - BASE[3:0];
+            needs_credit = board_of(v[23:8]) >= 0 && v[24] == 1'b0 && (o == 4'h4 || o == 4'h7);
+        end
+    endfunction
+
+    task run_interleaved;
+        begin
+            nv = 0;
+            read_vector;
+            while (got_vec) begin
+                if (nv == VMAX) begin
+                    $display("gc_tb: FAIL %0s has more than VMAX=%0d vectors", path, VMAX);
+                    $finish;
+                end
+                vv[nv] = vec;
+                nv = nv + 1;
+                read_vector;
+            end
+            for (si = 0; si <= NB; si = si + 1)
+                head[si] = nv;
+            for (iv = nv - 1; iv >= 0; iv = iv - 1) begin
+                si = stream_of(vv[iv]);
+                vnext[iv] = head[si];
+                head[si] = iv;
+            end
+            for (si = 0; si < NB; si = si + 1)
+                starve[si] = 0;
+            iv = 0;                 // vectors done
+            while (iv < nv) begin
+                pick = -1;
+                for (si = 0; si <= NB; si = si + 1)
+                    if (head[si] < nv && (pick < 0 || head[si] < head[pick])
+                        && (si == NB || !needs_credit(vv[head[si]]) || credit[si] != 0))
+                        pick = si;
+                if (pick >= 0) begin
+                    do_vector(vv[head[pick]]);
+                    head[pick] = vnext[head[pick]];
+                    iv = iv + 1;
+                end else
+                    for (si = 0; si < NB; si = si + 1)
+                        if (head[si] < nv) begin    // waits for a credit
+                            isa_cycle(1'b0, BASE + 16 * si + 16'h000F, 8'h00);
+                            extra = extra + 1;
+                            credit[si] = rd_val;
+                            starve[si] = credit[si] == 0 ? starve[si] + 1 : 0;
+                            if (starve[si] > 2000000) begin
+                                $display("gc_tb: FAIL QFREE stayed 0");
+                                $finish;
+                            end
+                        end
+            end
+        end
+    endtask
 
     task run_vectors;
         begin
@@ -222,40 +354,13 @@ module gc_tb;
             nread = 0;
             bad = 0;
             vec = 28'h0;
-            while (vec != 28'hFFFFFFF && !$feof(fd)) begin
-                line = 0;
-                rc = $fgets(line, fd);
-                if (rc > 0 && line[8*256 -: 16] != "//" && $sscanf(line, "%h", vec) == 1
-                    && vec != 28'hFFFFFFF) begin
-                    port = vec[23:8];
-                    val  = vec[7:0];
-                    b    = board_of(port);
-                    off  = port[3:0] - BASE[3:0];
-                    if (b >= 0 && vec[24] == 1'b0 && (off == 4'h4 || off == 4'h7))
-                        need_credit(b);
-                    if (b >= 0 && vec[24] == 1'b1 && off == 4'h4)
-                        wait_idle(b);
-                    isa_cycle(!vec[24], port, val);
-                    stat((b >= 0 ? off : 16) + (vec[24] ? 17 : 0));
-                    nvec = nvec + 1;
-                    if (vec[24]) begin
-                        nread = nread + 1;
-                        exp_v = val;
-                        if (b >= 0 && off == 4'hB)
-                            ok = (rd_val & 8'h7F) == (exp_v & 8'h7F);
-                        else if (b >= 0 && off == 4'hF && exp_v == 8'hFF)
-                            ok = rd_val <= QDEPTH;
-                        else
-                            ok = rd_val == exp_v;
-                        if (!ok) begin
-                            if (bad < 10)
-                                $display("gc_tb: vector %0d: r %04x returned %02x, expected %02x",
-                                         nvec, port, rd_val, exp_v);
-                            bad = bad + 1;
-                        end
-                    end
-                    if (!quiet && nvec % 10000 == 0)
-                        $display("gc_tb: %0d vectors at %t ns", nvec, $time);
+            if ($test$plusargs("interleave"))
+                run_interleaved;
+            else begin
+                read_vector;
+                while (got_vec) begin
+                    do_vector(vec);
+                    read_vector;
                 end
             end
             $fclose(fd);
@@ -316,32 +421,34 @@ module gc_tb;
     endfunction
     reg checking;
     initial checking = 1'b0;
-    always @(negedge pclk) begin
-        if (checking && vin_de[0]) begin
+    // Asleep until the frame check starts: a process woken on every pclk
+    // edge for nothing costs Icarus time.
+    always begin
+        wait (checking);
+        @(negedge pclk);
+        if (vin_de[0]) begin
             n_in = vin_sof[0] ? 0 : n_in + 1;
             {vin_r, vin_g, vin_b} = pattern(n_in % NPIX);
         end
-        if (checking) begin
-            if (vsync[0]) begin
-                if (armed == 1 && n_out > 0)
-                    armed = 2;      // a frame seen whole
-                else if (armed == 0)
-                    armed = 1;
-                if (armed == 1)
-                    n_out = 0;
-            end else if (!blank[0] && armed == 1) begin
-                pin   = pattern(n_out);
-                pgain = gpal[gmem[n_out]];
-                pexp  = {vmb(pin[23:16], pgain[23:16]), vmb(pin[15:8], pgain[15:8]),
-                         vmb(pin[7:0], pgain[7:0])};
-                if ({vout_r[7:0], vout_g[7:0], vout_b[7:0]} !== pexp) begin
-                    if (fbad < 5)
-                        $display("gc_tb: frame pixel %0d is %06x, expected %06x", n_out,
-                                 {vout_r[7:0], vout_g[7:0], vout_b[7:0]}, pexp);
-                    fbad = fbad + 1;
-                end
-                n_out = n_out + 1;
+        if (vsync[0]) begin
+            if (armed == 1 && n_out > 0)
+                armed = 2;      // a frame seen whole
+            else if (armed == 0)
+                armed = 1;
+            if (armed == 1)
+                n_out = 0;
+        end else if (!blank[0] && armed == 1) begin
+            pin   = pattern(n_out);
+            pgain = gpal[gmem[n_out]];
+            pexp  = {vmb(pin[23:16], pgain[23:16]), vmb(pin[15:8], pgain[15:8]),
+                     vmb(pin[7:0], pgain[7:0])};
+            if ({vout_r[7:0], vout_g[7:0], vout_b[7:0]} !== pexp) begin
+                if (fbad < 5)
+                    $display("gc_tb: frame pixel %0d is %06x, expected %06x", n_out,
+                             {vout_r[7:0], vout_g[7:0], vout_b[7:0]}, pexp);
+                fbad = fbad + 1;
             end
+            n_out = n_out + 1;
         end
     end
 

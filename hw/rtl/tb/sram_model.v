@@ -48,9 +48,16 @@ module sram_model #(
             mem[i] = 8'hA5 ^ i[7:0];
     end
 
+    // One process per edge (each wakes once a write: the testbench's time
+    // is spent in such wakes).
     always @(posedge we_n)
-        if (!ce_n)
+        if (!ce_n) begin
             mem[a] <= d;
+            if (!d_oe) begin
+                violations = violations + 1;
+                $display("sram_model: %m: write without data driven at %0t", $time);
+            end
+        end
     always @(posedge ce_n)
         if (!we_n)
             mem[a] <= d;
@@ -65,11 +72,6 @@ module sram_model #(
         if (!ce_n && !oe_n) begin
             violations = violations + 1;
             $display("sram_model: %m: oe_n and we_n low together at %0t", $time);
-        end
-    always @(posedge we_n)
-        if (!ce_n && !d_oe) begin
-            violations = violations + 1;
-            $display("sram_model: %m: write without data driven at %0t", $time);
         end
 
     always @(posedge check) begin
