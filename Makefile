@@ -136,7 +136,7 @@ check: deps
 # and the log of every failure. CHECK_JOBS=1 runs them one after another.
 CHECK_JOBS ?= 4
 # The longest first, so that the jobs end together.
-CHECK_SLOW := test_rtl test_prove test_rtl_tb test_limits test_remote_cli test_render
+CHECK_SLOW := test_rtl_tb test_rtl test_prove test_limits test_remote_cli test_render
 CHECK_ALL  := $(CHECK_BIN:%=%.res) $(CHECK_SH:tests/%.sh=$(BUILD)/tests/%.res)
 CHECK_RES  := $(filter $(CHECK_SLOW:%=$(BUILD)/tests/%.res),$(CHECK_ALL)) \
               $(filter-out $(CHECK_SLOW:%=$(BUILD)/tests/%.res),$(CHECK_ALL))

@@ -7,7 +7,10 @@
 #   make rtl-tb-unit   the testbench on the unit trace (two 64x48 boards,
 #                      every invalid access, 4000 random ones), one frame
 #   make rtl-tb-demo   the testbench on the demo's trace (two 1024x1024
-#                      boards; minutes)
+#                      boards, the designed clocks, the vectors in file
+#                      order; minutes)
+#   make rtl-tb-demo-check  the same trace as make check runs it: pclk
+#                      12.5 MHz, +interleave (under 2 min of CPU)
 #   make rtl-tb        both
 #   make rtl-timing    the measured bus timing of docs/rtl.md, "Timing"
 #   make synth         yosys synth_ice40 + nextpnr-ice40 (HX8K, CT256)
@@ -19,8 +22,10 @@ T2V         := $(RTL_TB_DIR)/trace2vec
 # The testbench's pixel clock period in ns (20: the designed 50 MHz; 40
 # runs the demo's trace in about half the time, the line rule still kept).
 RTL_TB_TPCLK ?= 20
+# make check's run of the demo's trace (docs/rtl.md, "The Icarus testbench").
+RTL_TB_CHECK := RTL_TB_TPCLK=80 RTL_TB_PLUS=+interleave
 
-.PHONY: rtl-lint rtl-tb rtl-tb-unit rtl-tb-demo rtl-timing synth
+.PHONY: rtl-lint rtl-tb rtl-tb-unit rtl-tb-demo rtl-tb-demo-check rtl-timing synth
 
 rtl-lint:
 	verilator --lint-only -Wall --top-module gc_board $(RTL_SRC)
@@ -57,6 +62,9 @@ rtl-tb-demo: $(T2V) $(BUILD)/domeblend
 	    --trace $(RTL_TB_DIR)/demo/demo.trace --quiet > /dev/null
 	$(T2V) $(RTL_TB_DIR)/demo/demo.trace $(RTL_TB_DIR)/demo
 	$(call rtl_tb_run,$(RTL_TB_DIR)/demo,1024,1024,$(RTL_TB_PLUS))
+
+rtl-tb-demo-check:
+	@$(MAKE) --no-print-directory BUILD=$(BUILD) rtl-tb-demo $(RTL_TB_CHECK)
 
 rtl-tb: rtl-tb-unit rtl-tb-demo
 
