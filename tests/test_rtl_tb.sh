@@ -8,7 +8,10 @@
 # (two 1024x1024 boards) passes as make rtl-tb-demo-check runs it (pclk
 # 12.5 MHz, +interleave: under 2 min of CPU; docs/rtl.md, "The Icarus
 # testbench"). Skipped, with the reason, and counted as skipped by make
-# check, where iverilog or verilator is missing.
+# check, where iverilog or verilator is missing; the demo's trace is
+# skipped (and counted) in a sanitized build (PROG_FLAGS with -fsanitize),
+# as tests/test_rtl.c is: the plain make check of the same CI run has it,
+# and the sanitizers have nothing of the project's to find in Icarus.
 # Usage: tests/test_rtl_tb.sh BUILD_DIR   (run from the top folder)
 set -u
 build=${1:-build}
@@ -25,11 +28,18 @@ $make -s --no-print-directory BUILD="$build" "$build"/rtl-tb/trace2vec "$build"/
     { echo "FAIL: trace2vec does not build"; exit 1; }
 demo_log=$build/rtl-tb/demo-check.log
 sid=$(command -v setsid)
-$sid $make -s --no-print-directory BUILD="$build" rtl-tb-demo-check > "$demo_log" 2>&1 &
-demo=$!
+demo=
+case "${PROG_FLAGS:-}" in
+*-fsanitize*) ;;
+*)  $sid $make -s --no-print-directory BUILD="$build" rtl-tb-demo-check > "$demo_log" 2>&1 &
+    demo=$! ;;
+esac
 fail() {
-    if [ -n "$sid" ]; then kill -- -"$demo"; else kill "$demo"; fi 2>/dev/null
-    wait "$demo" 2>/dev/null; echo "FAIL: $*"; exit 1
+    if [ -n "$demo" ]; then
+        if [ -n "$sid" ]; then kill -- -"$demo"; else kill "$demo"; fi 2>/dev/null
+        wait "$demo" 2>/dev/null
+    fi
+    echo "FAIL: $*"; exit 1
 }
 $make -s --no-print-directory BUILD="$build" rtl-lint ||
     fail "the RTL does not lint clean or does not compile"
@@ -48,6 +58,12 @@ vvp -n "$mut"/tb.vvp +quiet +vec="$unit"/bus.vec.hex +vmem0="$unit"/A.vmem.hex \
     > "$mut"/tb.log 2>&1
 tail -1 "$mut"/tb.log | grep -q '^gc_tb: FAIL' ||
     fail "the testbench passes a multiplier that rounds wrong"
+if [ -z "$demo" ]; then
+    echo "skip: the demo's trace in a sanitized build (the plain make check runs it)"
+    echo "[  SKIPPED ] test_rtl_tb_demo"
+    echo "PASS: lint clean, the unit trace passes, the planted rounding bug is caught"
+    exit 0
+fi
 wait "$demo"; rc=$?
 cat "$demo_log"
 [ "$rc" = 0 ] || { echo "FAIL: the demo's trace fails on the RTL"; exit 1; }
