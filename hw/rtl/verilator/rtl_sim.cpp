@@ -411,6 +411,7 @@ struct rtl_sim {
     std::vector<std::unique_ptr<Board>> boards;
     std::vector<std::unique_ptr<Lane>> lanes;  // one per board; none for one board
     std::vector<size_t> lag;                   // accesses handed to lane i, not waited for
+    std::vector<Board *> all;                  // every board, for a cycle run on all
     uint64_t t = 0;             // ns: the bus's next BCLK tick
 
     ~rtl_sim()
@@ -459,9 +460,6 @@ struct rtl_sim {
         uint8_t got;
         if (i < 0 || lanes.empty()) {
             catch_up_all();
-            std::vector<Board *> all;
-            for (auto &b : boards)
-                all.push_back(b.get());
             got = run_cycle(all.data(), all.size(), &a, false);
         } else {
             catch_up((size_t)i);
@@ -527,6 +525,7 @@ rtl_sim *rtl_sim_new(int w, int h, int n, db_error *err)
             c->timeprecision(-9);
             s->boards.emplace_back(v->make(c, w, h, 0x5eed1988u + (uint32_t)i));
             s->boards.back()->index = i;
+            s->all.push_back(s->boards.back().get());
         }
     } catch (const std::bad_alloc &) {
         delete s;
