@@ -807,8 +807,9 @@ static int line_emit(blend_plan *p, const blend_channel *ch,
             line_ramp_q(&lt->k, le, a, b, v);
         }
         if (r->fine) {
-            for (int32_t xs = a; !have_t && xs < b; xs++)
-                tbuf[xs - a] = ramp_at(le, xs);
+            if (!have_t)
+                for (int32_t xs = a; xs < b; xs++)
+                    tbuf[xs - a] = ramp_at(le, xs);
             fine_store(r, (int32_t)yj, a, b, tbuf);
         }
         for (size_t k = 0; !lt->identity && k < len; k++)

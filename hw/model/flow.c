@@ -62,10 +62,9 @@ static uint8_t gc_flow_wait(gc_flow *f, uint16_t reg, int (*done)(uint8_t v))
 {
     uint8_t buf[GC_FLOW_BURST_MAX];
     double end = 0;
-    uint64_t reads = 0;
+    uint64_t polls0 = f->polls;
     for (size_t n = 1;; n = n < GC_FLOW_BURST_MAX ? 2 * n : n) {
         gc_flow_read(f, reg, buf, n);
-        reads += n;
         f->polls += n;
         uint8_t v = buf[n - 1];
         if (done(v))
@@ -73,7 +72,7 @@ static uint8_t gc_flow_wait(gc_flow *f, uint16_t reg, int (*done)(uint8_t v))
         double now = gc_flow_now();
         if (end == 0)
             end = now + GC_FLOW_WAIT_S;
-        else if (now > end && reads >= GC_FLOW_POLLS_MIN) {
+        else if (now > end && f->polls - polls0 >= GC_FLOW_POLLS_MIN) {
             /* A board that never drains: flow control is given up, so it
              * costs one wait, not one per access. */
             f->timeouts++;

@@ -212,7 +212,8 @@ static const opts_spec rtl_board_spec = OPTS_SPEC(
     "the board asks for. Once listening it prints one line on stdout:\n"
     "  board listen=ADDR boards=A,B rtl=WxH\n"
     "On exit, one line per board on stderr: accesses, bus clock cycles, wait states,\n"
-    "their bus time, the datasheet's modelled time, pixels filled, frames scanned.\n");
+    "their bus time, the datasheet's modelled time, pixels filled, frames scanned,\n"
+    "conflicts (cycles to another board's port it answered).\n");
 
 static int rtl_board(int argc, char **argv)
 {

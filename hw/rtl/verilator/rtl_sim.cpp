@@ -20,7 +20,6 @@
 #include <mutex>
 #include <new>
 #include <string>
-#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -269,11 +268,11 @@ struct Access {
 // ISA cycle 'a' on the boards of bs (all on one timeline), docs/rtl.md
 // "ISA cycle": SA and AEN at tick 0, the strobe from tick 1 for 4 BCLK,
 // then one wait state per BCLK IOCHRDY is held low (at most 4 times the
-// AT's limit), the strobe raised a tick. fixed_waits < 0: the waits are
-// what the boards hold IOCHRDY for, and the cycle's are returned in
-// a->waits; otherwise the cycle has exactly a->waits, as its owner gave
-// it, and a board here that drives SD or pulls IOCHRDY (it answers
-// another board's port) counts a bus conflict. Returns the byte read
+// AT's limit), the strobe raised a tick. Not fixed: the waits are what
+// the boards hold IOCHRDY for, and the cycle's are returned in a->waits;
+// fixed: the cycle has exactly a->waits, as its owner gave it, and a
+// board here that drives SD or pulls IOCHRDY (it answers another board's
+// port) counts a bus conflict. Returns the byte read
 // (0xFF with nobody driving SD).
 uint8_t run_cycle(Board *const *bs, size_t n, Access *a, bool fixed)
 {
